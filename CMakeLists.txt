@@ -1,0 +1,54 @@
+cmake_minimum_required(VERSION 3.20)
+project(granflow VERSION 0.1.0 LANGUAGES C CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(GRANFLOW_WERROR "Treat compiler warnings as errors" OFF)
+option(GRANFLOW_SANITIZE "Build with address and undefined-behaviour sanitizers" OFF)
+option(GRANFLOW_TESTS "Build the test suite" ON)
+
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(PETSC REQUIRED IMPORTED_TARGET petsc)
+# PETSc's HDF5 viewer header includes hdf5.h, which pkg-config for PETSc does not point to.
+pkg_check_modules(HDF5 REQUIRED IMPORTED_TARGET hdf5-mpi)
+find_package(MPI REQUIRED COMPONENTS C CXX)
+find_package(yaml-cpp REQUIRED)
+
+# Version string with the git commit, baked in at configure time.
+execute_process(COMMAND git rev-parse --short=12 HEAD WORKING_DIRECTORY ${CMAKE_SOURCE_DIR}
+                OUTPUT_VARIABLE GRANFLOW_GIT_COMMIT OUTPUT_STRIP_TRAILING_WHITESPACE
+                ERROR_QUIET RESULT_VARIABLE git_result)
+if(NOT git_result EQUAL 0 OR GRANFLOW_GIT_COMMIT STREQUAL "")
+  set(GRANFLOW_GIT_COMMIT "unknown")
+endif()
+configure_file(src/granflow/version.hpp.in ${CMAKE_BINARY_DIR}/generated/granflow/version.hpp @ONLY)
+
+add_library(granflow_warnings INTERFACE)
+target_compile_options(granflow_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow
+                       -Wnon-virtual-dtor -Wconversion-null $<$<BOOL:${GRANFLOW_WERROR}>:-Werror>)
+if(GRANFLOW_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+file(GLOB_RECURSE GRANFLOW_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/src/granflow/*.cpp)
+add_library(granflow ${GRANFLOW_SOURCES})
+target_include_directories(granflow PUBLIC ${CMAKE_SOURCE_DIR}/src ${CMAKE_BINARY_DIR}/generated)
+target_link_libraries(granflow PUBLIC PkgConfig::PETSC PkgConfig::HDF5 MPI::MPI_CXX yaml-cpp PRIVATE granflow_warnings)
+
+add_executable(granflow_cli app/main.cpp)
+set_target_properties(granflow_cli PROPERTIES OUTPUT_NAME granflow)
+target_link_libraries(granflow_cli PRIVATE granflow granflow_warnings)
+
+add_subdirectory(examples)
+add_subdirectory(bench)
+if(GRANFLOW_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()

@@ -1,0 +1,174 @@
+// granflow command-line front end: a thin layer over the library (src/granflow/).
+//
+//   granflow run CASE.yaml [--output DIR] [--force] [--restart CHECKPOINT] [PETSc options]
+//   granflow check CASE.yaml
+//   granflow --help | --version
+//
+// Exit codes: 0 success, 1 run-time failure, 2 bad input (case file or command line),
+// 3 the run diverged, 128 + signal when stopped by SIGINT/SIGTERM.
+
+#include <petscsys.h>
+#include <petscversion.h>
+
+#include <csignal>
+#include <cstdio>
+#include <iostream>
+#include <string>
+#include <vector>
+
+#include "granflow/case/case_parser.hpp"
+#include "granflow/sim/simulation.hpp"
+#include "granflow/util/petsc_error.hpp"
+#include "granflow/util/stop_signals.hpp"
+#include "granflow/version.hpp"
+
+namespace {
+
+constexpr int kExitFailure = 1, kExitBadInput = 2, kExitDiverged = 3;
+
+const char* kUsage = R"(granflow - granular dam-break flow simulator
+
+usage:
+  granflow run CASE.yaml [--output DIR] [--force] [--restart CHECKPOINT] [PETSc options]
+  granflow check CASE.yaml
+  granflow --help
+  granflow --version
+
+commands:
+  run      run a case; results go to runs/<case name>/ (or --output DIR)
+  check    validate a case file without running it (nothing is written)
+
+options:
+  --output DIR           run folder (default runs/<case name>)
+  --force                empty an existing run folder first (only a granflow run folder)
+  --restart CHECKPOINT   continue from a checkpoint (.h5 in a run's checkpoints/ folder)
+  -<petsc_option> value  any PETSc option, e.g. -log_view, -ns_ksp_monitor
+
+parallel: mpirun -np N granflow run CASE.yaml
+case file format: docs/case-format.md
+)";
+
+struct Arguments {
+  std::string command;
+  std::string case_file;
+  granflow::RunOptions options;
+  std::vector<char*> petsc_argv;  // what PETSc sees: argv[0] and the PETSc options
+};
+
+// Splits our own arguments from PETSc's. Throws std::invalid_argument on a bad command line.
+Arguments parseArguments(int argc, char** argv) {
+  Arguments args;
+  args.petsc_argv.push_back(argv[0]);
+  std::string command_line = argv[0];
+  for (int i = 1; i < argc; ++i) command_line += std::string(" ") + argv[i];
+  args.options.command_line = command_line;
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    auto value = [&](const std::string& flag) -> std::string {
+      if (i + 1 >= argc) throw std::invalid_argument(flag + " needs a value");
+      return argv[++i];
+    };
+    if (a == "--help" || a == "-h" || a == "--version") {
+      args.command = a == "--version" ? "version" : "help";
+      return args;
+    } else if (a == "--output") {
+      args.options.output_folder = value(a);
+    } else if (a == "--force") {
+      args.options.force = true;
+    } else if (a == "--restart") {
+      args.options.restart_from = value(a);
+    } else if (a.rfind("--", 0) == 0) {
+      throw std::invalid_argument("unknown option " + a + " (see granflow --help)");
+    } else if (a.size() > 1 && a[0] == '-') {
+      args.petsc_argv.push_back(argv[i]);  // a PETSc option and, maybe, its value
+      if (i + 1 < argc && argv[i + 1][0] != '-') args.petsc_argv.push_back(argv[++i]);
+    } else if (args.command.empty()) {
+      args.command = a;
+    } else if (args.case_file.empty()) {
+      args.case_file = a;
+    } else {
+      throw std::invalid_argument("unexpected argument '" + a + "'");
+    }
+  }
+  if (args.command.empty()) throw std::invalid_argument("no command given (see granflow --help)");
+  if (args.command != "run" && args.command != "check")
+    throw std::invalid_argument("unknown command '" + args.command + "' (allowed: run, check)");
+  if (args.case_file.empty()) throw std::invalid_argument(args.command + " needs a case file");
+  if (args.command == "check" &&
+      (args.options.restart_from || args.options.force || !args.options.output_folder.empty()))
+    throw std::invalid_argument("check takes only a case file");
+  args.options.case_file = args.case_file;
+  return args;
+}
+
+void printVersion() {
+  std::printf("granflow %s (git %s), PETSc %d.%d.%d\n", granflow::kVersion, granflow::kGitCommit,
+              PETSC_VERSION_MAJOR, PETSC_VERSION_MINOR, PETSC_VERSION_SUBMINOR);
+}
+
+int rankZero() {
+  int rank = 0;
+  MPI_Comm_rank(PETSC_COMM_WORLD, &rank);
+  return rank == 0;
+}
+
+int runCommand(const Arguments& args) {
+  const granflow::CaseConfig config = granflow::loadCase(args.case_file);
+  if (args.command == "check") {
+    // Building the simulation validates what only the solver knows (e.g. its output fields).
+    granflow::Simulation simulation(PETSC_COMM_WORLD, config, args.options);
+    if (rankZero())
+      std::printf("%s: valid case '%s' (%s solver, %d-D, %lld cells)\n", args.case_file.c_str(),
+                  config.name.c_str(), config.solver.type.c_str(), config.grid.dimension,
+                  simulation.grid().totalCells());
+    return 0;
+  }
+  granflow::Simulation simulation(PETSC_COMM_WORLD, config, args.options);
+  switch (simulation.run()) {
+    case granflow::RunStatus::Completed:
+      return 0;
+    case granflow::RunStatus::Diverged:
+      return kExitDiverged;
+    case granflow::RunStatus::Interrupted:
+      return 128 + granflow::pendingStopSignal();
+  }
+  return kExitFailure;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  Arguments args;
+  try {
+    args = parseArguments(argc, argv);
+  } catch (const std::invalid_argument& error) {
+    std::fprintf(stderr, "granflow: %s\n", error.what());
+    return kExitBadInput;
+  }
+  if (args.command == "help") {
+    std::fputs(kUsage, stdout);
+    return 0;
+  }
+  if (args.command == "version") {
+    printVersion();
+    return 0;
+  }
+
+  int petsc_argc = static_cast<int>(args.petsc_argv.size());
+  args.petsc_argv.push_back(nullptr);
+  char** petsc_argv = args.petsc_argv.data();
+  if (PetscInitialize(&petsc_argc, &petsc_argv, nullptr, nullptr) != 0) return kExitFailure;
+  granflow::usePetscExceptions();
+  int code = 0;
+  try {
+    code = runCommand(args);
+  } catch (const granflow::CaseError& error) {
+    if (rankZero()) std::fprintf(stderr, "granflow: error: %s\n", error.what());
+    code = kExitBadInput;
+  } catch (const std::exception& error) {
+    if (rankZero()) std::fprintf(stderr, "granflow: error: %s\n", error.what());
+    code = kExitFailure;
+  }
+  PetscFinalize();
+  return code;
+}

@@ -1,0 +1,121 @@
+#pragma once
+// The in-memory form of a case file (docs/case-format.md is the user-facing schema).
+// Everything is in SI units. In 2-D the axes are x (horizontal) and z (vertical, index 1);
+// in 3-D they are x, y (horizontal) and z (vertical, index 2). Arrays are sized by `dimension`.
+//
+// A CaseConfig is produced only by loadCase()/parseCase() (case_parser.hpp), which validate it
+// completely: code that receives one may assume every value is present, typed and in range.
+
+#include <array>
+#include <map>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace granflow {
+
+using Vec3 = std::array<double, 3>;
+
+struct GridConfig {
+  int dimension = 2;                  // 2 (x-z) or 3 (x-y-z)
+  Vec3 origin{0.0, 0.0, 0.0};         // lower corner; unused components are 0
+  Vec3 extent{1.0, 1.0, 1.0};         // lengths, > 0
+  std::array<int, 3> cells{1, 1, 1};  // cell counts, >= 1 (unused components are 1)
+};
+
+struct TimeConfig {
+  double end = 1.0;                  // simulated end time, s (> 0)
+  double cfl = 0.5;                  // advective Courant number (0, 1]
+  double max_dt = 1.0;               // s (> 0)
+  std::optional<double> initial_dt;  // s; default: max_dt limited by the CFL of the initial state
+};
+
+// A material of the heavy or light phase. Only the keys the chosen model uses are set.
+struct MaterialConfig {
+  std::string name;
+  std::string model = "newtonian";           // newtonian | (later: constant_friction, mu_i, ...)
+  double density = 0.0;                      // kg/m^3 (> 0)
+  double viscosity = 0.0;                    // Pa s (>= 0), Newtonian part
+  std::map<std::string, double> parameters;  // model-specific extras, validated by the parser
+};
+
+// Initial regions fill the heavy phase (gamma = 1) with `material`, in order; later regions win.
+struct RegionConfig {
+  enum class Kind { Box, Polygon, Height, Disk };
+  Kind kind = Kind::Box;
+  std::string material;
+  Vec3 min{0, 0, 0}, max{0, 0, 0};            // Box: corners
+  std::vector<std::array<double, 2>> points;  // Polygon (x, z vertices, 2-D only) or
+                                              // Height: (x, h) table, piecewise linear in x
+  Vec3 centre{0, 0, 0};                       // Disk (a sphere in 3-D)
+  double radius = 0.0;
+  int line = 0;  // line in the case file, for later error messages
+};
+
+// One side of the box. Sides: x_min, x_max, (y_min, y_max,) z_min, z_max.
+enum class BoundaryKind { NoSlipWall, FreeSlipWall, Open, Periodic };
+struct BoundaryConfig {
+  BoundaryKind kind = BoundaryKind::NoSlipWall;
+};
+
+struct OutputConfig {
+  std::vector<std::string> fields{"gamma"};     // fields written to VTK
+  double field_interval = 0.0;                  // s; 0: only the initial and final state
+  std::vector<std::string> monitors{"volume"};  // CSV columns beyond time, dt, step
+  double monitor_interval = 0.0;                // s; 0: every step
+  std::vector<double> profile_times;            // s, ascending
+  double checkpoint_interval = 0.0;             // s; 0: only at the end (and on signals/divergence)
+  int checkpoint_keep = 3;                      // newest interval checkpoints kept (>= 1)
+};
+
+// Prescribed velocity for the kinematic (advection-only) solver.
+struct PrescribedVelocityConfig {
+  enum class Kind { Uniform, Rotation, SingleVortex };
+  Kind kind = Kind::Uniform;
+  Vec3 velocity{0, 0, 0};         // Uniform: m/s
+  Vec3 centre{0, 0, 0};           // Rotation: centre of solid-body rotation
+  double angular_velocity = 0.0;  // Rotation: rad/s, counter-clockwise in the x-z plane
+  double period = 0.0;            // SingleVortex: time-reversal period T, s (> 0)
+};
+
+struct SolverConfig {
+  std::string type = "advection";  // advection (kinematic VOF test) | later: two_phase, ...
+  std::string advection_scheme = "upwind";  // upwind | plic
+  PrescribedVelocityConfig velocity;        // only for type == advection
+};
+
+struct PhysicsConfig {
+  Vec3 gravity{0.0, -9.81, 0.0};  // m/s^2, by grid axis; default -9.81 along the vertical axis
+  std::string heavy_material;     // material of gamma = 1 (default: first region's material)
+  std::string light_material;     // material of gamma = 0 (default: "air" if defined)
+};
+
+struct CaseConfig {
+  std::string source_path;  // file it was read from ("<string>" for in-memory text)
+  std::string name;         // run folder name: [A-Za-z0-9_.-]+
+  std::string description;
+  GridConfig grid;
+  TimeConfig time;
+  PhysicsConfig physics;
+  std::map<std::string, MaterialConfig> materials;
+  std::vector<RegionConfig> regions;
+  // Indexed by side: 0 x_min, 1 x_max, 2 y_min, 3 y_max, 4 z_min, 5 z_max (in 2-D the vertical
+  // sides are still 4 and 5; 2 and 3 are unused).
+  std::array<BoundaryConfig, 6> boundaries;
+  OutputConfig output;
+  SolverConfig solver;
+  // PETSc options per solver prefix, e.g. {"ns", "-ksp_type cg -pc_type hypre"}: each option is
+  // applied as -ns_ksp_type cg ... unless the command line already sets it.
+  std::map<std::string, std::string> solver_options;
+};
+
+// Side index helpers.
+inline constexpr int kSideXMin = 0, kSideXMax = 1, kSideYMin = 2, kSideYMax = 3, kSideZMin = 4,
+                     kSideZMax = 5;
+// Side of grid axis `axis` (0..dim-1) at its low or high end; the last axis is always vertical.
+inline int sideOf(int axis, bool high, int dimension) {
+  const int physical_axis = (dimension == 2 && axis == 1) ? 2 : axis;
+  return 2 * physical_axis + (high ? 1 : 0);
+}
+
+}  // namespace granflow

@@ -1,0 +1,62 @@
+#pragma once
+// Index boxes and array views over a rank's part of a structured field.
+//
+// Numerics kernels work on FieldView objects only, so they know nothing about PETSc or MPI:
+// a view wraps contiguous storage laid out x fastest, then the second axis, then the third,
+// addressed by *global* grid indices (i, j, k). In 2-D, k is always 0 and j is the vertical axis.
+// A view over a ghosted (local) array covers the owned box plus `ghost` layers on every side.
+
+#include <array>
+#include <cstddef>
+
+namespace granflow {
+
+// A box of global indices [lo, lo + size) per axis. Unused axes have lo = 0, size = 1.
+struct IndexBox {
+  std::array<int, 3> lo{0, 0, 0};
+  std::array<int, 3> size{1, 1, 1};
+
+  int hi(int axis) const { return lo[axis] + size[axis]; }  // one past the last index
+  std::size_t count() const {
+    return static_cast<std::size_t>(size[0]) * static_cast<std::size_t>(size[1]) *
+           static_cast<std::size_t>(size[2]);
+  }
+  bool contains(int i, int j, int k) const {
+    return i >= lo[0] && i < hi(0) && j >= lo[1] && j < hi(1) && k >= lo[2] && k < hi(2);
+  }
+};
+
+template <typename T>
+class BasicFieldView {
+ public:
+  BasicFieldView() = default;
+  BasicFieldView(T* data, IndexBox storage) : data_(data), box_(storage) {}
+
+  T& operator()(int i, int j, int k = 0) const { return data_[offset(i, j, k)]; }
+  const IndexBox& storage() const { return box_; }
+  T* data() const { return data_; }
+
+  std::size_t offset(int i, int j, int k) const {
+    return (static_cast<std::size_t>(k - box_.lo[2]) * static_cast<std::size_t>(box_.size[1]) +
+            static_cast<std::size_t>(j - box_.lo[1])) *
+               static_cast<std::size_t>(box_.size[0]) +
+           static_cast<std::size_t>(i - box_.lo[0]);
+  }
+
+ private:
+  T* data_ = nullptr;
+  IndexBox box_;
+};
+
+using FieldView = BasicFieldView<double>;
+using ConstFieldView = BasicFieldView<const double>;
+
+// Calls f(i, j, k) for every index of the box, x fastest.
+template <typename F>
+inline void forEach(const IndexBox& box, F&& f) {
+  for (int k = box.lo[2]; k < box.hi(2); ++k)
+    for (int j = box.lo[1]; j < box.hi(1); ++j)
+      for (int i = box.lo[0]; i < box.hi(0); ++i) f(i, j, k);
+}
+
+}  // namespace granflow

@@ -1,0 +1,22 @@
+#pragma once
+// Files are written to "<name>.tmp" and renamed over the target only when complete, so an
+// interrupted run never leaves a half-written output behind.
+
+#include <filesystem>
+#include <string>
+
+namespace granflow {
+
+// Writes `content` to `path` atomically (creating parent folders). Throws std::runtime_error
+// naming the file on any I/O failure.
+void writeFileAtomically(const std::filesystem::path& path, const std::string& content);
+
+// Renames a finished temporary file over its target (throws naming both on failure).
+void commitTemporaryFile(const std::filesystem::path& temporary, const std::filesystem::path& path);
+
+// The temporary name used for `path`.
+std::filesystem::path temporaryPathFor(const std::filesystem::path& path);
+
+std::string readFile(const std::filesystem::path& path);
+
+}  // namespace granflow

@@ -1,0 +1,111 @@
+#include "granflow/sim/diagnostics.hpp"
+
+#include <algorithm>
+#include <limits>
+
+namespace granflow {
+
+double heavyVolume(const Field& gamma) {
+  auto g = gamma.readOwned();
+  double sum = 0.0;
+  forEach(gamma.owned(), [&](int i, int j, int k) { sum += g(i, j, k); });
+  return gamma.grid().sum(sum) * gamma.grid().cellVolume();
+}
+
+double fieldMin(const Field& field) {
+  auto f = field.readOwned();
+  double low = std::numeric_limits<double>::infinity();
+  forEach(field.owned(), [&](int i, int j, int k) { low = std::min(low, f(i, j, k)); });
+  return field.grid().min(low);
+}
+
+double fieldMax(const Field& field) {
+  auto f = field.readOwned();
+  double high = -std::numeric_limits<double>::infinity();
+  forEach(field.owned(), [&](int i, int j, int k) { high = std::max(high, f(i, j, k)); });
+  return field.grid().max(high);
+}
+
+double kineticEnergy(const FieldSet& fields) {
+  const Grid& grid = fields.grid();
+  const int dim = grid.dimension();
+  const Field& density = fields.get("density");
+  std::vector<Field::Access<const double>> velocity;
+  velocity.reserve(3);
+  for (int a = 0; a < dim; ++a)
+    velocity.push_back(fields.get(velocityFieldName(a, dim)).readGhosted());
+  auto rho = density.readOwned();
+  double energy = 0.0;
+  forEach(grid.ownedCells(), [&](int i, int j, int k) {
+    double speed2 = 0.0;
+    for (int a = 0; a < dim; ++a) {
+      std::array<int, 3> up{i, j, k};
+      up[a] += 1;
+      const double u = 0.5 * (velocity[a](i, j, k) + velocity[a](up[0], up[1], up[2]));
+      speed2 += u * u;
+    }
+    energy += 0.5 * rho(i, j, k) * speed2;
+  });
+  return grid.sum(energy) * grid.cellVolume();
+}
+
+double frontPosition(const Field& gamma) {
+  const Grid& grid = gamma.grid();
+  const IndexBox& owned = grid.ownedCells();
+  const double dx = grid.spacing(0);
+  double front = -std::numeric_limits<double>::infinity();
+  if (grid.touchesLow(grid.verticalAxis())) {
+    auto g = gamma.readGhosted();
+    const int last = grid.cells(0) - 1;
+    const int j_bed = 0;
+    const int y_lo = grid.dimension() == 3 ? owned.lo[1] : 0;
+    const int y_hi = grid.dimension() == 3 ? owned.hi(1) : 1;
+    for (int y = y_lo; y < y_hi; ++y)
+      for (int i = owned.lo[0]; i < owned.hi(0); ++i) {
+        const double value = grid.dimension() == 3 ? g(i, y, j_bed) : g(i, j_bed, 0);
+        if (value <= 0.5) continue;
+        double next = 0.0;
+        if (i < last) next = grid.dimension() == 3 ? g(i + 1, y, j_bed) : g(i + 1, j_bed, 0);
+        front = std::max(front, grid.faceCoordinate(0, i + 1) + next * dx);
+      }
+  }
+  front = grid.max(front);
+  return front == -std::numeric_limits<double>::infinity() ? grid.origin(0) : front;
+}
+
+double residualHeight(const Field& gamma) {
+  const Grid& grid = gamma.grid();
+  const int vertical = grid.verticalAxis();
+  const IndexBox& owned = grid.ownedCells();
+  std::vector<double> column_sums(
+      static_cast<std::size_t>(grid.dimension() == 3 ? grid.cells(1) : 1), 0.0);
+  if (grid.touchesLow(0)) {
+    auto g = gamma.readOwned();
+    forEach(owned, [&](int i, int j, int k) {
+      if (i != 0) return;
+      const std::size_t column = grid.dimension() == 3 ? static_cast<std::size_t>(j) : 0;
+      column_sums[column] += g(i, j, k) * grid.spacing(vertical);
+    });
+  }
+  std::vector<double> total(column_sums.size());
+  MPI_Allreduce(column_sums.data(), total.data(), static_cast<int>(total.size()), MPI_DOUBLE,
+                MPI_SUM, grid.comm());
+  return *std::max_element(total.begin(), total.end());
+}
+
+std::vector<double> interfaceHeightProfile(const Field& gamma) {
+  const Grid& grid = gamma.grid();
+  const int vertical = grid.verticalAxis();
+  const int nx = grid.cells(0);
+  const double columns_per_x = grid.dimension() == 3 ? grid.cells(1) : 1;
+  std::vector<double> local(static_cast<std::size_t>(nx), 0.0), total(local.size());
+  auto g = gamma.readOwned();
+  forEach(grid.ownedCells(), [&](int i, int j, int k) {
+    local[static_cast<std::size_t>(i)] += g(i, j, k) * grid.spacing(vertical) / columns_per_x;
+  });
+  MPI_Allreduce(local.data(), total.data(), nx, MPI_DOUBLE, MPI_SUM, grid.comm());
+  for (double& h : total) h += grid.origin(vertical);
+  return total;
+}
+
+}  // namespace granflow

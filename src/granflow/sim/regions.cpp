@@ -1,0 +1,82 @@
+#include "granflow/sim/regions.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+namespace granflow {
+namespace {
+
+bool insidePolygon(const std::vector<std::array<double, 2>>& points, double x, double z) {
+  // Even-odd rule: count edge crossings of a ray towards +x.
+  bool inside = false;
+  const std::size_t n = points.size();
+  for (std::size_t a = 0, b = n - 1; a < n; b = a++) {
+    const auto& pa = points[a];
+    const auto& pb = points[b];
+    if ((pa[1] > z) != (pb[1] > z)) {
+      const double x_cross = pa[0] + (z - pa[1]) * (pb[0] - pa[0]) / (pb[1] - pa[1]);
+      if (x < x_cross) inside = !inside;
+    }
+  }
+  return inside;
+}
+
+// Piecewise-linear h(x), constant beyond the first and last points.
+double heightAt(const std::vector<std::array<double, 2>>& profile, double x) {
+  if (x <= profile.front()[0]) return profile.front()[1];
+  if (x >= profile.back()[0]) return profile.back()[1];
+  const auto upper =
+      std::upper_bound(profile.begin(), profile.end(), x,
+                       [](double v, const std::array<double, 2>& p) { return v < p[0]; });
+  const auto& p1 = *upper;
+  const auto& p0 = *(upper - 1);
+  return p0[1] + (x - p0[0]) * (p1[1] - p0[1]) / (p1[0] - p0[0]);
+}
+
+}  // namespace
+
+bool regionContains(const RegionConfig& region, int dimension, const Vec3& p) {
+  const int vertical = dimension - 1;
+  switch (region.kind) {
+    case RegionConfig::Kind::Box:
+      for (int a = 0; a < dimension; ++a)
+        if (p[a] < region.min[a] || p[a] > region.max[a]) return false;
+      return true;
+    case RegionConfig::Kind::Disk: {
+      double r2 = 0.0;
+      for (int a = 0; a < dimension; ++a)
+        r2 += (p[a] - region.centre[a]) * (p[a] - region.centre[a]);
+      return r2 <= region.radius * region.radius;
+    }
+    case RegionConfig::Kind::Polygon:
+      return insidePolygon(region.points, p[0], p[vertical]);
+    case RegionConfig::Kind::Height:
+      return p[vertical] <= heightAt(region.points, p[0]);
+  }
+  throw std::logic_error("unknown region kind");
+}
+
+double initialFraction(const std::vector<RegionConfig>& regions, const std::string& heavy_material,
+                       int dimension, const Vec3& lo, const Vec3& hi, int samples) {
+  const int n2 = dimension == 3 ? samples : 1;
+  long heavy = 0;
+  Vec3 p{0, 0, 0};
+  for (int c = 0; c < n2; ++c) {
+    if (dimension == 3) p[2] = lo[2] + (c + 0.5) * (hi[2] - lo[2]) / samples;
+    for (int b = 0; b < samples; ++b) {
+      p[1] = lo[1] + (b + 0.5) * (hi[1] - lo[1]) / samples;
+      for (int a = 0; a < samples; ++a) {
+        p[0] = lo[0] + (a + 0.5) * (hi[0] - lo[0]) / samples;
+        for (auto region = regions.rbegin(); region != regions.rend(); ++region)
+          if (regionContains(*region, dimension, p)) {
+            if (region->material == heavy_material) ++heavy;
+            break;
+          }
+      }
+    }
+  }
+  return static_cast<double>(heavy) / (static_cast<double>(samples) * samples * n2);
+}
+
+}  // namespace granflow

@@ -1,0 +1,23 @@
+#pragma once
+// Initial regions of the heavy phase (boxes, disks/spheres, polygons, height profiles) and the
+// volume fraction they cover in a cell, by sub-cell sampling. Pure geometry: no grid, no MPI.
+
+#include <array>
+#include <string>
+#include <vector>
+
+#include "granflow/case/case_config.hpp"
+
+namespace granflow {
+
+// Whether point p (by grid axis: (x, z) in 2-D, (x, y, z) in 3-D) lies inside the region.
+bool regionContains(const RegionConfig& region, int dimension, const Vec3& p);
+
+// Initial heavy-phase fraction of the cell [lo, hi], from samples^dimension midpoint samples.
+// At each sample the LAST region containing it decides: 1 if its material is `heavy_material`,
+// 0 otherwise (so a region of the light material carves the heavy phase, e.g. a slot).
+// Exact (0 or 1) for cells no region boundary crosses; error O(1/samples) in cut cells.
+double initialFraction(const std::vector<RegionConfig>& regions, const std::string& heavy_material,
+                       int dimension, const Vec3& lo, const Vec3& hi, int samples);
+
+}  // namespace granflow

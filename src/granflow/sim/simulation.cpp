@@ -1,0 +1,471 @@
+#include "granflow/sim/simulation.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <sstream>
+
+#include "granflow/case/case_parser.hpp"
+#include "granflow/io/atomic_file.hpp"
+#include "granflow/io/checkpoint.hpp"
+#include "granflow/io/run_folder.hpp"
+#include "granflow/io/vtk_writer.hpp"
+#include "granflow/sim/diagnostics.hpp"
+#include "granflow/sim/progress_line.hpp"
+#include "granflow/sim/regions.hpp"
+#include "granflow/util/petsc_error.hpp"
+#include "granflow/util/petsc_options.hpp"
+#include "granflow/util/stop_signals.hpp"
+#include "granflow/version.hpp"
+
+namespace granflow {
+namespace fs = std::filesystem;
+
+struct Simulation::Outputs {
+  Outputs(const Grid& grid, const fs::path& folder, const std::vector<std::string>& columns,
+          bool echo, bool progress, double start, double end)
+      : log(grid.comm(), folder / "run.log", echo),
+        frames(grid, folder),
+        monitors(grid.comm(), folder / "monitors.csv", columns),
+        manifest(grid.comm(), folder / "manifest.yaml"),
+        progress_line(progress && grid.rank() == 0, start, end) {}
+  RunLog log;
+  VtkSeriesWriter frames;
+  MonitorTable monitors;
+  Manifest manifest;
+  ProgressLine progress_line;
+};
+
+namespace {
+
+GridSpec gridSpecOf(const CaseConfig& config) {
+  GridSpec spec;
+  spec.dimension = config.grid.dimension;
+  spec.origin = config.grid.origin;
+  spec.extent = config.grid.extent;
+  spec.cells = config.grid.cells;
+  for (int a = 0; a < spec.dimension; ++a)
+    spec.periodic[a] =
+        config.boundaries[sideOf(a, false, spec.dimension)].kind == BoundaryKind::Periodic;
+  return spec;
+}
+
+std::string formatTime(double t) {
+  char buffer[32];
+  std::snprintf(buffer, sizeof buffer, "%.6g", t);
+  return buffer;
+}
+
+std::string petscVersionString() {
+  char buffer[128];
+  PetscGetVersion(buffer, sizeof buffer);
+  return buffer;
+}
+
+std::string allPetscOptions() {
+  char* text = nullptr;
+  if (PetscOptionsGetAll(nullptr, &text) != 0 || !text) return "";
+  std::string result(text);
+  PetscFree(text);
+  return result;
+}
+
+// Cell-centred output arrays.
+CellArray cellValues(const Field& field, const std::string& name) {
+  CellArray array{name, 1, {}};
+  array.values.reserve(field.owned().count());
+  auto values = field.readOwned();
+  forEach(field.owned(), [&](int i, int j, int k) { array.values.push_back(values(i, j, k)); });
+  return array;
+}
+
+CellArray cellCentredVelocity(FieldSet& fields) {
+  const Grid& grid = fields.grid();
+  const int dim = grid.dimension();
+  std::vector<Field::Access<const double>> faces;
+  faces.reserve(3);
+  for (int a = 0; a < dim; ++a) {
+    Field& component = fields.get(velocityFieldName(a, dim));
+    component.updateGhosts();
+    faces.push_back(component.readGhosted());
+  }
+  CellArray array{"velocity", 3, {}};
+  array.values.reserve(3 * grid.ownedCells().count());
+  forEach(grid.ownedCells(), [&](int i, int j, int k) {
+    for (int a = 0; a < 3; ++a) {
+      if (a >= dim) {
+        array.values.push_back(0.0);
+        continue;
+      }
+      std::array<int, 3> up{i, j, k};
+      up[a] += 1;
+      array.values.push_back(0.5 * (faces[a](i, j, k) + faces[a](up[0], up[1], up[2])));
+    }
+  });
+  return array;
+}
+
+// Case-file field names -> FieldSet names.
+std::string storedFieldName(const std::string& output_name) {
+  if (output_name == "gamma") return "gamma";
+  if (output_name == "pressure") return "pressure";
+  if (output_name == "density") return "density";
+  if (output_name == "viscosity") return "viscosity";
+  return output_name;
+}
+
+}  // namespace
+
+Simulation::Simulation(MPI_Comm comm, CaseConfig config, RunOptions options)
+    : config_(std::move(config)), options_(std::move(options)), comm_(comm) {
+  folder_ =
+      options_.output_folder.empty() ? fs::path("runs") / config_.name : options_.output_folder;
+  applyCaseSolverOptions(config_.solver_options);
+  grid_ = std::make_unique<Grid>(comm_, gridSpecOf(config_));
+  fields_ = std::make_unique<FieldSet>(*grid_);
+  solver_ = makeSolver(config_, *fields_);
+  const auto available = solver_->outputFields();
+  for (const std::string& name : config_.output.fields)
+    if (std::find(available.begin(), available.end(), name) == available.end()) {
+      std::string allowed;
+      for (const auto& a : available) allowed += (allowed.empty() ? "" : ", ") + a;
+      throw CaseError(config_.source_path, 0, "output.fields",
+                      "field '" + name + "' is not produced by solver '" + config_.solver.type +
+                          "' (allowed: " + allowed + ")");
+    }
+  solver_->attach(pipeline_);
+}
+
+Simulation::~Simulation() = default;
+
+std::vector<std::string> Simulation::monitorColumns() const {
+  return config_.output.monitors;
+}
+
+void Simulation::initialise() {
+  if (initialised_) throw std::logic_error("Simulation::initialise called twice");
+  wall_start_ = MPI_Wtime();
+  const bool resume = options_.restart_from.has_value();
+  prepareRunFolder(comm_, folder_, options_.force, resume);
+  if (grid_->rank() == 0 && !options_.case_file.empty())
+    writeFileAtomically(folder_ / "case.yaml", readFile(options_.case_file));
+  outputs_ = std::make_unique<Outputs>(*grid_, folder_, monitorColumns(), options_.echo_log,
+                                       options_.progress, 0.0, config_.time.end);
+  Manifest& manifest = outputs_->manifest;
+  manifest.set("granflow_version", std::string(kVersion));
+  manifest.set("git_commit", std::string(kGitCommit));
+  manifest.set("petsc_version", petscVersionString());
+  manifest.set("case_name", config_.name);
+  manifest.set("case_file", options_.case_file.empty() ? config_.source_path
+                                                       : fs::absolute(options_.case_file).string());
+  manifest.set("command_line", options_.command_line);
+  manifest.set("ranks", static_cast<long long>(grid_->ranks()));
+  manifest.set("solver", config_.solver.type);
+  manifest.set("petsc_options", allPetscOptions());
+  manifest.set("started", isoTimestampNow());
+  manifest.set("status", std::string("running"));
+  manifest.write();
+
+  std::ostringstream header;
+  header << "granflow " << kVersion << " (" << kGitCommit << "), case '" << config_.name << "', "
+         << grid_->totalCells() << " cells, " << grid_->ranks() << " rank(s), solver "
+         << config_.solver.type << ", output " << folder_.string();
+  outputs_->log.info(header.str());
+  for (const std::string& line : pipeline_.describe()) outputs_->log.info("  stage " + line);
+
+  for (const std::string& name : solver_->stateFields())
+    rollback_.push_back(std::make_unique<Field>(*grid_, fields_->get(name).location(), name));
+
+  if (resume) {
+    restartFrom(*options_.restart_from);
+  } else {
+    setInitialState();
+    solver_->prepare(time_);
+    next_monitor_time_ = 0.0;
+    next_profile_ = 0;
+    writeDueOutputs();
+  }
+  initialised_ = true;
+}
+
+void Simulation::setInitialState() {
+  Field& gamma = fields_->get("gamma");
+  const int dim = grid_->dimension();
+  auto g = gamma.writeOwned();
+  forEach(gamma.owned(), [&](int i, int j, int k) {
+    const std::array<int, 3> index{i, j, k};
+    Vec3 lo{0, 0, 0}, hi{0, 0, 0};
+    for (int a = 0; a < dim; ++a) {
+      lo[a] = grid_->faceCoordinate(a, index[a]);
+      hi[a] = grid_->faceCoordinate(a, index[a] + 1);
+    }
+    const double fraction =
+        initialFraction(config_.regions, config_.physics.heavy_material, dim, lo, hi, 16);
+    g(i, j, k) = fraction;
+  });
+}
+
+void Simulation::restartFrom(const fs::path& checkpoint) {
+  std::vector<Field*> state;
+  for (const std::string& name : solver_->stateFields()) state.push_back(&fields_->get(name));
+  const CheckpointHeader header = readCheckpoint(checkpoint, state);
+  time_ = header.time;
+  step_ = header.step;
+  last_dt_ = header.dt;
+  solver_->prepare(time_);
+  outputs_->frames.resumeSeries(time_);
+  outputs_->monitors.resume(time_);
+  const double interval = config_.output.monitor_interval;
+  next_monitor_time_ = interval > 0 ? nextEventAfter(time_, interval) : time_;
+  const double eps = 1e-10 * config_.time.end;
+  next_profile_ = 0;
+  while (next_profile_ < config_.output.profile_times.size() &&
+         config_.output.profile_times[next_profile_] <= time_ + eps)
+    ++next_profile_;
+  outputs_->manifest.set("restarted_from", fs::absolute(checkpoint).string());
+  outputs_->manifest.write();
+  outputs_->log.info("restarted from " + checkpoint.string() + " at t = " + formatTime(time_) +
+                     " s, step " + std::to_string(step_));
+}
+
+bool Simulation::finished() const {
+  return time_ >= config_.time.end - 1e-10 * config_.time.end;
+}
+
+bool Simulation::isEventTime(double at_time, double interval) const {
+  if (interval <= 0) return false;
+  const double k = std::round(at_time / interval);
+  return std::abs(at_time - k * interval) <= 1e-10 * config_.time.end;
+}
+
+double Simulation::nextEventAfter(double at_time, double interval) const {
+  const double eps = 1e-10 * config_.time.end;
+  return (std::floor((at_time + eps) / interval) + 1.0) * interval;
+}
+
+int Simulation::frameIndex(double at_time) const {
+  const double interval = config_.output.field_interval;
+  if (interval <= 0) return at_time <= 0 ? 0 : 1;
+  if (isEventTime(at_time, interval)) return static_cast<int>(std::lround(at_time / interval));
+  return static_cast<int>(std::floor(at_time / interval)) + 1;
+}
+
+double Simulation::chooseDt() const {
+  double dt = std::min(config_.time.max_dt, solver_->stableDt(config_.time.cfl));
+  if (step_ == 0 && config_.time.initial_dt) dt = std::min(dt, *config_.time.initial_dt);
+  // Land exactly on the next output event or the end.
+  std::vector<double> targets{config_.time.end};
+  if (config_.output.field_interval > 0)
+    targets.push_back(nextEventAfter(time_, config_.output.field_interval));
+  if (config_.output.checkpoint_interval > 0)
+    targets.push_back(nextEventAfter(time_, config_.output.checkpoint_interval));
+  if (next_profile_ < config_.output.profile_times.size())
+    targets.push_back(config_.output.profile_times[next_profile_]);
+  const double target = *std::min_element(targets.begin(), targets.end());
+  if (time_ + dt >= target - 1e-10 * config_.time.end) dt = target - time_;
+  return dt;
+}
+
+void Simulation::saveRollbackState() {
+  for (auto& saved : rollback_) saved->copyFrom(fields_->get(saved->name()));
+}
+
+void Simulation::rollback() {
+  for (auto& saved : rollback_) fields_->get(saved->name()).copyFrom(*saved);
+  solver_->prepare(time_);
+}
+
+std::string Simulation::findNonFiniteField() const {
+  for (const std::string& name : solver_->stateFields())
+    if (fields_->get(name).hasNonFinite()) return name;
+  return "";
+}
+
+void Simulation::step() {
+  if (!initialised_) throw std::logic_error("Simulation::step before initialise");
+  if (finished()) return;
+  const double dt = chooseDt();
+  saveRollbackState();
+  const StepContext context{time_, dt, step_ + 1};
+  try {
+    pipeline_.run(context);
+  } catch (const DivergenceError&) {
+    rollback();
+    throw;
+  }
+  const std::string bad = findNonFiniteField();
+  if (!bad.empty()) {
+    rollback();
+    throw DivergenceError("field '" + bad + "' became NaN or infinite in step " +
+                          std::to_string(step_ + 1) + " (t = " + formatTime(time_) + " s to " +
+                          formatTime(time_ + dt) + " s)");
+  }
+  time_ += dt;
+  ++step_;
+  last_dt_ = dt;
+  writeDueOutputs();
+  outputs_->progress_line.update(time_, dt, step_);
+}
+
+void Simulation::writeDueOutputs() {
+  const bool at_end = finished();
+  const double monitor_interval = config_.output.monitor_interval;
+  if (monitor_interval <= 0 || time_ >= next_monitor_time_ - 1e-10 * config_.time.end || at_end) {
+    recordMonitors();
+    if (monitor_interval > 0) next_monitor_time_ = nextEventAfter(time_, monitor_interval);
+  }
+  const double eps = 1e-10 * config_.time.end;
+  while (next_profile_ < config_.output.profile_times.size() &&
+         config_.output.profile_times[next_profile_] <= time_ + eps) {
+    writeProfile(config_.output.profile_times[next_profile_]);
+    ++next_profile_;
+  }
+  if (step_ == 0 || isEventTime(time_, config_.output.field_interval) || at_end) writeFrameNow();
+  if (isEventTime(time_, config_.output.checkpoint_interval) && step_ > 0 && !at_end) {
+    writeCheckpointNow();
+    outputs_->monitors.flush();
+  }
+}
+
+void Simulation::recordMonitors() {
+  Field& gamma = fields_->get("gamma");
+  std::vector<double> values;
+  bool ghosts_fresh = false;
+  for (const std::string& name : config_.output.monitors) {
+    if (name == "volume") {
+      values.push_back(heavyVolume(gamma));
+    } else if (name == "gamma_min") {
+      values.push_back(fieldMin(gamma));
+    } else if (name == "gamma_max") {
+      values.push_back(fieldMax(gamma));
+    } else if (name == "kinetic_energy") {
+      for (int a = 0; a < grid_->dimension(); ++a)
+        fields_->get(velocityFieldName(a, grid_->dimension())).updateGhosts();
+      values.push_back(kineticEnergy(*fields_));
+    } else if (name == "front") {
+      if (!ghosts_fresh) gamma.updateGhosts();
+      ghosts_fresh = true;
+      values.push_back(frontPosition(gamma));
+    } else if (name == "residual_height") {
+      values.push_back(residualHeight(gamma));
+    } else {
+      values.push_back(solver_->monitor(name).value_or(0.0));
+    }
+  }
+  outputs_->monitors.add(time_, last_dt_, step_, values);
+}
+
+void Simulation::writeProfile(double at_time) {
+  const std::vector<double> h = interfaceHeightProfile(fields_->get("gamma"));
+  if (grid_->rank() != 0) return;
+  std::string text =
+      "# interface height h(x) = z0 + sum(gamma dz) at t = " + formatTime(time_) + " s\nx,h\n";
+  char line[64];
+  for (int i = 0; i < grid_->cells(0); ++i) {
+    std::snprintf(line, sizeof line, "%.10g,%.10g\n", grid_->cellCentre(0, i),
+                  h[static_cast<std::size_t>(i)]);
+    text += line;
+  }
+  char name[64];
+  std::snprintf(name, sizeof name, "profile_t%.6f.csv", at_time);
+  writeFileAtomically(folder_ / "profiles" / name, text);
+}
+
+void Simulation::writeFrameNow() {
+  std::vector<CellArray> arrays;
+  for (const std::string& name : config_.output.fields) {
+    if (name == "velocity")
+      arrays.push_back(cellCentredVelocity(*fields_));
+    else
+      arrays.push_back(cellValues(fields_->get(storedFieldName(name)), name));
+  }
+  outputs_->frames.writeFrame(frameIndex(time_), time_, arrays);
+}
+
+fs::path Simulation::writeCheckpointNow() {
+  char name[48];
+  std::snprintf(name, sizeof name, "step_%08lld.h5", step_);
+  const fs::path path = folder_ / "checkpoints" / name;
+  std::vector<const Field*> state;
+  for (const std::string& field : solver_->stateFields()) state.push_back(&fields_->get(field));
+  writeCheckpoint(path, CheckpointHeader{time_, step_, last_dt_, {}}, state);
+  last_checkpoint_ = path;
+  outputs_->log.info("checkpoint " + path.string() + " (t = " + formatTime(time_) + " s)");
+  outputs_->manifest.set("last_checkpoint", path.string());
+  outputs_->manifest.write();
+  pruneCheckpoints();
+  return path;
+}
+
+void Simulation::pruneCheckpoints() {
+  if (grid_->rank() != 0) return;
+  std::vector<fs::path> existing;
+  for (const auto& entry : fs::directory_iterator(folder_ / "checkpoints"))
+    if (entry.path().extension() == ".h5" &&
+        entry.path().filename().string().rfind("step_", 0) == 0)
+      existing.push_back(entry.path());
+  std::sort(existing.begin(), existing.end());
+  const std::size_t keep = static_cast<std::size_t>(config_.output.checkpoint_keep);
+  for (std::size_t i = 0; i + keep < existing.size(); ++i) fs::remove(existing[i]);
+}
+
+RunStatus Simulation::run() {
+  if (!initialised_) initialise();
+  installStopSignalHandlers();
+  try {
+    while (!finished()) {
+      int signal_number = pendingStopSignal(), any_signal = 0;
+      MPI_Allreduce(&signal_number, &any_signal, 1, MPI_INT, MPI_MAX, comm_);
+      if (any_signal) {
+        outputs_->progress_line.finish();
+        outputs_->log.warn("stopped by signal " + std::to_string(any_signal) +
+                           " at t = " + formatTime(time_) + " s, step " + std::to_string(step_));
+        writeCheckpointNow();
+        outputs_->monitors.flush();
+        outputs_->manifest.set("status", std::string("interrupted"));
+        outputs_->manifest.set("wall_time_s", MPI_Wtime() - wall_start_);
+        outputs_->manifest.write();
+        return RunStatus::Interrupted;
+      }
+      step();
+    }
+  } catch (const DivergenceError& error) {
+    outputs_->progress_line.finish();
+    outputs_->log.warn(std::string("run diverged: ") + error.what());
+    const fs::path good = writeCheckpointNow();
+    outputs_->log.warn("last good state (t = " + formatTime(time_) + " s, step " +
+                       std::to_string(step_) + ") kept in " + good.string());
+    outputs_->monitors.flush();
+    outputs_->manifest.set("status", std::string("diverged"));
+    outputs_->manifest.set("error", std::string(error.what()));
+    outputs_->manifest.set("wall_time_s", MPI_Wtime() - wall_start_);
+    outputs_->manifest.write();
+    return RunStatus::Diverged;
+  }
+  finish();
+  return RunStatus::Completed;
+}
+
+void Simulation::finish() {
+  if (!initialised_) throw std::logic_error("Simulation::finish before initialise");
+  outputs_->progress_line.finish();
+  writeCheckpointNow();
+  outputs_->monitors.flush();
+  const double wall = MPI_Wtime() - wall_start_;
+  Manifest& manifest = outputs_->manifest;
+  manifest.set("status", std::string(finished() ? "completed" : "stopped"));
+  manifest.set("steps", step_);
+  manifest.set("simulated_time_s", time_);
+  manifest.set("wall_time_s", wall);
+  manifest.set("finished", isoTimestampNow());
+  manifest.write();
+  char summary[160];
+  std::snprintf(
+      summary, sizeof summary, "finished: t = %.6g s in %lld steps, %.3f s wall, %.3g cell-steps/s",
+      time_, step_, wall,
+      wall > 0 ? static_cast<double>(grid_->totalCells()) * static_cast<double>(step_) / wall
+               : 0.0);
+  outputs_->log.info(summary);
+}
+
+}  // namespace granflow

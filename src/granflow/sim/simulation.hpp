@@ -1,0 +1,116 @@
+#pragma once
+// The simulation driver: a case, a grid, a solver and the run folder, advanced step by step.
+//
+// A user's program (see examples/) drives it directly:
+//   Simulation sim(PETSC_COMM_WORLD, loadCase("cases/x.yaml"), options);
+//   sim.initialise();                       // run folder, initial state, first outputs
+//   while (!sim.finished()) { sim.step(); /* read or change sim.fields() */ }
+//   sim.finish();                           // final frame, checkpoint, manifest
+// and `granflow run` calls run(), which adds checkpoints on SIGINT/SIGTERM and divergence checks.
+//
+// Output schedule: frames at k·field_interval (and the end), monitors every step or every
+// monitor_interval, profiles at profile_times, checkpoints at k·checkpoint_interval and the end.
+// Δt is shortened to land exactly on frame, profile, checkpoint and end times.
+
+#include <filesystem>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "granflow/case/case_config.hpp"
+#include "granflow/grid/grid.hpp"
+#include "granflow/solvers/solver.hpp"
+
+namespace granflow {
+
+struct RunOptions {
+  std::filesystem::path output_folder;                // empty: runs/<case name>
+  bool force = false;                                 // empty an existing run folder
+  std::optional<std::filesystem::path> restart_from;  // checkpoint to continue from
+  std::filesystem::path case_file;  // copied into the run folder as case.yaml, if set
+  bool echo_log = true;             // log lines also on standard output (rank 0)
+  bool progress = true;             // progress line when standard output is a terminal
+  std::string command_line;         // recorded in the manifest
+};
+
+enum class RunStatus { Completed, Interrupted, Diverged };
+
+// A run that cannot continue: the message names the step, time and cause.
+class DivergenceError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+class Simulation {
+ public:
+  Simulation(MPI_Comm comm, CaseConfig config, RunOptions options);
+  ~Simulation();
+  Simulation(const Simulation&) = delete;
+  Simulation& operator=(const Simulation&) = delete;
+
+  void initialise();
+  bool finished() const;
+  // Advances one step and writes the outputs that fall due. Throws DivergenceError if a state
+  // field becomes NaN/Inf (the state is then rolled back to the step before).
+  void step();
+  // Steps to the end time; handles stop signals and divergence (writing checkpoints).
+  RunStatus run();
+  void finish();
+
+  double time() const { return time_; }
+  long long stepCount() const { return step_; }
+  double lastDt() const { return last_dt_; }
+  const CaseConfig& config() const { return config_; }
+  const Grid& grid() const { return *grid_; }
+  FieldSet& fields() { return *fields_; }
+  Solver& solver() { return *solver_; }
+  const std::filesystem::path& folder() const { return folder_; }
+  const std::filesystem::path& lastCheckpoint() const { return last_checkpoint_; }
+
+  // Writes a checkpoint of the current state into checkpoints/ and returns its path.
+  std::filesystem::path writeCheckpointNow();
+  // Writes a VTK frame of the current state (frame number from the schedule).
+  void writeFrameNow();
+
+ private:
+  double chooseDt() const;
+  void writeDueOutputs();
+  void recordMonitors();
+  void writeProfile(double at_time);
+  void setInitialState();
+  void restartFrom(const std::filesystem::path& checkpoint);
+  std::vector<std::string> monitorColumns() const;
+  void pruneCheckpoints();
+  void saveRollbackState();
+  void rollback();
+  std::string findNonFiniteField() const;
+  int frameIndex(double at_time) const;
+  bool isEventTime(double at_time, double interval) const;
+  double nextEventAfter(double at_time, double interval) const;
+
+  CaseConfig config_;
+  RunOptions options_;
+  MPI_Comm comm_;
+  std::filesystem::path folder_;
+  std::unique_ptr<Grid> grid_;
+  std::unique_ptr<FieldSet> fields_;
+  std::unique_ptr<Solver> solver_;
+  StagePipeline pipeline_;
+  struct Outputs;
+  std::unique_ptr<Outputs> outputs_;
+  std::vector<std::unique_ptr<Field>> rollback_;  // the state before the current step
+  double time_ = 0.0;
+  double last_dt_ = 0.0;
+  long long step_ = 0;
+  double next_monitor_time_ = 0.0;
+  std::size_t next_profile_ = 0;
+  double wall_start_ = 0.0;
+  bool initialised_ = false;
+  std::filesystem::path last_checkpoint_;
+};
+
+// Builds the solver named by config.solver.type on `fields` (throws std::invalid_argument).
+std::unique_ptr<Solver> makeSolver(const CaseConfig& config, FieldSet& fields);
+
+}  // namespace granflow

@@ -1,0 +1,162 @@
+#include "granflow/solvers/kinematic_vof.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+
+#include "granflow/grid/boundary_ghosts.hpp"
+#include "granflow/physics/phase_properties.hpp"
+
+namespace granflow {
+
+KinematicVofSolver::KinematicVofSolver(const CaseConfig& config, FieldSet& fields)
+    : config_(config),
+      fields_(fields),
+      grid_(fields.grid()),
+      scheme_(config.solver.advection_scheme == "plic" ? VofFluxScheme::Plic
+                                                       : VofFluxScheme::Upwind) {
+  fields_.add("gamma", Location::cell());
+  fields_.add("density", Location::cell());
+  fields_.add("viscosity", Location::cell());
+  for (int a = 0; a < grid_.dimension(); ++a)
+    fields_.add(velocityFieldName(a, grid_.dimension()), Location::faceNormalTo(a));
+  dilation_.assign(grid_.ownedCells().count(), 0.0);
+  auto material = [&](const std::string& name) -> const MaterialConfig* {
+    const auto it = config.materials.find(name);
+    return it == config.materials.end() ? nullptr : &it->second;
+  };
+  if (const MaterialConfig* heavy = material(config.physics.heavy_material)) {
+    rho_heavy_ = heavy->density;
+    eta_heavy_ = heavy->viscosity;
+  }
+  if (const MaterialConfig* light = material(config.physics.light_material)) {
+    rho_light_ = light->density;
+    eta_light_ = light->viscosity;
+  }
+}
+
+void KinematicVofSolver::attach(StagePipeline& pipeline) {
+  pipeline.add("properties", "prescribed_velocity",
+               [this](const StepContext& c) { setVelocity(c.time + 0.5 * c.dt); });
+  pipeline.add("interface_advection", "vof_" + config_.solver.advection_scheme,
+               [this](const StepContext& c) { advect(c); });
+  pipeline.add("post_step", "phase_properties", [this](const StepContext&) { updateProperties(); });
+}
+
+void KinematicVofSolver::prepare(double time) {
+  // The Courant rate is taken where the prescribed speed peaks (the vortex at t = 0), so Δt is
+  // the same constant whatever the start time, and a restart takes the same steps.
+  setVelocity(config_.solver.velocity.kind == PrescribedVelocityConfig::Kind::SingleVortex ? 0.0
+                                                                                           : time);
+  const int dim = grid_.dimension();
+  std::vector<Field::Access<const double>> u;
+  for (int a = 0; a < dim; ++a) u.push_back(fields_.get(velocityFieldName(a, dim)).readGhosted());
+  double rate = 0.0;
+  forEach(grid_.ownedCells(), [&](int i, int j, int k) {
+    double sum = 0.0;
+    for (int a = 0; a < dim; ++a) {
+      std::array<int, 3> up{i, j, k};
+      up[a] += 1;
+      sum +=
+          std::max(std::abs(u[a](i, j, k)), std::abs(u[a](up[0], up[1], up[2]))) / grid_.spacing(a);
+    }
+    rate = std::max(rate, sum);
+  });
+  u.clear();
+  courant_rate_ = grid_.max(rate);
+  setVelocity(time);
+  updateProperties();
+}
+
+double KinematicVofSolver::stableDt(double cfl) const {
+  return courant_rate_ > 0.0 ? cfl / courant_rate_ : config_.time.max_dt;
+}
+
+double KinematicVofSolver::streamFunction(double x, double z, double time) const {
+  const PrescribedVelocityConfig& v = config_.solver.velocity;
+  const int vertical = grid_.verticalAxis();
+  if (v.kind == PrescribedVelocityConfig::Kind::Rotation) {
+    const double dx = x - v.centre[0], dz = z - v.centre[vertical];
+    return -0.5 * v.angular_velocity * (dx * dx + dz * dz);
+  }
+  const double pi = std::numbers::pi;
+  const double sx = std::sin(pi * x), sz = std::sin(pi * z);
+  return sx * sx * sz * sz * std::cos(pi * time / v.period) / pi;
+}
+
+double KinematicVofSolver::velocity(int axis, int i, int j, int k, double time) const {
+  const PrescribedVelocityConfig& v = config_.solver.velocity;
+  if (v.kind == PrescribedVelocityConfig::Kind::Uniform) return v.velocity[axis];
+  const int vertical = grid_.verticalAxis();
+  if (axis != 0 && axis != vertical) return 0.0;  // y in 3-D
+  const std::array<int, 3> index{i, j, k};
+  const int across = axis == 0 ? vertical : 0;
+  // Corner coordinates of the face: its own position along `axis`, both ends across it.
+  const double along = grid_.faceCoordinate(axis, index[axis]);
+  const double c0 = grid_.faceCoordinate(across, index[across]);
+  const double c1 = grid_.faceCoordinate(across, index[across] + 1);
+  const double h = grid_.spacing(across);
+  if (axis == 0)  // u_x = dψ/dz
+    return (streamFunction(along, c1, time) - streamFunction(along, c0, time)) / h;
+  return -(streamFunction(c1, along, time) - streamFunction(c0, along, time)) / h;  // -dψ/dx
+}
+
+void KinematicVofSolver::setVelocity(double time) {
+  const int dim = grid_.dimension();
+  for (int a = 0; a < dim; ++a) {
+    Field& u = fields_.get(velocityFieldName(a, dim));
+    {
+      auto owned = u.writeOwned();
+      forEach(u.owned(), [&](int i, int j, int k) { owned(i, j, k) = velocity(a, i, j, k, time); });
+    }
+    auto ghosted = u.writeGhosted();
+    forEach(u.ghosted(),
+            [&](int i, int j, int k) { ghosted(i, j, k) = velocity(a, i, j, k, time); });
+  }
+}
+
+void KinematicVofSolver::advect(const StepContext& context) {
+  const int dim = grid_.dimension();
+  Field& gamma = fields_.get("gamma");
+  const IndexBox& owned = grid_.ownedCells();
+  const std::array<double, 3> spacing{grid_.spacing(0), grid_.spacing(1), grid_.spacing(2)};
+  {
+    auto g = gamma.readOwned();
+    computeDilationIndicator(owned, g.view(), FieldView(dilation_.data(), owned));
+  }
+  last_stats_ = VofSweepStats{};
+  const auto order = vofSweepOrder(context.step, dim);
+  for (int s = 0; s < dim; ++s) {
+    const int axis = order[static_cast<std::size_t>(s)];
+    gamma.updateGhosts();
+    extrapolateBoundaryGhosts(gamma);
+    const Field& u = fields_.get(velocityFieldName(axis, dim));
+    VofSweepParams params{dim,     axis,    context.dt,
+                          spacing, scheme_, InterfaceNormalMethod::MixedYoungsCentred};
+    auto in = gamma.readGhosted();
+    auto out = gamma.writeOwned();
+    auto face = u.readGhosted();
+    last_stats_.merge(vofSweep(params, owned, in.view(), face.view(),
+                               ConstFieldView(dilation_.data(), owned), out.view()));
+  }
+}
+
+void KinematicVofSolver::updateProperties() {
+  const Field& gamma = fields_.get("gamma");
+  auto g = gamma.readOwned();
+  auto rho = fields_.get("density").writeOwned();
+  auto eta = fields_.get("viscosity").writeOwned();
+  forEach(gamma.owned(), [&](int i, int j, int k) {
+    rho(i, j, k) = mixtureDensity(g(i, j, k), rho_heavy_, rho_light_);
+    eta(i, j, k) = mixtureViscosity(g(i, j, k), eta_heavy_, eta_light_);
+  });
+}
+
+std::optional<double> KinematicVofSolver::monitor(const std::string& name) const {
+  if (name == "linear_iterations") return 0.0;  // no linear solves in a kinematic run
+  if (name == "clipped_cells")
+    return static_cast<double>(grid_.sum(static_cast<long long>(last_stats_.clipped_cells)));
+  return std::nullopt;
+}
+
+}  // namespace granflow

@@ -1,0 +1,56 @@
+#pragma once
+// What every flow solver offers the simulation driver. A solver owns its physics state (fields in
+// the shared FieldSet), plugs its modules into the time-step stages, and answers Δt and monitor
+// questions. The driver owns time, outputs, checkpoints and the run folder.
+
+#include <map>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "granflow/case/case_config.hpp"
+#include "granflow/grid/field.hpp"
+#include "granflow/sim/stage_pipeline.hpp"
+
+namespace granflow {
+
+// Fields by name. Standard names: gamma, density, viscosity, pressure (cells) and
+// velocity_x / velocity_y / velocity_z (faces normal to each axis; in 2-D velocity_x, velocity_z).
+class FieldSet {
+ public:
+  explicit FieldSet(const Grid& grid) : grid_(grid) {}
+  Field& add(const std::string& name, Location where);
+  Field& get(const std::string& name);  // throws std::out_of_range naming the field
+  const Field& get(const std::string& name) const;
+  bool has(const std::string& name) const { return fields_.count(name) != 0; }
+  std::vector<std::string> names() const;
+  const Grid& grid() const { return grid_; }
+
+ private:
+  const Grid& grid_;
+  std::map<std::string, std::unique_ptr<Field>> fields_;
+};
+
+// Name of the face-velocity field normal to grid axis `axis`.
+std::string velocityFieldName(int axis, int dimension);
+
+class Solver {
+ public:
+  virtual ~Solver() = default;
+  virtual std::string type() const = 0;
+  // Plugs the solver's modules into the stages of a step.
+  virtual void attach(StagePipeline& pipeline) = 0;
+  // Called once the state fields hold the initial (or restarted) state at `time`.
+  virtual void prepare(double time) = 0;
+  // The largest Δt the solver allows for Courant number `cfl` in the current state.
+  virtual double stableDt(double cfl) const = 0;
+  // Fields saved in checkpoints (everything needed to continue the run exactly).
+  virtual std::vector<std::string> stateFields() const = 0;
+  // Output field names (case-file names) this solver can write.
+  virtual std::vector<std::string> outputFields() const = 0;
+  // A solver-specific monitor value (e.g. linear iterations); nullopt if unknown.
+  virtual std::optional<double> monitor(const std::string&) const { return std::nullopt; }
+};
+
+}  // namespace granflow

@@ -1,0 +1,13 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+# Unit tests: every tests/unit/*.cpp goes into one executable; each TEST is its own CTest test.
+file(GLOB GRANFLOW_UNIT_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/unit/*.cpp)
+add_executable(unit_tests ${GRANFLOW_UNIT_TESTS} test_main.cpp)
+target_link_libraries(unit_tests PRIVATE granflow granflow_warnings GTest::gtest)
+target_compile_definitions(unit_tests PRIVATE
+  GRANFLOW_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
+  GRANFLOW_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data")
+gtest_discover_tests(unit_tests PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
+
+add_subdirectory(integration)

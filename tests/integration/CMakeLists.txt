@@ -1,0 +1,1 @@
+# Integration tests (CLI, MPI, restart): added below.

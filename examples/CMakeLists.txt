@@ -1,1 +1,2 @@
-
+add_executable(drive_simulation drive_simulation.cpp)
+target_link_libraries(drive_simulation PRIVATE granflow granflow_warnings)

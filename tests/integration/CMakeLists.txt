@@ -1,1 +1,25 @@
-# Integration tests (CLI, MPI, restart): added below.
+# Integration tests: MPI grid checks and end-to-end runs of the granflow program.
+# OpenMPI refuses to run as root (CI and these machines run as root) unless told it may.
+set(GRANFLOW_MPI_ENV
+  OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 OMPI_MCA_rmaps_base_oversubscribe=1
+  OMPI_MCA_btl_vader_single_copy_mechanism=none)
+
+add_executable(grid_ghosts grid_ghosts.cpp)
+target_link_libraries(grid_ghosts PRIVATE granflow granflow_warnings)
+foreach(ranks 1 2 4)
+  add_test(NAME grid_ghosts_np${ranks}
+           COMMAND ${MPIEXEC_EXECUTABLE} --oversubscribe -np ${ranks} $<TARGET_FILE:grid_ghosts>)
+  set_tests_properties(grid_ghosts_np${ranks} PROPERTIES LABELS "mpi" ENVIRONMENT "${GRANFLOW_MPI_ENV}"
+                       TIMEOUT 120)
+endforeach()
+
+add_executable(vtk_compare ${CMAKE_SOURCE_DIR}/tests/tools/vtk_compare.cpp)
+target_link_libraries(vtk_compare PRIVATE granflow_warnings)
+
+foreach(scenario help_version check run_outputs parallel_identical restart sigterm divergence example)
+  add_test(NAME cli_${scenario}
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_test.sh ${scenario} ${CMAKE_BINARY_DIR}
+                   ${CMAKE_SOURCE_DIR})
+  set_tests_properties(cli_${scenario} PROPERTIES LABELS "cli" ENVIRONMENT "${GRANFLOW_MPI_ENV}"
+                       TIMEOUT 300)
+endforeach()

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <limits>
 #include <sstream>
 
 #include "granflow/case/case_parser.hpp"
@@ -134,6 +135,10 @@ Simulation::Simulation(MPI_Comm comm, CaseConfig config, RunOptions options)
                           "' (allowed: " + allowed + ")");
     }
   solver_->attach(pipeline_);
+  PetscInt inject = -1;
+  PetscBool set = PETSC_FALSE;
+  GF_PETSC(PetscOptionsGetInt(nullptr, nullptr, "-granflow_inject_nan_step", &inject, &set));
+  if (set) inject_nan_step_ = inject;
 }
 
 Simulation::~Simulation() = default;
@@ -292,6 +297,11 @@ void Simulation::step() {
   } catch (const DivergenceError&) {
     rollback();
     throw;
+  }
+  if (step_ + 1 == inject_nan_step_ && grid_->rank() == 0) {
+    Field& poisoned = fields_->get(solver_->stateFields().front());
+    auto values = poisoned.writeOwned();
+    values.view().data()[0] = std::numeric_limits<double>::quiet_NaN();
   }
   const std::string bad = findNonFiniteField();
   if (!bad.empty()) {

@@ -107,6 +107,7 @@ class Simulation {
   std::size_t next_profile_ = 0;
   double wall_start_ = 0.0;
   bool initialised_ = false;
+  long long inject_nan_step_ = -1;  // fault injection for tests: -granflow_inject_nan_step N
   std::filesystem::path last_checkpoint_;
 };
 

@@ -1,0 +1,141 @@
+#!/usr/bin/env bash
+# End-to-end tests of the granflow program, one scenario per CTest test:
+#   cli_test.sh SCENARIO BUILD_DIR SOURCE_DIR
+# Each scenario works in its own scratch folder and exits non-zero with a message on failure.
+set -euo pipefail
+scenario=$1
+build=$(cd "$2" && pwd)
+source_dir=$(cd "$3" && pwd)
+granflow="$build/granflow"
+compare="$build/tests/integration/vtk_compare"
+cases="$source_dir/tests/data/cases"
+mpirun_cmd=(mpirun --oversubscribe -np)
+work=$(mktemp -d "${TMPDIR:-/tmp}/granflow-$scenario.XXXXXX")
+trap 'rm -rf "$work"' EXIT
+cd "$work"
+
+fail() { echo "FAIL ($scenario): $*" >&2; exit 1; }
+expect_code() {  # expect_code CODE command...
+  local want=$1; shift
+  set +e; "$@" >out.txt 2>err.txt; local got=$?; set -e
+  [ "$got" -eq "$want" ] || { cat out.txt err.txt >&2; fail "'$*' exited $got, expected $want"; }
+}
+expect_text() {  # expect_text FILE TEXT
+  grep -qF -- "$2" "$1" || { cat "$1" >&2; fail "'$2' not found in $1"; }
+}
+
+case "$scenario" in
+help_version)
+  expect_code 0 "$granflow" --help; expect_text out.txt "granflow run CASE.yaml"
+  expect_code 0 "$granflow" --version; expect_text out.txt "PETSc 3."
+  expect_code 2 "$granflow"; expect_text err.txt "no command given"
+  expect_code 2 "$granflow" fly case.yaml; expect_text err.txt "unknown command 'fly'"
+  expect_code 2 "$granflow" run "$cases/vortex_small.yaml" --bogus; expect_text err.txt "unknown option --bogus"
+  ;;
+check)
+  for f in "$source_dir"/cases/*.yaml "$cases"/*.yaml; do
+    expect_code 0 "$granflow" check "$f"; expect_text out.txt "valid case"
+  done
+  sed 's/cells: \[40, 32\]/cells: [40, -3]/' "$cases/vortex_small.yaml" > broken.yaml
+  expect_code 2 "$granflow" check broken.yaml
+  expect_text err.txt "broken.yaml:5"; expect_text err.txt "grid.cells"
+  expect_code 2 "$granflow" run broken.yaml
+  [ ! -e runs ] || fail "a rejected case wrote output"
+  sed 's/fields: \[gamma, velocity, density, viscosity\]/fields: [gamma, pressure]/' \
+    "$cases/vortex_small.yaml" > nopressure.yaml
+  expect_code 2 "$granflow" check nopressure.yaml; expect_text err.txt "not produced by solver"
+  expect_code 2 "$granflow" run missing.yaml; expect_text err.txt "missing.yaml"
+  ;;
+run_outputs)
+  expect_code 0 "$granflow" run "$cases/vortex_small.yaml"
+  run=runs/vortex_small
+  for f in case.yaml manifest.yaml run.log monitors.csv fields.pvd profiles/profile_t0.500000.csv \
+           fields/frame_00000.pvtr fields/frame_00004.pvtr fields/frame_00004_p0000.vtr; do
+    [ -s "$run/$f" ] || fail "missing output $f"
+  done
+  expect_text "$run/manifest.yaml" 'status: "completed"'
+  expect_text "$run/manifest.yaml" "ranks: 1"
+  expect_text "$run/monitors.csv" "time,dt,step,volume,gamma_min,gamma_max,kinetic_energy,front,residual_height"
+  [ "$(grep -c DataSet "$run/fields.pvd")" -eq 5 ] || fail "fields.pvd should list 5 frames"
+  [ -z "$(find runs -name '*.tmp')" ] || fail "temporary files left behind"
+  # Volume is conserved to round-off over the run (column 4 of monitors.csv).
+  awk -F, 'NR==2 {v0=$4} NR>2 {d=($4-v0)/v0; if (d<0) d=-d; if (d>m) m=d} END {printf "max relative volume change %.3g\n", m; exit !(m < 1e-12)}' \
+    "$run/monitors.csv" || fail "volume not conserved"
+  # An existing run folder is never overwritten without --force ...
+  before=$(stat -c %Y "$run/manifest.yaml")
+  expect_code 1 "$granflow" run "$cases/vortex_small.yaml"; expect_text err.txt "already exists"
+  [ "$(stat -c %Y "$run/manifest.yaml")" = "$before" ] || fail "existing run was touched"
+  # ... and --force never empties a folder that is not a run folder.
+  mkdir -p precious && echo data > precious/thesis.txt
+  expect_code 1 "$granflow" run "$cases/vortex_small.yaml" --output precious --force
+  expect_text err.txt "not a granflow run folder"; [ -f precious/thesis.txt ] || fail "deleted user data"
+  expect_code 0 "$granflow" run "$cases/vortex_small.yaml" --force
+  ;;
+parallel_identical)
+  expect_code 0 "$granflow" run "$cases/vortex_small.yaml" --output one
+  expect_code 0 "${mpirun_cmd[@]}" 2 "$granflow" run "$cases/vortex_small.yaml" --output two
+  expect_text two/manifest.yaml "ranks: 2"
+  [ -s two/fields/frame_00004_p0001.vtr ] || fail "no second piece on 2 ranks"
+  expect_code 0 "$compare" one two; cat out.txt
+  expect_code 0 "${mpirun_cmd[@]}" 2 "$granflow" run "$cases/box_3d.yaml" --output three_d_two
+  expect_code 0 "$granflow" run "$cases/box_3d.yaml" --output three_d_one
+  expect_code 0 "$compare" three_d_one three_d_two; cat out.txt
+  ;;
+restart)
+  expect_code 0 "$granflow" run "$cases/vortex_small.yaml" --output full
+  checkpoint=$(ls full/checkpoints/step_*.h5 | head -1)
+  [ -n "$checkpoint" ] || fail "no interval checkpoint"
+  # Restart on 1 rank and on 2 ranks (checkpoints do not depend on the rank count).
+  expect_code 0 "$granflow" run "$cases/vortex_small.yaml" --output resumed --restart "$checkpoint"
+  expect_text resumed/run.log "restarted from"
+  expect_code 0 "$compare" full resumed; cat out.txt
+  expect_code 0 "${mpirun_cmd[@]}" 2 "$granflow" run "$cases/vortex_small.yaml" --output resumed2 \
+    --restart "$checkpoint"
+  expect_code 0 "$compare" full resumed2 --tolerance 1e-12; cat out.txt
+  # Restart in the run's own folder keeps the earlier monitor rows and frames.
+  cp -r full again
+  expect_code 0 "$granflow" run "$cases/vortex_small.yaml" --output again --restart "$checkpoint"
+  [ "$(wc -l < again/monitors.csv)" -eq "$(wc -l < full/monitors.csv)" ] || fail "monitor rows lost or doubled"
+  diff <(cut -d, -f1-4 full/monitors.csv) <(cut -d, -f1-4 again/monitors.csv) || fail "monitors differ"
+  expect_code 1 "$granflow" run "$cases/vortex_small.yaml" --output x --restart nothere.h5
+  expect_text err.txt "nothere.h5"
+  ;;
+sigterm)
+  "$granflow" run "$cases/vortex_long.yaml" --output long >out.txt 2>err.txt &
+  pid=$!
+  for _ in $(seq 1 200); do [ -s long/fields/frame_00002.pvtr ] && break; sleep 0.1; done
+  kill -TERM "$pid"
+  set +e; wait "$pid"; code=$?; set -e
+  [ "$code" -eq 143 ] || { cat out.txt err.txt >&2; fail "SIGTERM run exited $code, expected 143"; }
+  expect_text long/manifest.yaml 'status: "interrupted"'
+  checkpoint=$(ls long/checkpoints/step_*.h5 | tail -1)
+  [ -n "$checkpoint" ] || fail "no checkpoint after SIGTERM"
+  [ -z "$(find long -name '*.tmp')" ] || fail "temporary files left behind"
+  # The checkpoint loads: continue from it for a short while (a shorter end time).
+  sed 's/end: 8.0/end: 0.6/' "$cases/vortex_long.yaml" > short.yaml
+  step=$(basename "$checkpoint" .h5); step=${step#step_}
+  if [ "$((10#$step))" -gt 0 ]; then
+    expect_code 0 "$granflow" run short.yaml --output cont --restart "$checkpoint"
+    expect_text cont/run.log "restarted from"
+  fi
+  ;;
+divergence)
+  expect_code 3 "$granflow" run "$cases/vortex_small.yaml" --output bad -granflow_inject_nan_step 7
+  expect_text err.txt "field 'gamma' became NaN or infinite in step 7"
+  expect_text bad/manifest.yaml 'status: "diverged"'
+  [ -s bad/checkpoints/step_00000006.h5 ] || fail "last good checkpoint (step 6) missing"
+  expect_code 0 "$granflow" run "$cases/vortex_small.yaml" --output good --restart bad/checkpoints/step_00000006.h5
+  expect_code 0 "$granflow" run "$cases/vortex_small.yaml" --output ref
+  expect_code 0 "$compare" ref good; cat out.txt
+  ;;
+example)
+  expect_code 0 "$build/examples/drive_simulation" "$cases/vortex_small.yaml" example_run
+  expect_text out.txt "relative mismatch"
+  cat out.txt
+  expect_code 0 "${mpirun_cmd[@]}" 2 "$build/examples/drive_simulation" "$cases/vortex_small.yaml" example_run2
+  ;;
+*)
+  fail "unknown scenario"
+  ;;
+esac
+echo "PASS ($scenario)"

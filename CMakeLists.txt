@@ -34,6 +34,9 @@ target_compile_options(granflow_warnings INTERFACE -Wall -Wextra -Wpedantic -Wsh
                        -Wnon-virtual-dtor -Wconversion-null $<$<BOOL:${GRANFLOW_WERROR}>:-Werror>)
 if(GRANFLOW_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all)
+  # GCC 12's instrumented code triggers false maybe-uninitialized reports inside libstdc++
+  # (std::regex, std::function); the Release build keeps the warning.
+  add_compile_options(-Wno-maybe-uninitialized)
   add_link_options(-fsanitize=address,undefined)
 endif()
 

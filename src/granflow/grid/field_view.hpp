@@ -8,6 +8,7 @@
 
 #include <array>
 #include <cstddef>
+#include <type_traits>
 
 namespace granflow {
 
@@ -31,6 +32,11 @@ class BasicFieldView {
  public:
   BasicFieldView() = default;
   BasicFieldView(T* data, IndexBox storage) : data_(data), box_(storage) {}
+  // A writable view converts to a read-only one.
+  template <typename U>
+  requires std::is_convertible_v<U*, T*> BasicFieldView(
+      const BasicFieldView<U>& other)  // NOLINT(google-explicit-constructor)
+      : data_(other.data()), box_(other.storage()) {}
 
   T& operator()(int i, int j, int k = 0) const { return data_[offset(i, j, k)]; }
   const IndexBox& storage() const { return box_; }

@@ -1,0 +1,31 @@
+#pragma once
+// Momentum advection on the MAC grid, conservative form (the convective term of eq 4.10):
+//
+//   A_a = sum_b d_b (u_b u_a)          at the faces of component a
+//
+// For component a at face F, the control volume spans the two cells sharing F. Along b = a the
+// fluxes sit at those cell centres, with transport velocity U = (u_a(F) + u_a(F ± e_a)) / 2;
+// along b != a they sit at the edges F ± e_b/2, with U = the mean of the two u_b faces that
+// meet there. The advected u_a at each flux point is reconstructed upwind of U with the van Leer
+// limiter (TVD, second order in smooth regions):
+//   q = q_up + (d_up d_down) / (d_up + d_down) if d_up d_down > 0, else q_up,
+//   d_up = q_up - q_upup, d_down = q_down - q_up.
+// Reads each component's ghosted view two layers around the owned faces; fill the physical
+// ghosts first (velocity_boundaries.hpp).
+
+#include <array>
+
+#include "granflow/grid/field_view.hpp"
+
+namespace granflow {
+
+// Writes A_a over `faces` (the owned faces of component `axis`) into `advection`.
+void momentumAdvection(int dimension, int axis, const std::array<double, 3>& spacing,
+                       const IndexBox& faces, const std::array<ConstFieldView, 3>& velocity,
+                       FieldView advection);
+
+// The advected value at the interface between m1 and p1 for transport velocity U (exposed for
+// unit tests): van Leer upwind reconstruction from the four values m2, m1 | p1, p2.
+double vanLeerInterfaceValue(double m2, double m1, double p1, double p2, double transport);
+
+}  // namespace granflow

@@ -1,0 +1,125 @@
+#pragma once
+// Implicit viscous step of the fractional-step two-phase Navier-Stokes solver (eq 4.10-4.14).
+//
+// The momentum equation (eq 4.10) carries the viscous stress tau = eta (grad u + (grad u)^T)
+// (eq 4.11-4.12). Its divergence is split (eq 4.13-4.14): the Laplacian-like part backward Euler,
+// the transposed-gradient part explicit (eq 4.14), so per velocity component a
+//
+//   (rho_f/dt) u**_a - sum_b d_b(eta d_b u**_a) = (rho_f/dt) u*_a + sum_b d_b(eta d_a u*_b)   (*)
+//
+// with the last sum optional (explicit_transpose). Each component is a separate SPD system on the
+// face DMDA of axis a (nonzeros: 5 in 2-D, 7 in 3-D), solved by CG.
+//
+// Where things live (MAC cell, face index i along its axis = LOW face of cell i):
+//   u_a, rho_f     faces normal to a;  eta  cell centres (input; the caller's mixture rule).
+//   d_a(eta d_a u_a) at face i uses eta of the two cells i-1, i on either side of the face:
+//       [eta_i (u_{i+1} - u_i) - eta_{i-1} (u_i - u_{i-1})] / h_a^2.
+//   d_b(eta d_b u_a), b != a, uses eta at the edge (2-D: the cell corner) between face (.., j, ..)
+//   and its b-neighbour, the HARMONIC mean of the four cells around that edge,
+//       eta_e = 4 / (1/eta_1 + 1/eta_2 + 1/eta_3 + 1/eta_4)   (0 if any is 0):
+//   the series-resistance mean, so the shear stress is continuous across a cell-aligned
+//   interface (exact for piecewise-linear Couette profiles) for jumps up to 1e8:1, where the
+//   arithmetic mean would let the stiff phase drag the soft one.
+//   The explicit part uses the same viscosities: eta_cell for b = a, eta_edge for b != a:
+//       [eta_e(j+1) (u_b(i,j+1) - u_b(i-1,j+1)) - eta_e(j) (u_b(i,j) - u_b(i-1,j))] / (h_a h_b)
+//   (u_b indexed (a: cell, b: face)). For constant eta it is eta d_a(div u*): zero for a
+//   discretely divergence-free u*.
+//
+// Boundaries (per side, BoundaryKind):
+//   normal component, wall (no- or free-slip): the boundary face is Dirichlet (identity row, value
+//     kept as given: normally 0); open: the boundary face is an unknown with zero normal gradient
+//     (ghost = inside); periodic: wrapped by the DMDA.
+//   tangential components (ghost cell centre mirrored about the wall): no-slip ghost =
+//     2 U_wall - inside (zero relative velocity at the wall, U_wall from setWallVelocity, default
+//     0); free-slip and open ghost = +inside (zero shear).
+//   Dirichlet couplings are moved to the right-hand side, so every operator stays symmetric.
+// Blocked faces (an optional per-axis face mask, 1 = blocked, e.g. a thin gate): Dirichlet at the
+//   value given in the velocity field (identity rows), so the gate holds the flow. The tangential
+//   components next to a blocked face do NOT see a wall: they stay coupled to each other across
+//   the gate through the usual edge viscosity, as if the gate were not there; only the normal
+//   velocity through the gate is held. The explicit part reads blocked faces' fixed values.
+//
+// Preconditioner (default CG; -<prefix>ksp_type / -<prefix>pc_type etc. override it): chosen per
+// solve from the diffusion number D = max over unknown faces of (sum of off-diagonal couplings) /
+// (rho_f/dt) ~ 2 sum_b eta dt / (rho h_b^2). D <= kJacobiDiffusionNumber: point Jacobi (no setup;
+// a handful of CG iterations when D << 1, growing like sqrt(D)); above it, hypre BoomerAMG (GAMG
+// if PETSc lacks hypre), robust for eta from 1e-5 to 1e5 Pa s side by side (~10 iterations).
+// An explicit -<prefix>pc_type switches the adaptive choice off. Tolerance: rtol 1e-10 (relative to
+// the preconditioned right-hand side; the initial guess is u*).
+
+#include <petscksp.h>
+
+#include <array>
+#include <memory>
+#include <string>
+
+#include "granflow/case/case_config.hpp"
+#include "granflow/grid/field.hpp"
+#include "granflow/grid/grid.hpp"
+
+namespace granflow {
+
+class ViscousDiffusion {
+ public:
+  // Up to this diffusion number Jacobi-CG is faster than BoomerAMG-CG (measured: see
+  // viscous_diffusion.cpp).
+  static constexpr double kJacobiDiffusionNumber = 3000.0;
+
+  ViscousDiffusion(const Grid& grid, std::array<BoundaryKind, 6> sides,
+                   std::string options_prefix = "viscous_");
+  ~ViscousDiffusion();
+  ViscousDiffusion(const ViscousDiffusion&) = delete;
+  ViscousDiffusion& operator=(const ViscousDiffusion&) = delete;
+
+  // Velocity of the wall on `side` (sideOf(axis, high, dim)), by grid axis; only its tangential
+  // components are used, by no-slip sides (the normal one is the boundary faces' given value).
+  void setWallVelocity(int side, std::array<double, 3> velocity);
+
+  // One implicit step (*): velocity[a] holds u*_a on entry and u**_a on return (owned values; its
+  // ghosts are not touched). rho_faces[a] and velocity[a] (and blocked[a] if given) are face
+  // fields normal to a, for a < dimension. Returns the KSP iterations summed over components;
+  // throws DivergenceError if a component's solve fails.
+  int solve(double dt, const Field& eta_cells, const std::array<const Field*, 3>& rho_faces,
+            std::array<Field*, 3> velocity,
+            const std::array<const Field*, 3>& blocked = {nullptr, nullptr, nullptr},
+            bool explicit_transpose = true);
+
+  // After a solve: the operator of component a, its KSP, and the diffusion number D of the step.
+  Mat matrix(int axis) const { return components_[static_cast<std::size_t>(axis)].matrix; }
+  KSP ksp(int axis) const { return components_[static_cast<std::size_t>(axis)].ksp; }
+  double lastDiffusionNumber() const { return last_diffusion_number_; }
+
+ private:
+  // One velocity component's PETSc objects, destroyed with it.
+  struct Component {
+    Component() = default;
+    ~Component();
+    Component(const Component&) = delete;
+    Component& operator=(const Component&) = delete;
+    DM dm = nullptr;  // star stencil, width 1, same sizes and ownership as the Grid's face DMDA
+    Mat matrix = nullptr;
+    Vec rhs = nullptr;
+    KSP ksp = nullptr;
+  };
+
+  // Assembles component a's operator and right-hand side; returns its local max of D.
+  double assemble(int a, double dt, bool explicit_transpose, const Field* rho);
+  void fillVelocityGhosts(int component);
+  void choosePreconditioner(int a, double diffusion_number);
+
+  const Grid* grid_;
+  std::array<BoundaryKind, 6> sides_;
+  std::string prefix_;
+  std::array<std::array<double, 3>, 6> wall_velocity_{};
+  std::array<Component, 3> components_{};
+  Field eta_;          // cell viscosity with ghosts
+  Field inverse_eta_;  // 1 / eta (+inf where eta = 0), for the harmonic edge means
+  std::array<std::unique_ptr<Field>, 3> u_star_;        // u* with boundary ghosts
+  std::array<std::unique_ptr<Field>, 3> blocked_mask_;  // copies with ghosts, when given
+  std::array<bool, 3> has_mask_{false, false, false};
+  bool user_chose_pc_ = false;
+  bool have_hypre_ = false;
+  double last_diffusion_number_ = 0.0;
+};
+
+}  // namespace granflow

@@ -1,0 +1,106 @@
+#pragma once
+// Conservative geometric VOF advection of the heavy-phase fraction gamma on a uniform grid.
+//
+// Scheme "plic" -- Weymouth & Yue (2010, J. Comput. Phys. 229, 2853-2865, "Conservative
+// Volume-of-Fluid method for free-surface simulations on Cartesian-grids"): one operator-split
+// sweep per axis d, each in flux form plus a dilation term,
+//
+//   gamma_i <- gamma_i - (F_{i+1/2} - F_{i-1/2}) + c_c,i (C_{i+1/2} - C_{i-1/2}),
+//
+//   C_{i-1/2} = u_{i-1/2} dt / h_d                   face Courant number of the sweep axis,
+//   F_{i-1/2} = C_{i-1/2} f_{i-1/2}                  fluxed volume / cell volume, where f is the
+//              fraction of the upwind cell's PLIC reconstruction (plic.hpp, of the gamma the sweep
+//              reads) inside the strip of width |C| cells next to the face: the strip [1-C, 1] of
+//              cell i-1 when C > 0, the strip [0, -C] of cell i when C < 0;
+//   c_c,i     = 1 if gamma_i^n > 1/2 else 0          frozen at the START of the step.
+//
+// Summed over the sweeps of a step, the c_c terms add c_c dt div_h(u) = 0 to every cell when the
+// face velocities are discretely divergence-free, so sum(gamma) is conserved to round-off, and
+// W&Y show each sweep then stays in [0, 1] if sum_d max|C_d| <= 1/2 (see vofCourantNumber; the
+// strips need |C| <= 1 on every face in any case, which that limit implies). The
+// sweep clips what is left -- round-off -- to [0, 1] exactly and counts larger excursions.
+// Cells with gamma within 1e-12 of 0 or 1, or with no resolvable normal, flux as if uniform
+// (f = gamma): conservative, and it saves reconstructing specks.
+//
+// Scheme "upwind" (for comparison): f = gamma of the upwind cell. As a split sweep it uses the
+// same dilation term; vofUpwindUnsplitUpdate is the plain unsplit first-order update
+//   gamma_i <- gamma_i - sum_d (F_{d,i+1/2} - F_{d,i-1/2}),  bounded for sum_d max|C_d| <= 1.
+//
+// Driver contract (the driver owns ghost exchange and boundary ghosts; nothing here knows PETSc):
+//   per step n, with dt and the face velocities fixed for the whole step,
+//     computeDilationIndicator(owned, gamma, c_c);              // from gamma^n, owned cells
+//     for (int s = 0; s < dimension; ++s) {
+//       const int axis = vofSweepOrder(n, dimension)[s];
+//       <update gamma's ghosts: 2 layers on every used axis, edges/corners included>;
+//       stats.merge(vofSweep({dimension, axis, dt, h, scheme, normal}, owned, gamma,
+//                            u[axis], c_c, gamma_new));        // writes owned cells only
+//       <copy gamma_new's owned cells into gamma>;
+//     }
+// Views and index conventions (field_view.hpp): global (i, j, k), x fastest; in 2-D k = 0 and
+// axis 1 is vertical.
+//   gamma      covers owned +- 2 on every used axis (read at owned +- 2 along the sweep axis,
+//              owned +- 1 across it). gamma_new covers the owned box and must not alias gamma.
+//   u[axis]    face velocities of that axis: u(i, j, k) is the velocity at the LOW face of cell
+//              (i, j, k) along `axis` (x_{i-1/2} for axis 0); read for faces lo..hi (hi = lo +
+//              size, one more face than cells) along the axis and the owned cells across it.
+//   c_c        covers the owned box.
+// The volume of gamma leaving the domain through a face is whatever that face's flux says: a
+// wall must have u = 0 on its faces; an inflow face takes its content from the ghost cells.
+
+#include <array>
+#include <cstddef>
+
+#include "granflow/grid/field_view.hpp"
+
+namespace granflow {
+
+enum class VofFluxScheme { Plic, Upwind };
+enum class InterfaceNormalMethod { Youngs, MixedYoungsCentred };
+
+// Excursions beyond this are counted as bound violations (smaller ones are round-off).
+inline constexpr double kVofClipTolerance = 1e-12;
+
+struct VofSweepStats {
+  std::size_t clipped_cells = 0;  // cells that left [0, 1] by more than kVofClipTolerance
+  double max_excursion = 0.0;     // largest distance outside [0, 1] before clipping, any size
+  double clipped_volume = 0.0;    // sum of (clipped - unclipped) gamma, in cell volumes
+
+  void merge(const VofSweepStats& other) {
+    clipped_cells += other.clipped_cells;
+    max_excursion = max_excursion > other.max_excursion ? max_excursion : other.max_excursion;
+    clipped_volume += other.clipped_volume;
+  }
+};
+
+struct VofSweepParams {
+  int dimension = 2;
+  int axis = 0;  // the sweep direction
+  double dt = 0.0;
+  std::array<double, 3> spacing{1.0, 1.0, 1.0};  // h per axis
+  VofFluxScheme scheme = VofFluxScheme::Plic;
+  InterfaceNormalMethod normal = InterfaceNormalMethod::MixedYoungsCentred;
+};
+
+// c_c = 1 where gamma > 1/2, else 0, over `box`.
+void computeDilationIndicator(const IndexBox& box, ConstFieldView gamma, FieldView dilation);
+
+// The sweep axes of step n, in order, in the first `dimension` entries: x-z / z-x alternately in
+// 2-D, the cyclic permutations (x,y,z), (y,z,x), (z,x,y) in 3-D -- so no axis always goes first.
+std::array<int, 3> vofSweepOrder(long long step, int dimension);
+
+// One directional sweep; see the contract above.
+VofSweepStats vofSweep(const VofSweepParams& params, const IndexBox& owned, ConstFieldView gamma,
+                       ConstFieldView face_velocity, ConstFieldView dilation, FieldView gamma_new);
+
+// The split CFL number of W&Y: max over owned cells of sum_d max(|u_lo|, |u_hi|) dt / h_d.
+double vofCourantNumber(int dimension, const IndexBox& owned,
+                        const std::array<ConstFieldView, 3>& face_velocity, double dt,
+                        const std::array<double, 3>& spacing);
+
+// Unsplit first-order upwind step over all axes at once (gamma needs 1 ghost layer).
+VofSweepStats vofUpwindUnsplitUpdate(int dimension, double dt, const std::array<double, 3>& spacing,
+                                     const IndexBox& owned, ConstFieldView gamma,
+                                     const std::array<ConstFieldView, 3>& face_velocity,
+                                     FieldView gamma_new);
+
+}  // namespace granflow

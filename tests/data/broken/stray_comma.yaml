@@ -1,0 +1,5 @@
+# expect: YAML syntax error: unexpected ','
+# expect-line: 4
+
+,
+name: broken

@@ -1,0 +1,10 @@
+# expect: YAML syntax error
+# expect-line: 6
+name: broken
+grid:
+  extent: [1.0, 1.0
+  cells: [10, 10]
+time:
+  end: 1.0
+materials:
+  water: {density: 1000}

@@ -1,0 +1,11 @@
+# expect: colour: unknown key (allowed: name, description, grid
+# expect-line: 11
+name: broken
+grid:
+  extent: [1.0, 1.0]
+  cells: [10, 10]
+time:
+  end: 1.0
+materials:
+  water: {density: 1000}
+colour: red

@@ -1,0 +1,337 @@
+// Case-file parser: good cases give the expected values and defaults, every shipped case loads,
+// and every file in tests/data/broken fails with the message and line its header announces.
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <string>
+#include <vector>
+
+#include "granflow/case/case_parser.hpp"
+
+namespace granflow {
+namespace {
+
+namespace fs = std::filesystem;
+
+const std::string kDataDir = GRANFLOW_TEST_DATA_DIR;
+
+// The smallest valid case; tests append sections to it.
+const std::string kMinimal2d = R"(name: minimal
+grid:
+  extent: [2.0, 1.0]
+  cells: [20, 10]
+time:
+  end: 0.5
+)";
+
+std::vector<fs::path> yamlFilesIn(const fs::path& dir) {
+  std::vector<fs::path> files;
+  std::error_code error;
+  for (const auto& entry : fs::directory_iterator(dir, error))
+    if (entry.path().extension() == ".yaml") files.push_back(entry.path());
+  std::sort(files.begin(), files.end());
+  return files;
+}
+
+// The CaseError parseCase throws for `text`; fails the test if it does not throw one.
+CaseError errorFor(const std::string& text) {
+  try {
+    parseCase(text, "inline.yaml");
+  } catch (const CaseError& e) {
+    return e;
+  }
+  ADD_FAILURE() << "expected a CaseError for:\n" << text;
+  return CaseError("", 0, "", "");
+}
+
+TEST(CaseParser, ZalesakDiskFile) {
+  const CaseConfig c = loadCase(kDataDir + "/good/zalesak_disk.yaml");
+  EXPECT_EQ(c.name, "zalesak_disk");
+  EXPECT_EQ(c.description, "Slotted disk, one full revolution");
+  EXPECT_EQ(c.source_path, kDataDir + "/good/zalesak_disk.yaml");
+  EXPECT_EQ(c.grid.dimension, 2);
+  EXPECT_EQ(c.grid.cells, (std::array<int, 3>{100, 100, 1}));
+  EXPECT_DOUBLE_EQ(c.grid.extent[1], 1.0);
+  EXPECT_DOUBLE_EQ(c.time.cfl, 0.4);
+  EXPECT_DOUBLE_EQ(c.time.max_dt, 0.01);
+  ASSERT_TRUE(c.time.initial_dt.has_value());
+  EXPECT_DOUBLE_EQ(*c.time.initial_dt, 1e-4);
+  EXPECT_DOUBLE_EQ(c.physics.gravity[1], -9.81);
+  EXPECT_EQ(c.physics.heavy_material, "water");
+  EXPECT_EQ(c.physics.light_material, "air");
+
+  ASSERT_EQ(c.materials.size(), 2u);
+  const MaterialConfig& water = c.materials.at("water");
+  EXPECT_EQ(water.name, "water");
+  EXPECT_EQ(water.model, "newtonian");
+  EXPECT_DOUBLE_EQ(water.density, 1000.0);
+  EXPECT_DOUBLE_EQ(water.viscosity, 1e-3);
+  EXPECT_DOUBLE_EQ(c.materials.at("air").viscosity, 1.8e-5);
+
+  ASSERT_EQ(c.regions.size(), 2u);
+  EXPECT_EQ(c.regions[0].kind, RegionConfig::Kind::Disk);
+  EXPECT_DOUBLE_EQ(c.regions[0].centre[1], 0.75);
+  EXPECT_DOUBLE_EQ(c.regions[0].radius, 0.15);
+  EXPECT_EQ(c.regions[0].line, 21);
+  EXPECT_EQ(c.regions[1].kind, RegionConfig::Kind::Box);
+  EXPECT_EQ(c.regions[1].material, "air");
+  EXPECT_DOUBLE_EQ(c.regions[1].max[1], 0.85);
+
+  EXPECT_EQ(c.boundaries[kSideXMin].kind, BoundaryKind::NoSlipWall);
+  EXPECT_EQ(c.boundaries[kSideXMax].kind, BoundaryKind::FreeSlipWall);
+  EXPECT_EQ(c.boundaries[sideOf(1, false, 2)].kind, BoundaryKind::NoSlipWall);
+  EXPECT_EQ(c.boundaries[sideOf(1, true, 2)].kind, BoundaryKind::Open);
+
+  EXPECT_EQ(c.output.fields, (std::vector<std::string>{"gamma", "velocity"}));
+  EXPECT_EQ(c.output.monitors, (std::vector<std::string>{"volume", "gamma_min", "gamma_max"}));
+  EXPECT_EQ(c.output.profile_times, (std::vector<double>{0.25, 0.5, 0.75}));
+  EXPECT_DOUBLE_EQ(c.output.field_interval, 0.05);
+  EXPECT_DOUBLE_EQ(c.output.checkpoint_interval, 0.5);
+  EXPECT_EQ(c.output.checkpoint_keep, 2);
+
+  EXPECT_EQ(c.solver.type, "advection");
+  EXPECT_EQ(c.solver.advection_scheme, "plic");
+  EXPECT_EQ(c.solver.velocity.kind, PrescribedVelocityConfig::Kind::Rotation);
+  EXPECT_DOUBLE_EQ(c.solver.velocity.centre[0], 0.5);
+  EXPECT_NEAR(c.solver.velocity.angular_velocity, 6.283185307, 1e-9);
+  EXPECT_EQ(c.solver_options.at("vof"), "-ksp_type cg -pc_type jacobi");
+}
+
+TEST(CaseParser, DamBreak3dFile) {
+  const CaseConfig c = loadCase(kDataDir + "/good/dam_break_3d.yaml");
+  EXPECT_EQ(c.grid.dimension, 3);
+  EXPECT_EQ(c.grid.cells, (std::array<int, 3>{40, 8, 20}));
+  EXPECT_DOUBLE_EQ(c.grid.origin[0], -0.5);
+  EXPECT_DOUBLE_EQ(c.grid.extent[2], 0.5);
+  EXPECT_DOUBLE_EQ(c.time.max_dt, 0.2);  // default end / 10
+  EXPECT_FALSE(c.time.initial_dt.has_value());
+  // slope_deg: 30 tilts gravity in the x-z plane.
+  EXPECT_NEAR(c.physics.gravity[0], 9.81 * 0.5, 1e-12);
+  EXPECT_DOUBLE_EQ(c.physics.gravity[1], 0.0);
+  EXPECT_NEAR(c.physics.gravity[2], -9.81 * std::sqrt(3.0) / 2.0, 1e-12);
+
+  ASSERT_EQ(c.regions.size(), 3u);
+  EXPECT_DOUBLE_EQ(c.regions[0].max[2], 0.4);
+  EXPECT_EQ(c.regions[0].line, 17);
+  EXPECT_EQ(c.regions[1].kind, RegionConfig::Kind::Disk);
+  EXPECT_DOUBLE_EQ(c.regions[1].centre[2], 0.1);
+  EXPECT_EQ(c.regions[2].kind, RegionConfig::Kind::Height);
+  ASSERT_EQ(c.regions[2].points.size(), 2u);
+  EXPECT_DOUBLE_EQ(c.regions[2].points[1][1], 0.1);
+
+  EXPECT_EQ(c.boundaries[kSideYMin].kind, BoundaryKind::Periodic);
+  EXPECT_EQ(c.boundaries[kSideYMax].kind, BoundaryKind::Periodic);
+  EXPECT_EQ(c.boundaries[kSideZMax].kind, BoundaryKind::Open);
+  EXPECT_EQ(c.boundaries[kSideXMin].kind, BoundaryKind::NoSlipWall);
+  EXPECT_EQ(c.solver.velocity.kind, PrescribedVelocityConfig::Kind::Uniform);
+  EXPECT_DOUBLE_EQ(c.solver.velocity.velocity[0], 1.0);
+  EXPECT_DOUBLE_EQ(c.materials.at("air").viscosity, 0.0);
+}
+
+TEST(CaseParser, DefaultsFor2d) {
+  const CaseConfig c = parseCase(kMinimal2d);
+  EXPECT_EQ(c.source_path, "<string>");
+  EXPECT_EQ(c.description, "");
+  EXPECT_EQ(c.grid.dimension, 2);
+  EXPECT_EQ(c.grid.origin, (Vec3{0.0, 0.0, 0.0}));
+  EXPECT_EQ(c.grid.extent, (Vec3{2.0, 1.0, 1.0}));
+  EXPECT_EQ(c.grid.cells, (std::array<int, 3>{20, 10, 1}));
+  EXPECT_DOUBLE_EQ(c.time.cfl, 0.5);
+  EXPECT_DOUBLE_EQ(c.time.max_dt, 0.05);
+  EXPECT_FALSE(c.time.initial_dt.has_value());
+  EXPECT_EQ(c.physics.gravity, (Vec3{0.0, -9.81, 0.0}));
+  EXPECT_EQ(c.physics.heavy_material, "");
+  EXPECT_EQ(c.physics.light_material, "");
+  EXPECT_TRUE(c.materials.empty());
+  EXPECT_TRUE(c.regions.empty());
+  for (const auto& side : c.boundaries) EXPECT_EQ(side.kind, BoundaryKind::NoSlipWall);
+  EXPECT_EQ(c.output.fields, (std::vector<std::string>{"gamma"}));
+  EXPECT_EQ(c.output.monitors, (std::vector<std::string>{"volume"}));
+  EXPECT_DOUBLE_EQ(c.output.field_interval, 0.0);
+  EXPECT_DOUBLE_EQ(c.output.monitor_interval, 0.0);
+  EXPECT_DOUBLE_EQ(c.output.checkpoint_interval, 0.0);
+  EXPECT_EQ(c.output.checkpoint_keep, 3);
+  EXPECT_TRUE(c.output.profile_times.empty());
+  EXPECT_EQ(c.solver.type, "advection");
+  EXPECT_EQ(c.solver.advection_scheme, "upwind");
+  EXPECT_EQ(c.solver.velocity.kind, PrescribedVelocityConfig::Kind::Uniform);
+  EXPECT_EQ(c.solver.velocity.velocity, (Vec3{0.0, 0.0, 0.0}));
+  EXPECT_TRUE(c.solver_options.empty());
+}
+
+TEST(CaseParser, DefaultsFor3d) {
+  const CaseConfig c = parseCase(R"(name: cube
+grid: {dimension: 3, extent: [1, 2, 3], cells: [4, 5, 6]}
+time: {end: 1}
+physics:
+boundaries: {y_max: free_slip}
+)");
+  EXPECT_EQ(c.grid.cells, (std::array<int, 3>{4, 5, 6}));
+  EXPECT_EQ(c.physics.gravity, (Vec3{0.0, 0.0, -9.81}));
+  EXPECT_EQ(c.boundaries[kSideYMax].kind, BoundaryKind::FreeSlipWall);
+  EXPECT_EQ(c.boundaries[sideOf(2, true, 3)].kind, BoundaryKind::NoSlipWall);
+}
+
+TEST(CaseParser, EveryGoodFileLoads) {
+  const auto files = yamlFilesIn(kDataDir + "/good");
+  EXPECT_GE(files.size(), 3u);
+  for (const auto& file : files) EXPECT_NO_THROW(loadCase(file.string())) << file;
+}
+
+TEST(CaseParser, EveryShippedCaseLoads) {
+  const auto files = yamlFilesIn(fs::path(GRANFLOW_SOURCE_DIR) / "cases");
+  EXPECT_FALSE(files.empty()) << "no cases/*.yaml found";
+  for (const auto& file : files) {
+    try {
+      loadCase(file.string());
+    } catch (const CaseError& e) {
+      ADD_FAILURE() << e.what();
+    }
+  }
+}
+
+TEST(CaseParser, MaterialDefaultsAndRegionTypes) {
+  const CaseConfig c = parseCase(kMinimal2d + R"(materials:
+  sand: {density: 2500}
+  air: {density: 1.2}
+initial:
+  regions:
+    - {type: polygon, material: sand, points: [[0, 0], [2, 0], [0, 1]]}
+    - {type: height, material: air, profile: [[0.5, 0.25]]}
+)");
+  EXPECT_EQ(c.physics.heavy_material, "sand");  // first region's material
+  EXPECT_EQ(c.physics.light_material, "air");
+  EXPECT_EQ(c.regions[0].kind, RegionConfig::Kind::Polygon);
+  EXPECT_EQ(c.regions[0].points.size(), 3u);
+  EXPECT_EQ(c.regions[0].line, 12);
+  EXPECT_EQ(c.regions[1].line, 13);
+  EXPECT_EQ(c.regions[1].points[0], (std::array<double, 2>{0.5, 0.25}));
+  EXPECT_TRUE(c.materials.at("sand").parameters.empty());
+}
+
+TEST(CaseParser, PrescribedVelocities) {
+  const CaseConfig vortex = parseCase(kMinimal2d +
+                                      "solver: {velocity: {type: single_vortex, "
+                                      "period: 8}}\n");
+  EXPECT_EQ(vortex.solver.velocity.kind, PrescribedVelocityConfig::Kind::SingleVortex);
+  EXPECT_DOUBLE_EQ(vortex.solver.velocity.period, 8.0);
+  EXPECT_NE(errorFor(kMinimal2d + "solver: {velocity: {type: single_vortex, period: 0}}\n")
+                .key()
+                .find("solver.velocity.period"),
+            std::string::npos);
+  EXPECT_NE(
+      std::string(errorFor(kMinimal2d + "solver: {velocity: {type: rotation, period: 1}}\n").what())
+          .find("unknown key (allowed: type, centre, angular_velocity)"),
+      std::string::npos);
+}
+
+TEST(CaseParser, NumbersAndIntegers) {
+  // Integers written with an exponent are fine as long as they are integral.
+  EXPECT_EQ(parseCase("name: a\ngrid: {extent: [1, 1], cells: [1e2, 50]}\ntime: {end: 1}\n")
+                .grid.cells[0],
+            100);
+  for (const char* bad :
+       {".inf", "-.inf", ".NaN", "nan", "1e400", "-1e16", "0x10", "'1.5x'", "[1]"}) {
+    const CaseError e = errorFor(
+        std::string("name: a\ngrid: {extent: [1, 1], cells: [1, 1]}\ntime: {end: ") + bad + "}\n");
+    EXPECT_EQ(e.key(), "time.end") << bad;
+    EXPECT_EQ(e.line(), 3) << bad;
+  }
+  EXPECT_NE(errorFor(kMinimal2d + "output: {checkpoint_keep: 2147483648}\n")
+                .problem()
+                .find("out of range"),
+            std::string::npos);
+  EXPECT_NE(errorFor(kMinimal2d + "output: {checkpoint_keep: 1.5}\n")
+                .problem()
+                .find("expected an integer"),
+            std::string::npos);
+}
+
+TEST(CaseParser, RegionBoundsAllowRoundOff) {
+  const std::string head =
+      kMinimal2d + "materials: {water: {density: 1000}}\ninitial:\n  regions:\n";
+  EXPECT_NO_THROW(parseCase(head + "    - {type: box, material: water, min: [0, 0], max: [2, "
+                                   "1.0000000000001]}\n"));
+  EXPECT_NE(std::string(errorFor(head + "    - {type: box, material: water, min: [0, 0], max: "
+                                        "[2, 1.001]}\n")
+                            .what())
+                .find("partly outside the domain"),
+            std::string::npos);
+  EXPECT_NE(errorFor(head + "    - {type: box, material: water, min: [0.5, 0], max: [0.5, 1]}\n")
+                .problem()
+                .find("max must be greater than min along x"),
+            std::string::npos);
+}
+
+TEST(CaseParser, ErrorMessageFormat) {
+  const CaseError e = errorFor(kMinimal2d + "boundaries:\n  z_max: wet\n");
+  EXPECT_EQ(e.file(), "inline.yaml");
+  EXPECT_EQ(e.line(), 8);
+  EXPECT_EQ(e.key(), "boundaries.z_max");
+  EXPECT_EQ(e.problem(), "unknown value 'wet' (allowed: no_slip, free_slip, open, periodic)");
+  EXPECT_STREQ(e.what(),
+               "inline.yaml:8: boundaries.z_max: unknown value 'wet' (allowed: no_slip, "
+               "free_slip, open, periodic)");
+}
+
+TEST(CaseParser, WholeFileErrors) {
+  try {
+    loadCase(kDataDir + "/no_such_case.yaml");
+    FAIL() << "expected a CaseError";
+  } catch (const CaseError& e) {
+    EXPECT_NE(std::string(e.what()).find("no_such_case.yaml:0: cannot open"), std::string::npos);
+  }
+  EXPECT_NE(std::string(errorFor("just text").what()).find("expected a map"), std::string::npos);
+  EXPECT_NE(std::string(errorFor(kMinimal2d + "---\nname: b\n").what()).find("one YAML document"),
+            std::string::npos);
+  EXPECT_NE(std::string(errorFor("# only a comment\n").what()).find("empty"), std::string::npos);
+  // yaml-cpp 0.7's LoadAll loops forever, allocating, on these (jbeder/yaml-cpp#1040).
+  for (const char* stuck : {",", "\"a\"\n,", "- &x\n,", "name: a\n---\n,"})
+    EXPECT_NE(errorFor(stuck).problem().find("YAML"), std::string::npos) << stuck;
+}
+
+// The header of a broken case: "# expect: <substring>" and optionally "# expect-line: <n>".
+struct Expectation {
+  std::string substring;
+  int line = -1;
+};
+
+Expectation readExpectation(const fs::path& file) {
+  std::ifstream in(file);
+  Expectation expectation;
+  std::string text;
+  for (int i = 0; i < 2 && std::getline(in, text); ++i) {
+    if (text.rfind("# expect: ", 0) == 0) expectation.substring = text.substr(10);
+    if (text.rfind("# expect-line: ", 0) == 0) expectation.line = std::stoi(text.substr(15));
+  }
+  return expectation;
+}
+
+TEST(CaseParser, BrokenCasesFailAsAnnounced) {
+  const auto files = yamlFilesIn(kDataDir + "/broken");
+  EXPECT_GE(files.size(), 20u);
+  for (const auto& file : files) {
+    SCOPED_TRACE(file.filename().string());
+    const Expectation expectation = readExpectation(file);
+    ASSERT_FALSE(expectation.substring.empty()) << "first line must be '# expect: ...'";
+    try {
+      loadCase(file.string());
+      ADD_FAILURE() << "loaded without error";
+    } catch (const CaseError& e) {
+      const std::string message = e.what();
+      EXPECT_NE(message.find(expectation.substring), std::string::npos) << message;
+      EXPECT_EQ(message.rfind(file.string() + ":", 0), 0u) << message;
+      if (expectation.line >= 0) {
+        EXPECT_EQ(e.line(), expectation.line) << message;
+        EXPECT_NE(message.find(":" + std::to_string(expectation.line) + ": "), std::string::npos);
+      }
+    }
+  }
+}
+
+}  // namespace
+}  // namespace granflow

@@ -1,0 +1,80 @@
+// Initial-region geometry (sim/regions.hpp).
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <numbers>
+
+#include "granflow/sim/regions.hpp"
+
+using namespace granflow;
+
+namespace {
+RegionConfig box(const std::string& material, Vec3 lo, Vec3 hi) {
+  RegionConfig r;
+  r.kind = RegionConfig::Kind::Box;
+  r.material = material;
+  r.min = lo;
+  r.max = hi;
+  return r;
+}
+}  // namespace
+
+TEST(Regions, BoxCoverageIsExactForAlignedCellsAndHalvesACutCell) {
+  const std::vector<RegionConfig> regions{box("water", {0, 0, 0}, {0.5, 1, 0})};
+  EXPECT_EQ(initialFraction(regions, "water", 2, {0, 0, 0}, {0.25, 0.25, 0}, 16), 1.0);
+  EXPECT_EQ(initialFraction(regions, "water", 2, {0.5, 0, 0}, {0.75, 0.25, 0}, 16), 0.0);
+  EXPECT_DOUBLE_EQ(initialFraction(regions, "water", 2, {0.375, 0, 0}, {0.625, 0.25, 0}, 16), 0.5);
+}
+
+TEST(Regions, LaterRegionOfTheLightMaterialCarvesTheHeavyOne) {
+  const std::vector<RegionConfig> regions{box("water", {0, 0, 0}, {1, 1, 0}),
+                                          box("air", {0, 0, 0}, {0.5, 1, 0})};
+  EXPECT_EQ(initialFraction(regions, "water", 2, {0.1, 0.1, 0}, {0.2, 0.2, 0}, 8), 0.0);
+  EXPECT_EQ(initialFraction(regions, "water", 2, {0.6, 0.1, 0}, {0.7, 0.2, 0}, 8), 1.0);
+}
+
+TEST(Regions, DiskAreaConvergesWithSampling) {
+  RegionConfig disk;
+  disk.kind = RegionConfig::Kind::Disk;
+  disk.material = "water";
+  disk.centre = {0.5, 0.5, 0};
+  disk.radius = 0.3;
+  const int n = 20;
+  double area = 0.0;
+  for (int j = 0; j < n; ++j)
+    for (int i = 0; i < n; ++i)
+      area += initialFraction({disk}, "water", 2, {i * 0.05, j * 0.05, 0},
+                              {(i + 1) * 0.05, (j + 1) * 0.05, 0}, 16) *
+              0.05 * 0.05;
+  EXPECT_NEAR(area, std::numbers::pi * 0.09, 2e-4);
+}
+
+TEST(Regions, PolygonAndHeightProfile) {
+  RegionConfig triangle;
+  triangle.kind = RegionConfig::Kind::Polygon;
+  triangle.material = "sand";
+  triangle.points = {{0, 0}, {1, 0}, {0, 1}};
+  EXPECT_TRUE(regionContains(triangle, 2, {0.2, 0.2, 0}));
+  EXPECT_FALSE(regionContains(triangle, 2, {0.6, 0.6, 0}));
+  RegionConfig slope;
+  slope.kind = RegionConfig::Kind::Height;
+  slope.material = "sand";
+  slope.points = {{0, 0.2}, {1, 0.4}};
+  EXPECT_TRUE(regionContains(slope, 2, {0.5, 0.29, 0}));
+  EXPECT_FALSE(regionContains(slope, 2, {0.5, 0.31, 0}));
+  EXPECT_TRUE(regionContains(slope, 2, {2.0, 0.39, 0}));  // constant beyond the last point
+  // A cell cut through its middle by h(x) = 0.3 at x = 0.5 is half full, to the sampling
+  // resolution (1 / samples).
+  EXPECT_NEAR(initialFraction({slope}, "sand", 2, {0.45, 0.25, 0}, {0.55, 0.35, 0}, 64), 0.5,
+              1.0 / 64);
+}
+
+TEST(Regions, SphereIn3D) {
+  RegionConfig sphere;
+  sphere.kind = RegionConfig::Kind::Disk;
+  sphere.material = "water";
+  sphere.centre = {0, 0, 0};
+  sphere.radius = 1.0;
+  EXPECT_TRUE(regionContains(sphere, 3, {0.5, 0.5, 0.5}));
+  EXPECT_FALSE(regionContains(sphere, 3, {0.6, 0.6, 0.6}));
+}

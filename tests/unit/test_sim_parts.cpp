@@ -1,0 +1,80 @@
+// Small parts of the driver: PETSc option splitting, stage pipeline, phase properties,
+// diagnostics on known fields.
+#include <gtest/gtest.h>
+#include <petscsys.h>
+
+#include "granflow/physics/phase_properties.hpp"
+#include "granflow/sim/diagnostics.hpp"
+#include "granflow/sim/stage_pipeline.hpp"
+#include "granflow/util/petsc_options.hpp"
+
+using namespace granflow;
+
+TEST(PetscOptions, SplitsNamesAndValuesIncludingNegativeNumbers) {
+  const auto options = splitPetscOptions("-ksp_type cg -ksp_monitor  -shift -1e-3 -x .5");
+  ASSERT_EQ(options.size(), 4u);
+  EXPECT_EQ(options[0], std::make_pair(std::string("-ksp_type"), std::string("cg")));
+  EXPECT_EQ(options[1], std::make_pair(std::string("-ksp_monitor"), std::string("")));
+  EXPECT_EQ(options[2], std::make_pair(std::string("-shift"), std::string("-1e-3")));
+  EXPECT_EQ(options[3], std::make_pair(std::string("-x"), std::string(".5")));
+  EXPECT_THROW(splitPetscOptions("cg -ksp_type"), std::invalid_argument);
+}
+
+TEST(PetscOptions, CaseOptionsArePrefixedAndTheCommandLineWins) {
+  PetscOptionsSetValue(nullptr, "-unittest_ksp_rtol", "1e-3");  // as if from the command line
+  applyCaseSolverOptions({{"unittest", "-ksp_rtol 1e-9 -ksp_type gmres"}});
+  char value[64];
+  PetscBool set = PETSC_FALSE;
+  PetscOptionsGetString(nullptr, nullptr, "-unittest_ksp_rtol", value, sizeof value, &set);
+  EXPECT_TRUE(set);
+  EXPECT_STREQ(value, "1e-3");
+  PetscOptionsGetString(nullptr, nullptr, "-unittest_ksp_type", value, sizeof value, &set);
+  EXPECT_TRUE(set);
+  EXPECT_STREQ(value, "gmres");
+}
+
+TEST(StagePipeline, RunsActionsInStageOrderThenInsertionOrder) {
+  StagePipeline pipeline;
+  std::string trace;
+  pipeline.add("projection", "p", [&](const StepContext&) { trace += "P"; });
+  pipeline.add("properties", "a", [&](const StepContext&) { trace += "a"; });
+  pipeline.add("properties", "b", [&](const StepContext& c) { trace += c.step == 3 ? "b" : "?"; });
+  pipeline.run({0.0, 0.1, 3});
+  EXPECT_EQ(trace, "abP");
+  EXPECT_THROW(pipeline.add("teleport", "x", [](const StepContext&) {}), std::invalid_argument);
+  EXPECT_EQ(pipeline.describe().front(), "properties: a, b");
+}
+
+TEST(PhaseProperties, MixtureAndHarmonicMeans) {
+  EXPECT_DOUBLE_EQ(mixtureDensity(0.25, 1000.0, 1.0), 250.75);
+  EXPECT_DOUBLE_EQ(mixtureViscosity(1.0, 5.0, 1e-5), 5.0);
+  EXPECT_DOUBLE_EQ(harmonicFaceViscosity(1e5, 1e-5), 2.0 * 1e5 * 1e-5 / (1e5 + 1e-5));
+  EXPECT_EQ(harmonicFaceViscosity(0.0, 0.0), 0.0);
+}
+
+TEST(Diagnostics, VolumeFrontResidualHeightAndProfileOfAStep) {
+  GridSpec spec;
+  spec.extent = {2.0, 1.0, 1.0};
+  spec.cells = {20, 10, 1};
+  Grid grid(PETSC_COMM_WORLD, spec);
+  Field gamma(grid, Location::cell(), "gamma");
+  {
+    // Full for x < 0.5 below z = 0.4, plus a partly filled bed cell at i = 5 (gamma 0.3).
+    auto g = gamma.writeOwned();
+    forEach(gamma.owned(), [&](int i, int j, int k) {
+      g(i, j, k) = (i < 5 && j < 4) ? 1.0 : (i == 5 && j == 0 ? 0.3 : 0.0);
+    });
+  }
+  gamma.updateGhosts();
+  const double cell = 0.1 * 0.1;
+  EXPECT_NEAR(heavyVolume(gamma), (20 + 0.3) * cell, 1e-14);
+  EXPECT_NEAR(frontPosition(gamma), 0.5 + 0.3 * 0.1, 1e-14);
+  EXPECT_NEAR(residualHeight(gamma), 0.4, 1e-14);
+  EXPECT_DOUBLE_EQ(fieldMax(gamma), 1.0);
+  EXPECT_DOUBLE_EQ(fieldMin(gamma), 0.0);
+  const std::vector<double> h = interfaceHeightProfile(gamma);
+  ASSERT_EQ(h.size(), 20u);
+  EXPECT_NEAR(h[0], 0.4, 1e-14);
+  EXPECT_NEAR(h[5], 0.03, 1e-14);
+  EXPECT_NEAR(h[19], 0.0, 1e-14);
+}

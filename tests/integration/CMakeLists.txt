@@ -23,3 +23,6 @@ foreach(scenario help_version check run_outputs parallel_identical restart sigte
   set_tests_properties(cli_${scenario} PROPERTIES LABELS "cli" ENVIRONMENT "${GRANFLOW_MPI_ENV}"
                        TIMEOUT 300)
 endforeach()
+
+add_executable(dambreak_compare ${CMAKE_SOURCE_DIR}/tests/tools/dambreak_compare.cpp)
+target_link_libraries(dambreak_compare PRIVATE granflow_warnings)

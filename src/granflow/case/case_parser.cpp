@@ -544,11 +544,26 @@ void readAdvectionSolver(const Map& map, int dimension, SolverConfig& solver) {
   solver.velocity = parseVelocity(map.require("velocity"), dimension);
 }
 
+void readTwoPhaseSolver(const Map&, int, SolverConfig&) {}
+
 constexpr std::string_view kAdvectionKeys[] = {"type", "advection_scheme", "velocity"};
+constexpr std::string_view kTwoPhaseKeys[] = {"type"};
 // One line per solver type; its reader handles the keys beyond "type".
 constexpr SolverType kSolverTypes[] = {
     {"advection", kAdvectionKeys, readAdvectionSolver},
+    {"two_phase", kTwoPhaseKeys, readTwoPhaseSolver},
 };
+
+// A flow solver needs both phases' materials.
+void checkSolverMaterials(const Value& solver, const CaseConfig& config) {
+  if (config.solver.type == "advection") return;
+  if (config.physics.heavy_material.empty())
+    solver.fail("solver '" + config.solver.type +
+                "' needs a heavy phase: set physics.heavy_material or an initial region");
+  if (config.physics.light_material.empty())
+    solver.fail("solver '" + config.solver.type +
+                "' needs a light phase: set physics.light_material or define a material 'air'");
+}
 
 SolverConfig parseSolver(const Value& v, int dimension) {
   const Map map(v);
@@ -617,7 +632,10 @@ CaseConfig parseDocument(const YAML::Node& root, const std::string& file) {
   config.boundaries = parseBoundaries(section(top, "boundaries"), config.grid.dimension);
   config.output = parseOutput(section(top, "output"), config.time.end);
   // Without a solver section the defaults stand: advection with zero velocity.
-  if (auto solver = top.find("solver")) config.solver = parseSolver(*solver, config.grid.dimension);
+  if (auto solver = top.find("solver")) {
+    config.solver = parseSolver(*solver, config.grid.dimension);
+    checkSolverMaterials(*solver, config);
+  }
   config.solver_options = parseSolverOptions(section(top, "solver_options"));
   return config;
 }

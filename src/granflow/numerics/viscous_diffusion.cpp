@@ -8,7 +8,7 @@
 #include <vector>
 
 #include "granflow/grid/boundary_ghosts.hpp"
-#include "granflow/sim/simulation.hpp"
+#include "granflow/util/divergence_error.hpp"
 #include "granflow/util/petsc_error.hpp"
 
 // Preconditioner threshold (kJacobiDiffusionNumber), measured on 320 x 100 cells (2-D, h = 0.01,

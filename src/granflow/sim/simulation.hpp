@@ -21,6 +21,7 @@
 #include "granflow/case/case_config.hpp"
 #include "granflow/grid/grid.hpp"
 #include "granflow/solvers/solver.hpp"
+#include "granflow/util/divergence_error.hpp"
 
 namespace granflow {
 
@@ -35,12 +36,6 @@ struct RunOptions {
 };
 
 enum class RunStatus { Completed, Interrupted, Diverged };
-
-// A run that cannot continue: the message names the step, time and cause.
-class DivergenceError : public std::runtime_error {
- public:
-  using std::runtime_error::runtime_error;
-};
 
 class Simulation {
  public:

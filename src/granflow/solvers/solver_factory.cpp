@@ -2,12 +2,14 @@
 
 #include "granflow/sim/simulation.hpp"
 #include "granflow/solvers/kinematic_vof.hpp"
+#include "granflow/solvers/two_phase_ns.hpp"
 
 namespace granflow {
 
 std::unique_ptr<Solver> makeSolver(const CaseConfig& config, FieldSet& fields) {
   if (config.solver.type == "advection")
     return std::make_unique<KinematicVofSolver>(config, fields);
+  if (config.solver.type == "two_phase") return std::make_unique<TwoPhaseSolver>(config, fields);
   throw std::invalid_argument("unknown solver type '" + config.solver.type + "'");
 }
 

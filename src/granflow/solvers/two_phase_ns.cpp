@@ -1,0 +1,262 @@
+#include "granflow/solvers/two_phase_ns.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "granflow/grid/boundary_ghosts.hpp"
+#include "granflow/numerics/momentum_advection.hpp"
+#include "granflow/numerics/projection.hpp"
+#include "granflow/physics/phase_properties.hpp"
+
+namespace granflow {
+
+TwoPhaseSolver::TwoPhaseSolver(const CaseConfig& config, FieldSet& fields)
+    : config_(config), fields_(fields), grid_(fields.grid()) {
+  const int dim = grid_.dimension();
+  for (int s = 0; s < 6; ++s)
+    boundaries_.sides[static_cast<std::size_t>(s)] =
+        config.boundaries[static_cast<std::size_t>(s)].kind;
+  const MaterialConfig& heavy = config.materials.at(config.physics.heavy_material);
+  const MaterialConfig& light = config.materials.at(config.physics.light_material);
+  rho_heavy_ = heavy.density;
+  eta_heavy_ = heavy.viscosity;
+  rho_light_ = light.density;
+  eta_light_ = light.viscosity;
+  for (int a = 0; a < dim; ++a)
+    gravity_[static_cast<std::size_t>(a)] = config.physics.gravity[static_cast<std::size_t>(a)];
+
+  fields_.add("gamma", Location::cell());
+  fields_.add("density", Location::cell());
+  fields_.add("viscosity", Location::cell());
+  fields_.add("pressure", Location::cell());
+  for (int a = 0; a < dim; ++a) {
+    const Location face = Location::faceNormalTo(a);
+    fields_.add(velocityFieldName(a, dim), face);
+    const auto slot = static_cast<std::size_t>(a);
+    face_density_[slot] = std::make_unique<Field>(grid_, face, "face_density");
+    beta_[slot] = std::make_unique<Field>(grid_, face, "beta");
+    advection_[slot] = std::make_unique<Field>(grid_, face, "advection");
+    blocked_[slot] = std::make_unique<Field>(grid_, face, "blocked");
+  }
+  divergence_ = std::make_unique<Field>(grid_, Location::cell(), "divergence");
+  dilation_.assign(grid_.ownedCells().count(), 0.0);
+  pressure_solver_ = std::make_unique<PressurePoisson>(grid_, boundaries_.sides, "ns_");
+  viscous_solver_ = std::make_unique<ViscousDiffusion>(grid_, boundaries_.sides, "viscous_");
+}
+
+TwoPhaseSolver::~TwoPhaseSolver() = default;
+
+std::vector<std::string> TwoPhaseSolver::stateFields() const {
+  // The pressure is state too: it is the next solve's initial guess, so a restart needs it to
+  // take exactly the same iterations.
+  std::vector<std::string> names{"gamma", "pressure"};
+  for (int a = 0; a < grid_.dimension(); ++a)
+    names.push_back(velocityFieldName(a, grid_.dimension()));
+  return names;
+}
+
+void TwoPhaseSolver::attach(StagePipeline& pipeline) {
+  pipeline.add("properties", "phase_properties",
+               [this](const StepContext&) { updateCellProperties(); });
+  pipeline.add("interface_advection", "vof_plic",
+               [this](const StepContext& c) { advectInterface(c); });
+  pipeline.add("momentum", "advection_gravity_viscous",
+               [this](const StepContext& c) { advanceMomentum(c); });
+  pipeline.add("projection", "pressure_poisson", [this](const StepContext& c) { project(c); });
+}
+
+void TwoPhaseSolver::prepare(double) {
+  for (int a = 0; a < grid_.dimension(); ++a)
+    enforceWallNormalVelocity(velocity(a), a, boundaries_);
+  refreshVelocityGhosts();
+  updateCellProperties();
+}
+
+void TwoPhaseSolver::refreshVelocityGhosts() {
+  for (int a = 0; a < grid_.dimension(); ++a) {
+    Field& u = velocity(a);
+    u.updateGhosts();
+    fillVelocityGhosts(u, a, boundaries_);
+  }
+}
+
+double TwoPhaseSolver::stableDt(double cfl) const {
+  const int dim = grid_.dimension();
+  std::vector<Field::Access<const double>> u;
+  u.reserve(3);
+  for (int a = 0; a < dim; ++a) u.push_back(fields_.get(velocityFieldName(a, dim)).readGhosted());
+  double rate = 0.0;
+  forEach(grid_.ownedCells(), [&](int i, int j, int k) {
+    double sum = 0.0;
+    for (int a = 0; a < dim; ++a) {
+      std::array<int, 3> up{i, j, k};
+      up[static_cast<std::size_t>(a)] += 1;
+      sum += std::max(std::abs(u[static_cast<std::size_t>(a)](i, j, k)),
+                      std::abs(u[static_cast<std::size_t>(a)](up[0], up[1], up[2]))) /
+             grid_.spacing(a);
+    }
+    rate = std::max(rate, sum);
+  });
+  rate = grid_.max(rate);
+  double h_min = grid_.spacing(0), g2 = 0.0;
+  for (int a = 0; a < dim; ++a) {
+    h_min = std::min(h_min, grid_.spacing(a));
+    g2 += gravity_[static_cast<std::size_t>(a)] * gravity_[static_cast<std::size_t>(a)];
+  }
+  double dt = rate > 0.0 ? cfl / rate : config_.time.max_dt;
+  if (g2 > 0.0) dt = std::min(dt, cfl * std::sqrt(h_min / std::sqrt(g2)));
+  return dt;
+}
+
+void TwoPhaseSolver::updateCellProperties() {
+  const Field& gamma = fields_.get("gamma");
+  auto g = gamma.readOwned();
+  auto rho = fields_.get("density").writeOwned();
+  auto eta = fields_.get("viscosity").writeOwned();
+  forEach(gamma.owned(), [&](int i, int j, int k) {
+    rho(i, j, k) = mixtureDensity(g(i, j, k), rho_heavy_, rho_light_);
+    eta(i, j, k) = mixtureViscosity(g(i, j, k), eta_heavy_, eta_light_);
+  });
+}
+
+void TwoPhaseSolver::advectInterface(const StepContext& context) {
+  const int dim = grid_.dimension();
+  Field& gamma = fields_.get("gamma");
+  const IndexBox& owned = grid_.ownedCells();
+  const std::array<double, 3> spacing{grid_.spacing(0), grid_.spacing(1), grid_.spacing(2)};
+  {
+    auto g = gamma.readOwned();
+    computeDilationIndicator(owned, g.view(), FieldView(dilation_.data(), owned));
+  }
+  const auto order = vofSweepOrder(context.step, dim);
+  for (int s = 0; s < dim; ++s) {
+    const int axis = order[static_cast<std::size_t>(s)];
+    gamma.updateGhosts();
+    extrapolateBoundaryGhosts(gamma);
+    VofSweepParams params{dim,
+                          axis,
+                          context.dt,
+                          spacing,
+                          VofFluxScheme::Plic,
+                          InterfaceNormalMethod::MixedYoungsCentred};
+    auto in = gamma.readGhosted();
+    auto out = gamma.writeOwned();
+    auto face = velocity(axis).readGhosted();
+    vofSweep(params, owned, in.view(), face.view(), ConstFieldView(dilation_.data(), owned),
+             out.view());
+  }
+  gamma.updateGhosts();
+  extrapolateBoundaryGhosts(gamma);
+}
+
+void TwoPhaseSolver::computeFaceDensities() {
+  const int dim = grid_.dimension();
+  const Field& gamma = fields_.get("gamma");  // ghosts fresh after advectInterface
+  auto g = gamma.readGhosted();
+  for (int a = 0; a < dim; ++a) {
+    const auto slot = static_cast<std::size_t>(a);
+    Field& rho_f = *face_density_[slot];
+    auto rho = rho_f.writeOwned();
+    const int last = grid_.cells(a);
+    forEach(rho_f.owned(), [&](int i, int j, int k) {
+      std::array<int, 3> left{i, j, k}, right{i, j, k};
+      left[slot] -= 1;
+      // A boundary face sees only its inside cell (the ghost mirrors it anyway).
+      if (!grid_.periodic(a)) {
+        if (right[slot] == last) right = left;
+        if (left[slot] < 0) left = right;
+      }
+      const double gamma_face =
+          0.5 * (g(left[0], left[1], left[2]) + g(right[0], right[1], right[2]));
+      rho(i, j, k) = mixtureDensity(gamma_face, rho_heavy_, rho_light_);
+    });
+  }
+}
+
+void TwoPhaseSolver::advanceMomentum(const StepContext& context) {
+  const int dim = grid_.dimension();
+  const std::array<double, 3> spacing{grid_.spacing(0), grid_.spacing(1), grid_.spacing(2)};
+  // Advection terms of all components from uⁿ before any component changes.
+  {
+    std::vector<Field::Access<const double>> u;
+    u.reserve(3);
+    std::array<ConstFieldView, 3> views{};
+    for (int a = 0; a < dim; ++a) {
+      u.push_back(velocity(a).readGhosted());
+      views[static_cast<std::size_t>(a)] = u.back().view();
+    }
+    for (int a = 0; a < dim; ++a) {
+      Field& term = *advection_[static_cast<std::size_t>(a)];
+      auto out = term.writeOwned();
+      momentumAdvection(dim, a, spacing, term.owned(), views, out.view());
+    }
+  }
+  for (int a = 0; a < dim; ++a) {
+    auto u = velocity(a).writeOwned();
+    auto term = advection_[static_cast<std::size_t>(a)]->readOwned();
+    forEach(velocity(a).owned(),
+            [&](int i, int j, int k) { u(i, j, k) -= context.dt * term(i, j, k); });
+  }
+  for (int a = 0; a < dim; ++a) enforceWallNormalVelocity(velocity(a), a, boundaries_);
+  computeFaceDensities();
+  if (eta_heavy_ > 0.0 || eta_light_ > 0.0) {
+    refreshVelocityGhosts();
+    std::array<Field*, 3> u{nullptr, nullptr, nullptr};
+    std::array<const Field*, 3> rho{nullptr, nullptr, nullptr}, blocked{nullptr, nullptr, nullptr};
+    for (int a = 0; a < dim; ++a) {
+      const auto slot = static_cast<std::size_t>(a);
+      u[slot] = &velocity(a);
+      rho[slot] = face_density_[slot].get();
+      blocked[slot] = blocked_[slot].get();
+    }
+    last_viscous_iterations_ =
+        viscous_solver_->solve(context.dt, fields_.get("viscosity"), rho, u, blocked, true);
+  }
+  // Gravity last, right before the projection that balances it: a fluid at rest then stays
+  // exactly at rest (added before the viscous step, g Δt would shear against the side walls).
+  for (int a = 0; a < dim; ++a) {
+    const double g = gravity_[static_cast<std::size_t>(a)];
+    if (g == 0.0) continue;
+    auto u = velocity(a).writeOwned();
+    forEach(velocity(a).owned(), [&](int i, int j, int k) { u(i, j, k) += context.dt * g; });
+    enforceWallNormalVelocity(velocity(a), a, boundaries_);
+  }
+}
+
+void TwoPhaseSolver::project(const StepContext& context) {
+  const int dim = grid_.dimension();
+  std::array<const Field*, 3> beta{nullptr, nullptr, nullptr};
+  std::array<Field*, 3> u{nullptr, nullptr, nullptr};
+  std::array<const Field*, 3> u_read{nullptr, nullptr, nullptr};
+  for (int a = 0; a < dim; ++a) {
+    const auto slot = static_cast<std::size_t>(a);
+    {
+      auto b = beta_[slot]->writeOwned();
+      auto rho = face_density_[slot]->readOwned();
+      auto blocked = blocked_[slot]->readOwned();
+      forEach(beta_[slot]->owned(), [&](int i, int j, int k) {
+        b(i, j, k) = blocked(i, j, k) > 0.5 ? 0.0 : context.dt / rho(i, j, k);
+      });
+    }
+    beta[slot] = beta_[slot].get();
+    u[slot] = &velocity(a);
+    u_read[slot] = &velocity(a);
+  }
+  refreshVelocityGhosts();
+  faceDivergence(grid_, u_read, *divergence_);
+  pressure_solver_->assemble(beta);
+  Field& pressure = fields_.get("pressure");
+  last_pressure_iterations_ = pressure_solver_->solve(*divergence_, pressure);
+  pressure.updateGhosts();
+  projectVelocity(beta, pressure, u, boundaries_.sides, 0.0);
+  refreshVelocityGhosts();
+}
+
+std::optional<double> TwoPhaseSolver::monitor(const std::string& name) const {
+  if (name == "linear_iterations")
+    return static_cast<double>(last_pressure_iterations_ + last_viscous_iterations_);
+  if (name == "pressure_iterations") return static_cast<double>(last_pressure_iterations_);
+  return std::nullopt;
+}
+
+}  // namespace granflow

@@ -1,0 +1,78 @@
+#pragma once
+// Two-phase incompressible Navier-Stokes solver (solver type "two_phase"): a heavy phase
+// (water, grains, mixture) and air, interface captured by the volume fraction γ
+// (dissertation §4.1-4.3; design brief §3).
+//
+//   ∂γ/∂t + ∇·(γ u) = 0                                          (eq 4.8)
+//   ∇·u = 0                                                       (eq 4.9)
+//   ρ (∂u/∂t + ∇·(u u)) = −∇p + ∇·(η (∇u + ∇uᵀ)) + ρ g             (eq 4.10)
+//   ρ = γ ρ_heavy + (1 − γ) ρ_light,  η likewise                  (eqs 4.5-4.6)
+// p is the true pressure (gravity is a body force), as the granular rheology needs.
+//
+// One step from (γⁿ, uⁿ, pⁿ), in the stages of the pipeline:
+//   properties           ρⁿ, ηⁿ at cell centres from γⁿ
+//   interface_advection  γⁿ⁺¹ by geometric PLIC VOF with uⁿ (Weymouth & Yue 2010: conserves
+//                        volume to round-off and keeps 0 ≤ γ ≤ 1)
+//   momentum             u* = uⁿ + Δt (−∇·(uⁿuⁿ) + g)      explicit, van Leer TVD fluxes
+//                        ρ_f from γⁿ⁺¹ at faces (arithmetic mean of the two cells' γ)
+//                        ρ_f (u** − u*)/Δt = ∇·(ηⁿ ∇u**) + ∇·(ηⁿ (∇u*)ᵀ)  implicit (eq 4.14)
+//   projection           ∇·(Δt/ρ_f ∇pⁿ⁺¹) = ∇·u**,  uⁿ⁺¹ = u** − Δt/ρ_f ∇pⁿ⁺¹
+// Δt: Σ_d |u_d| Δt / h_d ≤ CFL (the split-VOF bound) and Δt ≤ CFL √(h / |g|) while the flow
+// is at rest. Boundaries: no-slip, free-slip, open atmosphere (p = 0; air may enter or leave).
+
+#include <array>
+#include <memory>
+#include <vector>
+
+#include "granflow/numerics/pressure_poisson.hpp"
+#include "granflow/numerics/velocity_boundaries.hpp"
+#include "granflow/numerics/viscous_diffusion.hpp"
+#include "granflow/numerics/vof_advection.hpp"
+#include "granflow/solvers/solver.hpp"
+
+namespace granflow {
+
+class TwoPhaseSolver : public Solver {
+ public:
+  TwoPhaseSolver(const CaseConfig& config, FieldSet& fields);
+  ~TwoPhaseSolver() override;
+
+  std::string type() const override { return "two_phase"; }
+  void attach(StagePipeline& pipeline) override;
+  void prepare(double time) override;
+  double stableDt(double cfl) const override;
+  std::vector<std::string> stateFields() const override;
+  std::vector<std::string> outputFields() const override {
+    return {"gamma", "velocity", "pressure", "density", "viscosity"};
+  }
+  std::optional<double> monitor(const std::string& name) const override;
+
+  // The stages, public so that a user's program can drive them one by one.
+  void updateCellProperties();
+  void advectInterface(const StepContext& context);
+  void advanceMomentum(const StepContext& context);
+  void project(const StepContext& context);
+
+  // Internal blocked faces (a gate): 1 blocks the face normal to `axis`. Between steps.
+  Field& blockedFaces(int axis) { return *blocked_[static_cast<std::size_t>(axis)]; }
+  void refreshVelocityGhosts();
+
+ private:
+  Field& velocity(int axis) { return fields_.get(velocityFieldName(axis, grid_.dimension())); }
+  void computeFaceDensities();
+
+  const CaseConfig& config_;
+  FieldSet& fields_;
+  const Grid& grid_;
+  VelocityBoundaries boundaries_;
+  double rho_heavy_ = 1000.0, rho_light_ = 1.0, eta_heavy_ = 1e-3, eta_light_ = 1.8e-5;
+  std::array<double, 3> gravity_{0, 0, 0};
+  std::array<std::unique_ptr<Field>, 3> face_density_, beta_, advection_, blocked_;
+  std::unique_ptr<Field> divergence_;
+  std::unique_ptr<PressurePoisson> pressure_solver_;
+  std::unique_ptr<ViscousDiffusion> viscous_solver_;
+  std::vector<double> dilation_;
+  int last_pressure_iterations_ = 0, last_viscous_iterations_ = 0;
+};
+
+}  // namespace granflow

@@ -1,4 +1,4 @@
-# expect: solver.type: unknown value 'navier_stokes' (allowed: advection)
+# expect: unknown value 'navier_stokes' (allowed: advection, two_phase)
 # expect-line: 12
 name: broken
 grid:

@@ -12,6 +12,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <fstream>
 #include <sstream>
 #include <stdexcept>
@@ -46,7 +47,8 @@ Table readCsv(const std::string& path) {
       continue;
     }
     std::vector<double> row;
-    for (const auto& c : cells) row.push_back(std::stod(c));
+    // strtod, not stod: a subnormal value (a gamma_min of 1e-320) is valid data, not an error.
+    for (const auto& c : cells) row.push_back(std::strtod(c.c_str(), nullptr));
     table.rows.push_back(row);
   }
   return table;

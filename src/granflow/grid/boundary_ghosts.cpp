@@ -3,8 +3,20 @@
 #include <algorithm>
 
 namespace granflow {
+
+IndexBox outsideSlab(const IndexBox& ghosted, int axis, bool high, int points) {
+  IndexBox slab = ghosted;
+  const int lo = high ? std::max(points, ghosted.lo[axis]) : ghosted.lo[axis];
+  const int hi = high ? ghosted.hi(axis) : std::min(0, ghosted.hi(axis));
+  slab.lo[axis] = lo;
+  slab.size[axis] = std::max(0, hi - lo);
+  return slab;
+}
+
 namespace {
 
+// Visits every ghost outside the domain, slab by slab (corners more than once: harmless, since
+// the clamped source is the same each time).
 template <typename F>
 void forEachOutsideGhost(Field& field, F&& f) {
   const Grid& grid = field.grid();
@@ -13,17 +25,18 @@ void forEachOutsideGhost(Field& field, F&& f) {
   for (int a = 0; a < grid.dimension(); ++a) points[a] = grid.points(where, a);
   auto ghosts = field.writeGhosted();
   const auto& view = ghosts.view();
-  forEach(field.ghosted(), [&](int i, int j, int k) {
-    std::array<int, 3> index{i, j, k};
-    std::array<int, 3> inside = index;
-    bool outside = false;
-    for (int a = 0; a < grid.dimension(); ++a) {
-      if (grid.periodic(a)) continue;
-      inside[a] = std::clamp(index[a], 0, points[a] - 1);
-      outside = outside || inside[a] != index[a];
+  for (int axis = 0; axis < grid.dimension(); ++axis) {
+    if (grid.periodic(axis)) continue;
+    for (bool high : {false, true}) {
+      forEach(outsideSlab(field.ghosted(), axis, high, points[axis]), [&](int i, int j, int k) {
+        const std::array<int, 3> index{i, j, k};
+        std::array<int, 3> inside = index;
+        for (int a = 0; a < grid.dimension(); ++a)
+          if (!grid.periodic(a)) inside[a] = std::clamp(index[a], 0, points[a] - 1);
+        f(view, index, inside);
+      });
     }
-    if (outside) f(view, index, inside);
-  });
+  }
 }
 
 }  // namespace

@@ -1,5 +1,7 @@
 #include "granflow/numerics/velocity_boundaries.hpp"
 
+#include "granflow/grid/boundary_ghosts.hpp"
+
 namespace granflow {
 namespace {
 
@@ -23,7 +25,14 @@ void fillVelocityGhosts(Field& component, int axis, const VelocityBoundaries& bo
       const int side = sideOf(b, high != 0, dim);
       const BoundaryKind kind = boundaries.sides[static_cast<std::size_t>(side)];
       const bool normal = b == axis;
-      forEach(box, [&](int i, int j, int k) {
+      // Only the slab beyond the boundary (plus, for the normal component, the boundary face).
+      IndexBox slab = outsideSlab(box, b, high != 0, normal ? cells + 1 : cells);
+      if (normal && !high) slab.size[b] += 1;  // includes face 0
+      if (normal && high) {
+        slab.lo[b] -= 1;  // includes face `cells`
+        slab.size[b] += 1;
+      }
+      forEach(slab, [&](int i, int j, int k) {
         std::array<int, 3> index{i, j, k};
         const int n = index[b];
         std::array<int, 3> mirror = index;

@@ -6,6 +6,7 @@
 #include "granflow/grid/boundary_ghosts.hpp"
 #include "granflow/numerics/momentum_advection.hpp"
 #include "granflow/numerics/projection.hpp"
+#include "granflow/numerics/viscous_stress.hpp"
 #include "granflow/physics/phase_properties.hpp"
 
 namespace granflow {
@@ -199,19 +200,7 @@ void TwoPhaseSolver::advanceMomentum(const StepContext& context) {
   }
   for (int a = 0; a < dim; ++a) enforceWallNormalVelocity(velocity(a), a, boundaries_);
   computeFaceDensities();
-  if (eta_heavy_ > 0.0 || eta_light_ > 0.0) {
-    refreshVelocityGhosts();
-    std::array<Field*, 3> u{nullptr, nullptr, nullptr};
-    std::array<const Field*, 3> rho{nullptr, nullptr, nullptr}, blocked{nullptr, nullptr, nullptr};
-    for (int a = 0; a < dim; ++a) {
-      const auto slot = static_cast<std::size_t>(a);
-      u[slot] = &velocity(a);
-      rho[slot] = face_density_[slot].get();
-      blocked[slot] = blocked_[slot].get();
-    }
-    last_viscous_iterations_ =
-        viscous_solver_->solve(context.dt, fields_.get("viscosity"), rho, u, blocked, true);
-  }
+  if (eta_heavy_ > 0.0 || eta_light_ > 0.0) applyViscosity(context.dt);
   // Gravity last, right before the projection that balances it: a fluid at rest then stays
   // exactly at rest (added before the viscous step, g Δt would shear against the side walls).
   for (int a = 0; a < dim; ++a) {
@@ -221,6 +210,65 @@ void TwoPhaseSolver::advanceMomentum(const StepContext& context) {
     forEach(velocity(a).owned(), [&](int i, int j, int k) { u(i, j, k) += context.dt * g; });
     enforceWallNormalVelocity(velocity(a), a, boundaries_);
   }
+}
+
+void TwoPhaseSolver::applyViscosity(double dt) {
+  const int dim = grid_.dimension();
+  const std::array<double, 3> spacing{grid_.spacing(0), grid_.spacing(1), grid_.spacing(2)};
+  Field& eta = fields_.get("viscosity");
+  eta.updateGhosts();
+  extrapolateBoundaryGhosts(eta);
+  double diffusion = 0.0;
+  {
+    auto eta_view = eta.readGhosted();
+    for (int a = 0; a < dim; ++a) {
+      auto rho = face_density_[static_cast<std::size_t>(a)]->readOwned();
+      diffusion = std::max(diffusion, viscousDiffusionNumber(dim, a, spacing, velocity(a).owned(),
+                                                             eta_view.view(), rho.view(), dt));
+    }
+  }
+  last_diffusion_number_ = grid_.max(diffusion);
+  refreshVelocityGhosts();
+  if (last_diffusion_number_ <= kExplicitViscosityLimit) {
+    // Far inside forward Euler's stability bound (water and air): explicit, no linear solve.
+    std::vector<Field::Access<const double>> u;
+    u.reserve(3);
+    std::array<ConstFieldView, 3> views{};
+    for (int a = 0; a < dim; ++a) {
+      u.push_back(velocity(a).readGhosted());
+      views[static_cast<std::size_t>(a)] = u.back().view();
+    }
+    auto eta_view = eta.readGhosted();
+    for (int a = 0; a < dim; ++a) {
+      Field& force = *advection_[static_cast<std::size_t>(a)];
+      auto out = force.writeOwned();
+      viscousForce(dim, a, spacing, force.owned(), views, eta_view.view(), out.view());
+    }
+    u.clear();
+    for (int a = 0; a < dim; ++a) {
+      const auto slot = static_cast<std::size_t>(a);
+      auto velocity_owned = velocity(a).writeOwned();
+      auto force = advection_[slot]->readOwned();
+      auto rho = face_density_[slot]->readOwned();
+      auto blocked = blocked_[slot]->readOwned();
+      forEach(velocity(a).owned(), [&](int i, int j, int k) {
+        if (blocked(i, j, k) > 0.5) return;
+        velocity_owned(i, j, k) += dt * force(i, j, k) / rho(i, j, k);
+      });
+    }
+    for (int a = 0; a < dim; ++a) enforceWallNormalVelocity(velocity(a), a, boundaries_);
+    last_viscous_iterations_ = 0;
+    return;
+  }
+  std::array<Field*, 3> u{nullptr, nullptr, nullptr};
+  std::array<const Field*, 3> rho{nullptr, nullptr, nullptr}, blocked{nullptr, nullptr, nullptr};
+  for (int a = 0; a < dim; ++a) {
+    const auto slot = static_cast<std::size_t>(a);
+    u[slot] = &velocity(a);
+    rho[slot] = face_density_[slot].get();
+    blocked[slot] = blocked_[slot].get();
+  }
+  last_viscous_iterations_ = viscous_solver_->solve(dt, eta, rho, u, blocked, true);
 }
 
 void TwoPhaseSolver::project(const StepContext& context) {
@@ -256,6 +304,7 @@ std::optional<double> TwoPhaseSolver::monitor(const std::string& name) const {
   if (name == "linear_iterations")
     return static_cast<double>(last_pressure_iterations_ + last_viscous_iterations_);
   if (name == "pressure_iterations") return static_cast<double>(last_pressure_iterations_);
+  if (name == "viscous_diffusion_number") return last_diffusion_number_;
   return std::nullopt;
 }
 

@@ -15,7 +15,8 @@
 //                        volume to round-off and keeps 0 ≤ γ ≤ 1)
 //   momentum             u* = uⁿ + Δt (−∇·(uⁿuⁿ) + g)      explicit, van Leer TVD fluxes
 //                        ρ_f from γⁿ⁺¹ at faces (arithmetic mean of the two cells' γ)
-//                        ρ_f (u** − u*)/Δt = ∇·(ηⁿ ∇u**) + ∇·(ηⁿ (∇u*)ᵀ)  implicit (eq 4.14)
+//                        ρ_f (u** − u*)/Δt = ∇·(ηⁿ ∇u**) + ∇·(ηⁿ (∇u*)ᵀ)  implicit (eq 4.14),
+//                        or all explicit when Δt η/(ρ h²) is tiny (water, air: no solve)
 //   projection           ∇·(Δt/ρ_f ∇pⁿ⁺¹) = ∇·u**,  uⁿ⁺¹ = u** − Δt/ρ_f ∇pⁿ⁺¹
 // Δt: Σ_d |u_d| Δt / h_d ≤ CFL (the split-VOF bound) and Δt ≤ CFL √(h / |g|) while the flow
 // is at rest. Boundaries: no-slip, free-slip, open atmosphere (p = 0; air may enter or leave).
@@ -60,6 +61,10 @@ class TwoPhaseSolver : public Solver {
  private:
   Field& velocity(int axis) { return fields_.get(velocityFieldName(axis, grid_.dimension())); }
   void computeFaceDensities();
+  // ρ_f (u** − u*)/Δt = ∇·(η (∇u + ∇uᵀ)): explicit when the diffusion number is far below
+  // forward Euler's bound (≤ kExplicitViscosityLimit), else the implicit solve.
+  void applyViscosity(double dt);
+  static constexpr double kExplicitViscosityLimit = 0.1;
 
   const CaseConfig& config_;
   FieldSet& fields_;
@@ -73,6 +78,7 @@ class TwoPhaseSolver : public Solver {
   std::unique_ptr<ViscousDiffusion> viscous_solver_;
   std::vector<double> dilation_;
   int last_pressure_iterations_ = 0, last_viscous_iterations_ = 0;
+  double last_diffusion_number_ = 0.0;
 };
 
 }  // namespace granflow

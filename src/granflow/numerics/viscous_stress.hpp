@@ -1,0 +1,33 @@
+#pragma once
+// Explicit viscous force on the MAC grid, f_a = [∇·(η (∇u + ∇uᵀ))]_a at the faces of component a
+// (eqs 4.11-4.13), with the same discretisation as the implicit step (viscous_diffusion.hpp):
+//   normal stress  τ_aa = 2 η_c ∂_a u_a at the cell centres on either side of the face;
+//   shear stress   τ_ab = η_e (∂_b u_a + ∂_a u_b) at the edges F ± e_b/2, η_e the harmonic mean
+//                  of the four cells around the edge (continuous stress across an interface).
+// Forward Euler with it is stable while the diffusion number (viscousDiffusionNumber) is below
+// about 1/2; the two-phase solver uses it only far below that (water and air), and the implicit
+// solve otherwise. Reads velocities and η two layers around the owned faces (ghosts filled).
+
+#include <array>
+
+#include "granflow/grid/field_view.hpp"
+
+namespace granflow {
+
+void viscousForce(int dimension, int axis, const std::array<double, 3>& spacing,
+                  const IndexBox& faces, const std::array<ConstFieldView, 3>& velocity,
+                  ConstFieldView eta, FieldView force);
+
+// max over `faces` of Δt · max(η of the two cells) / ρ_f · Σ_b 4 / h_b²: forward Euler on the
+// full stress is stable for values below ~1.
+double viscousDiffusionNumber(int dimension, int axis, const std::array<double, 3>& spacing,
+                              const IndexBox& faces, ConstFieldView eta, ConstFieldView rho_face,
+                              double dt);
+
+// Harmonic mean of four viscosities (0 if any is 0).
+inline double harmonicMean4(double a, double b, double c, double d) {
+  if (a <= 0.0 || b <= 0.0 || c <= 0.0 || d <= 0.0) return 0.0;
+  return 4.0 / (1.0 / a + 1.0 / b + 1.0 / c + 1.0 / d);
+}
+
+}  // namespace granflow

@@ -23,5 +23,5 @@ if [ "${GRANFLOW_SKIP_SANITIZERS:-0}" != 1 ]; then
   cmake --build build-sanitize -j"$jobs"
   # OpenMPI keeps allocations until exit by design: leak reports would be its, not ours.
   ASAN_OPTIONS=detect_leaks=0:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
-    ctest --test-dir build-sanitize -j"$jobs" --output-on-failure -LE long
+    ctest --test-dir build-sanitize -j"$jobs" --output-on-failure -LE 'long|validation'
 fi

@@ -26,3 +26,20 @@ endforeach()
 
 add_executable(dambreak_compare ${CMAKE_SOURCE_DIR}/tests/tools/dambreak_compare.cpp)
 target_link_libraries(dambreak_compare PRIVATE granflow_warnings)
+
+add_executable(two_phase_checks two_phase_checks.cpp)
+target_link_libraries(two_phase_checks PRIVATE granflow granflow_warnings)
+foreach(ranks 1 2)
+  add_test(NAME two_phase_checks_np${ranks}
+           COMMAND ${MPIEXEC_EXECUTABLE} --oversubscribe -np ${ranks} $<TARGET_FILE:two_phase_checks>)
+  set_tests_properties(two_phase_checks_np${ranks} PROPERTIES LABELS "mpi;two_phase"
+                       ENVIRONMENT "${GRANFLOW_MPI_ENV}" TIMEOUT 300)
+endforeach()
+
+# Validation against experiments (tens of seconds in Release): label "validation", which the
+# sanitizer pass of scripts/test.sh leaves out.
+add_test(NAME validation_dam_break
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_test.sh dam_break ${CMAKE_BINARY_DIR}
+                 ${CMAKE_SOURCE_DIR})
+set_tests_properties(validation_dam_break PROPERTIES LABELS "validation" ENVIRONMENT
+                     "${GRANFLOW_MPI_ENV}" TIMEOUT 900)

@@ -134,6 +134,20 @@ example)
   cat out.txt
   expect_code 0 "${mpirun_cmd[@]}" 2 "$build/examples/drive_simulation" "$cases/vortex_small.yaml" example_run2
   ;;
+dam_break)
+  # Martin & Moyce (1952) n^2 = 2 column (issue 3): mean |dZ|/Z over Table 2 <= 4 % with the
+  # customary +0.175 T shift, residual height within 0.05 for tau <= 3, on 1 and 2 ranks.
+  expect_code 0 "$granflow" run "$source_dir/cases/water_dam_break.yaml" --output one
+  expect_code 0 "$build/tests/integration/dambreak_compare" one "$source_dir/../shared/reference/dambreak" 0.2
+  tail -1 out.txt
+  awk '/^front_error_percent/ {exit !($2 <= 4.0 && $4 <= 0.05)}' out.txt || fail "dam break misses its targets: $(tail -1 out.txt)"
+  expect_code 0 "${mpirun_cmd[@]}" 2 "$granflow" run "$source_dir/cases/water_dam_break.yaml" --output two
+  # 1 vs 2 ranks: the same steps, and fronts that agree to solver tolerance.
+  [ "$(wc -l < one/monitors.csv)" -eq "$(wc -l < two/monitors.csv)" ] || fail "different step counts on 1 and 2 ranks"
+  paste -d, one/monitors.csv two/monitors.csv | awk -F, -v n="$(head -1 one/monitors.csv | tr ',' '\n' | wc -l)" '
+    NR > 1 { d = $6 - $(n + 6); if (d < 0) d = -d; if (d > m) m = d }
+    END { printf "max front difference 1 vs 2 ranks: %.3g m\n", m; exit !(m <= 1e-6) }' || fail "1 and 2 ranks disagree"
+  ;;
 *)
   fail "unknown scenario"
   ;;

@@ -89,3 +89,45 @@ TEST(VelocityBoundaries, WallAndOpenGhosts) {
     EXPECT_EQ(u(i_mid, 5), 1.0);  // open: zero gradient
   }
 }
+
+// The point of the mass-consistent form: a uniform velocity stays uniform across a 1000:1
+// density jump, because the momentum flux is the mass flux times the (uniform) velocity.
+TEST(MomentumAdvection, MassConsistentFormKeepsUniformVelocityAcrossADensityJump) {
+  GridSpec spec;
+  spec.cells = {12, 10, 1};
+  spec.periodic = {true, true, false};
+  Grid grid(PETSC_COMM_WORLD, spec);
+  Field ux(grid, Location::faceNormalTo(0), "ux"), uz(grid, Location::faceNormalTo(1), "uz");
+  Field rho(grid, Location::faceNormalTo(0), "rho");
+  ux.fill(0.7);
+  uz.fill(-0.3);
+  {
+    auto r = rho.writeOwned();
+    forEach(rho.owned(),
+            [&](int i, int j, int k) { r(i, j, k) = (i < 6 && j < 4) ? 1000.0 : 1.0; });
+  }
+  for (Field* f : {&ux, &uz, &rho}) f->updateGhosts();
+  Field mass(grid, Location::faceNormalTo(0), "m"), momentum(grid, Location::faceNormalTo(0), "p");
+  {
+    auto rx = ux.readGhosted();
+    auto rz = uz.readGhosted();
+    auto rr = rho.readGhosted();
+    auto m = mass.writeOwned();
+    auto p = momentum.writeOwned();
+    const std::array<ConstFieldView, 3> velocity{rx.view(), rz.view(), ConstFieldView()};
+    massConsistentMomentumAdvection(2, 0, {grid.spacing(0), grid.spacing(1), 1.0}, mass.owned(),
+                                    velocity, rr.view(), m.view(), p.view());
+  }
+  const double dt = 0.01;
+  double worst = 0.0, largest_mass_flux = 0.0;
+  auto m = mass.readOwned();
+  auto p = momentum.readOwned();
+  auto r = rho.readOwned();
+  forEach(mass.owned(), [&](int i, int j, int k) {
+    const double u_new = (r(i, j, k) * 0.7 - dt * p(i, j, k)) / (r(i, j, k) - dt * m(i, j, k));
+    worst = std::max(worst, std::abs(u_new - 0.7));
+    largest_mass_flux = std::max(largest_mass_flux, std::abs(m(i, j, k)));
+  });
+  EXPECT_GT(grid.max(largest_mass_flux), 100.0);  // the jump really moves
+  EXPECT_LT(grid.max(worst), 1e-13);
+}

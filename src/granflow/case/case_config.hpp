@@ -82,6 +82,9 @@ struct SolverConfig {
   std::string type = "advection";  // advection (kinematic VOF test) | later: two_phase, ...
   std::string advection_scheme = "upwind";  // upwind | plic
   PrescribedVelocityConfig velocity;        // only for type == advection
+  // two_phase: "consistent" carries the face density with the momentum fluxes (large density
+  // ratios); "velocity" advects u alone.
+  std::string momentum_advection = "consistent";
 };
 
 struct PhysicsConfig {

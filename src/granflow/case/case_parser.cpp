@@ -544,10 +544,15 @@ void readAdvectionSolver(const Map& map, int dimension, SolverConfig& solver) {
   solver.velocity = parseVelocity(map.require("velocity"), dimension);
 }
 
-void readTwoPhaseSolver(const Map&, int, SolverConfig&) {}
+constexpr std::string_view kMomentumAdvection[] = {"consistent", "velocity"};
+
+void readTwoPhaseSolver(const Map& map, int, SolverConfig& solver) {
+  if (auto scheme = map.find("momentum_advection"))
+    solver.momentum_advection = toChoice(*scheme, kMomentumAdvection);
+}
 
 constexpr std::string_view kAdvectionKeys[] = {"type", "advection_scheme", "velocity"};
-constexpr std::string_view kTwoPhaseKeys[] = {"type"};
+constexpr std::string_view kTwoPhaseKeys[] = {"type", "momentum_advection"};
 // One line per solver type; its reader handles the keys beyond "type".
 constexpr SolverType kSolverTypes[] = {
     {"advection", kAdvectionKeys, readAdvectionSolver},

@@ -24,6 +24,20 @@ void momentumAdvection(int dimension, int axis, const std::array<double, 3>& spa
                        const IndexBox& faces, const std::array<ConstFieldView, 3>& velocity,
                        FieldView advection);
 
+// Mass-consistent form for large density ratios: the same fluxes carry the face density ρ_f
+// (taken from the upwind face, as the VOF flux takes γ from the upwind cell; u is van Leer), so
+// momentum and mass move together on the staggered control volume
+// (the idea of Rudman 1998 and Vaudor et al. 2017):
+//   ρ_f* = ρ_fⁿ − Δt M,   ρ_f* u* = ρ_fⁿ uⁿ − Δt P,
+//   M = Σ_b ∂_b(U_b ρ̃),    P = Σ_b ∂_b(U_b ρ̃ ũ_a).
+// Without it, light-phase momentum next to the heavy phase is overrun by the heavy phase's and
+// spurious air jets grow (they set the time step). `face_density` is ghosted like the velocity.
+void massConsistentMomentumAdvection(int dimension, int axis, const std::array<double, 3>& spacing,
+                                     const IndexBox& faces,
+                                     const std::array<ConstFieldView, 3>& velocity,
+                                     ConstFieldView face_density, FieldView mass_divergence,
+                                     FieldView momentum_divergence);
+
 // The advected value at the interface between m1 and p1 for transport velocity U (exposed for
 // unit tests): van Leer upwind reconstruction from the four values m2, m1 | p1, p2.
 double vanLeerInterfaceValue(double m2, double m1, double p1, double p2, double transport);

@@ -37,6 +37,8 @@ TwoPhaseSolver::TwoPhaseSolver(const CaseConfig& config, FieldSet& fields)
     face_density_[slot] = std::make_unique<Field>(grid_, face, "face_density");
     beta_[slot] = std::make_unique<Field>(grid_, face, "beta");
     advection_[slot] = std::make_unique<Field>(grid_, face, "advection");
+    old_face_density_[slot] = std::make_unique<Field>(grid_, face, "old_face_density");
+    mass_divergence_[slot] = std::make_unique<Field>(grid_, face, "mass_divergence");
     blocked_[slot] = std::make_unique<Field>(grid_, face, "blocked");
   }
   divergence_ = std::make_unique<Field>(grid_, Location::cell(), "divergence");
@@ -58,7 +60,7 @@ std::vector<std::string> TwoPhaseSolver::stateFields() const {
 
 void TwoPhaseSolver::attach(StagePipeline& pipeline) {
   pipeline.add("properties", "phase_properties",
-               [this](const StepContext&) { updateCellProperties(); });
+               [this](const StepContext&) { updateProperties(); });
   pipeline.add("interface_advection", "vof_plic",
                [this](const StepContext& c) { advectInterface(c); });
   pipeline.add("momentum", "advection_gravity_viscous",
@@ -70,7 +72,7 @@ void TwoPhaseSolver::prepare(double) {
   for (int a = 0; a < grid_.dimension(); ++a)
     enforceWallNormalVelocity(velocity(a), a, boundaries_);
   refreshVelocityGhosts();
-  updateCellProperties();
+  updateProperties();
 }
 
 void TwoPhaseSolver::refreshVelocityGhosts() {
@@ -107,6 +109,16 @@ double TwoPhaseSolver::stableDt(double cfl) const {
   double dt = rate > 0.0 ? cfl / rate : config_.time.max_dt;
   if (g2 > 0.0) dt = std::min(dt, cfl * std::sqrt(h_min / std::sqrt(g2)));
   return dt;
+}
+
+void TwoPhaseSolver::updateProperties() {
+  updateCellProperties();
+  computeFaceDensities(old_face_density_);
+  for (int a = 0; a < grid_.dimension(); ++a) {
+    Field& rho = *old_face_density_[static_cast<std::size_t>(a)];
+    rho.updateGhosts();
+    extrapolateBoundaryGhosts(rho);
+  }
 }
 
 void TwoPhaseSolver::updateCellProperties() {
@@ -150,13 +162,15 @@ void TwoPhaseSolver::advectInterface(const StepContext& context) {
   extrapolateBoundaryGhosts(gamma);
 }
 
-void TwoPhaseSolver::computeFaceDensities() {
+void TwoPhaseSolver::computeFaceDensities(FaceFields& target) {
   const int dim = grid_.dimension();
-  const Field& gamma = fields_.get("gamma");  // ghosts fresh after advectInterface
+  Field& gamma = fields_.get("gamma");
+  gamma.updateGhosts();
+  extrapolateBoundaryGhosts(gamma);
   auto g = gamma.readGhosted();
   for (int a = 0; a < dim; ++a) {
     const auto slot = static_cast<std::size_t>(a);
-    Field& rho_f = *face_density_[slot];
+    Field& rho_f = *target[slot];
     auto rho = rho_f.writeOwned();
     const int last = grid_.cells(a);
     forEach(rho_f.owned(), [&](int i, int j, int k) {
@@ -177,7 +191,8 @@ void TwoPhaseSolver::computeFaceDensities() {
 void TwoPhaseSolver::advanceMomentum(const StepContext& context) {
   const int dim = grid_.dimension();
   const std::array<double, 3> spacing{grid_.spacing(0), grid_.spacing(1), grid_.spacing(2)};
-  // Advection terms of all components from uⁿ before any component changes.
+  // Advection terms of all components from uⁿ (and ρ_fⁿ) before any component changes.
+  const bool consistent = config_.solver.momentum_advection == "consistent";
   {
     std::vector<Field::Access<const double>> u;
     u.reserve(3);
@@ -187,19 +202,40 @@ void TwoPhaseSolver::advanceMomentum(const StepContext& context) {
       views[static_cast<std::size_t>(a)] = u.back().view();
     }
     for (int a = 0; a < dim; ++a) {
-      Field& term = *advection_[static_cast<std::size_t>(a)];
-      auto out = term.writeOwned();
-      momentumAdvection(dim, a, spacing, term.owned(), views, out.view());
+      const auto slot = static_cast<std::size_t>(a);
+      auto momentum = advection_[slot]->writeOwned();
+      if (consistent) {
+        auto rho = old_face_density_[slot]->readGhosted();
+        auto mass = mass_divergence_[slot]->writeOwned();
+        massConsistentMomentumAdvection(dim, a, spacing, advection_[slot]->owned(), views,
+                                        rho.view(), mass.view(), momentum.view());
+      } else {
+        momentumAdvection(dim, a, spacing, advection_[slot]->owned(), views, momentum.view());
+      }
     }
   }
+  const double rho_low = std::min(rho_heavy_, rho_light_);
+  const double rho_high = std::max(rho_heavy_, rho_light_);
   for (int a = 0; a < dim; ++a) {
+    const auto slot = static_cast<std::size_t>(a);
     auto u = velocity(a).writeOwned();
-    auto term = advection_[static_cast<std::size_t>(a)]->readOwned();
-    forEach(velocity(a).owned(),
-            [&](int i, int j, int k) { u(i, j, k) -= context.dt * term(i, j, k); });
+    auto momentum = advection_[slot]->readOwned();
+    auto mass = mass_divergence_[slot]->readOwned();
+    auto rho = old_face_density_[slot]->readOwned();
+    auto blocked = blocked_[slot]->readOwned();
+    forEach(velocity(a).owned(), [&](int i, int j, int k) {
+      if (blocked(i, j, k) > 0.5) return;  // a gate holds
+      if (!consistent) {
+        u(i, j, k) -= context.dt * momentum(i, j, k);
+        return;
+      }
+      const double rho_new =
+          std::clamp(rho(i, j, k) - context.dt * mass(i, j, k), rho_low, rho_high);
+      u(i, j, k) = (rho(i, j, k) * u(i, j, k) - context.dt * momentum(i, j, k)) / rho_new;
+    });
   }
   for (int a = 0; a < dim; ++a) enforceWallNormalVelocity(velocity(a), a, boundaries_);
-  computeFaceDensities();
+  computeFaceDensities(face_density_);
   if (eta_heavy_ > 0.0 || eta_light_ > 0.0) applyViscosity(context.dt);
   // Gravity last, right before the projection that balances it: a fluid at rest then stays
   // exactly at rest (added before the viscous step, g Δt would shear against the side walls).
@@ -207,7 +243,10 @@ void TwoPhaseSolver::advanceMomentum(const StepContext& context) {
     const double g = gravity_[static_cast<std::size_t>(a)];
     if (g == 0.0) continue;
     auto u = velocity(a).writeOwned();
-    forEach(velocity(a).owned(), [&](int i, int j, int k) { u(i, j, k) += context.dt * g; });
+    auto blocked = blocked_[static_cast<std::size_t>(a)]->readOwned();
+    forEach(velocity(a).owned(), [&](int i, int j, int k) {
+      if (blocked(i, j, k) <= 0.5) u(i, j, k) += context.dt * g;
+    });
     enforceWallNormalVelocity(velocity(a), a, boundaries_);
   }
 }

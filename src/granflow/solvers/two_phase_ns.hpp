@@ -10,7 +10,7 @@
 // p is the true pressure (gravity is a body force), as the granular rheology needs.
 //
 // One step from (γⁿ, uⁿ, pⁿ), in the stages of the pipeline:
-//   properties           ρⁿ, ηⁿ at cell centres from γⁿ
+//   properties           ρⁿ, ηⁿ at cell centres and ρ_fⁿ at faces from γⁿ
 //   interface_advection  γⁿ⁺¹ by geometric PLIC VOF with uⁿ (Weymouth & Yue 2010: conserves
 //                        volume to round-off and keeps 0 ≤ γ ≤ 1)
 //   momentum             u* = uⁿ + Δt (−∇·(uⁿuⁿ) + g)      explicit, van Leer TVD fluxes
@@ -49,6 +49,7 @@ class TwoPhaseSolver : public Solver {
   std::optional<double> monitor(const std::string& name) const override;
 
   // The stages, public so that a user's program can drive them one by one.
+  void updateProperties();  // cell ρ, η and face ρ_f from the current γ
   void updateCellProperties();
   void advectInterface(const StepContext& context);
   void advanceMomentum(const StepContext& context);
@@ -60,7 +61,9 @@ class TwoPhaseSolver : public Solver {
 
  private:
   Field& velocity(int axis) { return fields_.get(velocityFieldName(axis, grid_.dimension())); }
-  void computeFaceDensities();
+  using FaceFields = std::array<std::unique_ptr<Field>, 3>;
+  // ρ_f from γ at every face: the arithmetic mean of the two cells' γ through the mixture rule.
+  void computeFaceDensities(FaceFields& target);
   // ρ_f (u** − u*)/Δt = ∇·(η (∇u + ∇uᵀ)): explicit when the diffusion number is far below
   // forward Euler's bound (≤ kExplicitViscosityLimit), else the implicit solve.
   void applyViscosity(double dt);
@@ -72,7 +75,8 @@ class TwoPhaseSolver : public Solver {
   VelocityBoundaries boundaries_;
   double rho_heavy_ = 1000.0, rho_light_ = 1.0, eta_heavy_ = 1e-3, eta_light_ = 1.8e-5;
   std::array<double, 3> gravity_{0, 0, 0};
-  std::array<std::unique_ptr<Field>, 3> face_density_, beta_, advection_, blocked_;
+  // ρ_f of γⁿ⁺¹ (viscous step, projection) and of γⁿ (mass-consistent momentum advection).
+  FaceFields face_density_, old_face_density_, mass_divergence_, beta_, advection_, blocked_;
   std::unique_ptr<Field> divergence_;
   std::unique_ptr<PressurePoisson> pressure_solver_;
   std::unique_ptr<ViscousDiffusion> viscous_solver_;

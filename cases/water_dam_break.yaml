@@ -24,7 +24,8 @@ boundaries:
 output:
   fields: [gamma, velocity, pressure]
   field_interval: 0.02
-  monitors: [volume, kinetic_energy, front, residual_height, linear_iterations, gamma_min, gamma_max]
+  monitors: [volume, kinetic_energy, front, residual_height, linear_iterations, gamma_min, gamma_max,
+             light_volume]
   checkpoint_interval: 0.2
 solver:
   type: two_phase

@@ -344,6 +344,9 @@ void Simulation::recordMonitors() {
   for (const std::string& name : config_.output.monitors) {
     if (name == "volume") {
       values.push_back(heavyVolume(gamma));
+    } else if (name == "light_volume") {
+      values.push_back(grid_->cellVolume() * static_cast<double>(grid_->totalCells()) -
+                       heavyVolume(gamma));
     } else if (name == "gamma_min") {
       values.push_back(fieldMin(gamma));
     } else if (name == "gamma_max") {

@@ -5,8 +5,11 @@
 // (arithmetic mean density), dt = 1e-3. Each step: u* = u + dt g on the vertical faces (not the
 // bed), assemble, solve from the previous p, project. Prints, per preconditioner candidate, the
 // median milliseconds per step of assembly, preconditioner set-up and CG solve (process CPU time,
-// so a busy shared machine distorts less), and iterations.
-//   build-p/bench/bench_pressure_poisson [-steps 50] [PETSc options]
+// so a busy shared machine distorts less), and iterations. Candidates (e) are the structured
+// multigrid (PressurePreconditioner::StructuredMultigrid, the default); run one with -only N
+// (its options prefix is cN_, e.g. -only 22 -c22_pc_smg_smooths 3) and interleave repeats, the
+// machine is noisy.
+//   build-pp/bench/bench_pressure_poisson [-steps 50] [-only N] [PETSc options]
 #include <petscsys.h>
 
 #include <algorithm>
@@ -171,6 +174,19 @@ int main(int argc, char** argv) {
     ssor.multigrid_split_sweeps = false;
     PressureSolverSettings linear = q0_galerkin;
     linear.multigrid_interpolation = MultigridInterpolation::Linear;
+    PressureSolverSettings smg = with(P::StructuredMultigrid, 1);
+    PressureSolverSettings smg_lex = smg;
+    smg_lex.multigrid_red_black = false;
+    smg_lex.multigrid_smoothing_steps = 1;
+    PressureSolverSettings smg_three = smg_lex;
+    smg_three.multigrid_levels = 3;
+    smg_three.multigrid_semi_coarsening = false;
+    smg_three.multigrid_odd_aggregation = false;
+    PressureSolverSettings smg_full = smg_three;
+    smg_full.multigrid_levels = 0;
+    PressureSolverSettings smg_semi = smg_full;
+    smg_semi.multigrid_semi_coarsening = true;
+    smg_semi.multigrid_coarse_cells = 32;
     std::vector<Candidate> candidates{
         {"(a) BoomerAMG, PETSc defaults, rebuilt", with(P::FromOptions, 1), {{"pc_type", "hypre"}}},
         {"(a) BoomerAMG HMIS/ext+i/Pmax4, rebuilt", with(P::BoomerAMG, 1), {}},
@@ -180,7 +196,7 @@ int main(int argc, char** argv) {
         {"(c) PCMG Q0, overcorrection 1.5",
          with(P::GeometricMultigrid, 1),
          {{"pc_mg_overcorrection", "1.5"}}},
-        {"(c) PCMG Q0, overcorr. 2, GS (default)", with(P::GeometricMultigrid, 1), {}},
+        {"(c) PCMG Q0, overcorr. 2, GS (old default)", with(P::GeometricMultigrid, 1), {}},
         {"(c) PCMG Q0, overcorr. 2, SSOR", ssor, {}},
         {"(c) PCMG Q0, overcorr. 2, Cheb(2)/Jacobi",
          ssor,
@@ -207,6 +223,18 @@ int main(int argc, char** argv) {
         {"(d) GAMG, rebuilt", with(P::FromOptions, 1), {{"pc_type", "gamg"}}},
         {"(d) GAMG reuse interpolation, rebuilt", with(P::GAMG, 1), {}},
         {"(d) GAMG, reused <= 10", with(P::GAMG, 10), {}},
+        {"(e) SMG 3 levels, lex. V(1,1) (= c default)", smg_three, {}},
+        {"(e) SMG even semi-coarsening to 5x25, lex.", smg_semi, {}},
+        {"(e) SMG odd aggr. to <= 256 cells, lex.", smg_lex, {}},
+        {"(e) SMG odd aggr., lex. V(2,2)", smg_lex, {{"pc_smg_smooths", "2"}}},
+        {"(e) SMG odd aggr., red-black V(1,1)", smg, {{"pc_smg_smooths", "1"}}},
+        {"(e) SMG odd aggr., red-black V(2,2) (default)", smg, {}},
+        {"(e) SMG odd aggr., red-black V(3,3)", smg, {{"pc_smg_smooths", "3"}}},
+        {"(e) SMG RB V(2,2), coarse <= 64 cells", smg, {{"pc_smg_coarse_cells", "64"}}},
+        {"(e) SMG RB V(2,2), coarse <= 1024 cells", smg, {{"pc_smg_coarse_cells", "1024"}}},
+        {"(e) SMG RB V(2,2), overcorrection 1.8", smg, {{"pc_mg_overcorrection", "1.8"}}},
+        {"(e) SMG RB V(2,2), overcorrection 2.2", smg, {{"pc_mg_overcorrection", "2.2"}}},
+        {"(e) SMG RB V(2,2), reused <= 10", with(P::StructuredMultigrid, 10), {}},
     };
     std::vector<Row> rows;
     for (std::size_t c = 0; c < candidates.size(); ++c) {

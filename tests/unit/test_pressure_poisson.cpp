@@ -281,6 +281,89 @@ TEST(PressurePoisson, OddCellCountsAndPeriodicSidesProject) {
   EXPECT_LE(divergenceMax(grid, u, div), 1e-9 * initial);
 }
 
+// The structured multigrid default (one rank; PCMG on more) and the PCMG preconditioner solve
+// the same system: water under air with a 1000:1 jump, open top, odd aggregation (50 x 45 ->
+// 25 x 22 -> 12 x 11).
+TEST(PressurePoisson, StructuredMultigridAgreesWithPcmg) {
+  const int nx = 50, nz = 45;
+  auto grid = makeGrid(nx, nz, 1.0, 0.9);
+  const auto sides = walls(true);
+  auto rho = [&](int i, int j) { return (i < 20 && j < 30) ? 1000.0 : 1.0; };
+  Faces beta(*grid, "beta");
+  setOwned(beta.x, [&](int i, int j) {
+    const int l = std::max(i - 1, 0), r = std::min(i, nx - 1);
+    return 1e-3 / (0.5 * (rho(l, j) + rho(r, j)));
+  });
+  setOwned(beta.z, [&](int i, int j) {
+    const int l = std::max(j - 1, 0), r = std::min(j, nz - 1);
+    return 1e-3 / (0.5 * (rho(i, l) + rho(i, r)));
+  });
+  Field div(*grid, Location::cell(), "div");
+  setOwned(div, [](int i, int j) { return hashed(i, j, 13); });
+  Field p_default(*grid, Location::cell(), "p_default"), p_mg(*grid, Location::cell(), "p_mg");
+  PressurePoisson structured(*grid, sides, "smg_test_");
+  PressureSolverSettings pcmg_settings;
+  pcmg_settings.preconditioner = PressurePreconditioner::GeometricMultigrid;
+  PressurePoisson pcmg(*grid, sides, "pcmg_test_", pcmg_settings);
+  EXPECT_EQ(structured.usesStructuredMultigrid(), grid->ranks() == 1);
+  EXPECT_FALSE(pcmg.usesStructuredMultigrid());
+  if (grid->ranks() == 1) {
+    EXPECT_EQ(structured.multigridLevels(), 3);  // 50 x 45, 25 x 22, 12 x 11
+  }
+  structured.assemble(beta.in(), 5.0);
+  pcmg.assemble(beta.in(), 5.0);
+  const int its = structured.solve(div, p_default);
+  EXPECT_GT(its, 0);
+  EXPECT_LT(its, 30);
+  pcmg.solve(div, p_mg);
+  const double scale = maxAbs(p_mg);
+  GF_PETSC(VecAXPY(p_mg.global(), -1.0, p_default.global()));
+  EXPECT_LE(maxAbs(p_mg), 1e-7 * scale);
+  // The same matrix (the one-rank assembly writes the AIJ arrays directly), to rounding.
+  Mat difference = nullptr;
+  GF_PETSC(MatDuplicate(structured.matrix(), MAT_COPY_VALUES, &difference));
+  GF_PETSC(MatAXPY(difference, -1.0, pcmg.matrix(), SAME_NONZERO_PATTERN));
+  PetscReal norm = 0.0, difference_norm = 0.0;
+  GF_PETSC(MatNorm(pcmg.matrix(), NORM_INFINITY, &norm));
+  GF_PETSC(MatNorm(difference, NORM_INFINITY, &difference_norm));
+  GF_PETSC(MatDestroy(&difference));
+  EXPECT_LE(difference_norm, 1e-14 * norm);
+  // A second solve from the converged p takes (almost) no iterations and keeps p.
+  EXPECT_LE(structured.solve(div, p_default), 1);
+}
+
+// Odd periodic counts (no proper red-black colouring), aggregation on odd axes, closed box with
+// the null space: the projection still leaves no divergence.
+TEST(PressurePoisson, StructuredMultigridPeriodicOddClosedBoxProjects) {
+  GridSpec spec;
+  spec.dimension = 2;
+  spec.extent = {1.5, 0.9, 1.0};
+  spec.cells = {45, 27, 1};
+  spec.periodic = {true, false, false};
+  Grid grid(PETSC_COMM_WORLD, spec);
+  auto sides = walls(false);
+  sides[kSideXMin] = sides[kSideXMax] = BoundaryKind::Periodic;
+  Faces beta(grid, "beta"), u(grid, "u");
+  setOwned(beta.x, [](int i, int j) {
+    return (i > 10 && i < 20 && j < 9 ? 1e-3 : 1.0) + 0.1 * hashed(i, j, 14);
+  });
+  setOwned(beta.z, [](int i, int j) { return 1.0 + 0.5 * hashed(i, j, 15); });
+  setOwned(u.x, [](int i, int j) { return hashed(i, j, 16); });
+  setOwned(u.z, [](int i, int j) { return (j == 0 || j == 27) ? 0.0 : hashed(i, j, 17); });
+  Field div(grid, Location::cell(), "div"), p(grid, Location::cell(), "p");
+  const double initial = divergenceMax(grid, u, div);
+  PressurePoisson poisson(grid, sides);
+  EXPECT_TRUE(poisson.hasNullSpace());
+  if (grid.ranks() == 1) {
+    EXPECT_GT(poisson.multigridLevels(), 1);
+  }
+  poisson.assemble(beta.in());
+  const int iterations = poisson.solve(div, p);
+  EXPECT_LT(iterations, 40);
+  projectVelocity(beta.in(), p, u.out(), sides);
+  EXPECT_LE(divergenceMax(grid, u, div), 1e-9 * initial);
+}
+
 TEST(PressurePoisson, RejectsSidesThatDisagreeWithTheGrid) {
   auto grid = makeGrid(8, 8, 1.0, 1.0);
   auto sides = walls(true);

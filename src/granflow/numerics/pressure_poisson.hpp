@@ -25,9 +25,48 @@
 // to the right-hand side, PETSc's rule for a nonzero initial guess; relative to the initial
 // residual when b = 0): ||div u_new||_inf <= ||r||_2 <= 1e-10 ||b||_2.
 // Default preconditioner, chosen by measurement (bench/pressure_poisson.cpp; 320 x 100, water
-// column in air moving a cell per step, one core, CPU ms per step: BoomerAMG rebuilt 28.3,
-// BoomerAMG reused <= 10 steps 290 (a lagged AMG fails at a moving 1000:1 jump), GAMG 45,
-// PCMG Galerkin Q0 25.8, this one 17.2): geometric multigrid (PCMG V-cycle) on the cell DMDA with
+// column in air moving a cell per step, one core of the shared 2-core VM, CPU ms per step,
+// median over 3 interleaved rounds of 50 steps; "total" = assembly + set-up + CG solve):
+//                                                 assemble  setup  solve  total  its
+//   PCMG Q0 Galerkin (overcorrection 1)              0.85    0.66   24.6   26.3   25
+//   PCMG Q0, overcorrection 2, lex. GS V(1,1)        0.84    0.93   15.0   16.7   15   (old dflt)
+//     (with the old MatSetValuesStencil assembly:    2.5     0.63   15.2   18.4   15)
+//   structured, the same 3 levels (coarse 80 x 25)   0.45    3.2    14.4   17.9   15   (banded LU)
+//   structured, even semi-coarsening to 5 x 25       0.47    0.24   22.1   22.8   28
+//   structured, odd aggregation, lex. GS V(1,1)      0.32    0.19   10.8   11.3   16
+//   structured, odd aggregation, lex. GS V(2,2)      0.40    0.20   11.5   12.1   11
+//   structured, odd aggr., red-black V(1,1)          0.35    0.19    7.2    7.8   17
+//   structured, odd aggr., red-black V(2,2)          0.41    0.22    6.7    7.3   10   (default)
+//   structured, odd aggr., red-black V(3,3)          0.34    0.19    6.9    7.5    9
+//   structured RB V(2,2), coarse <= 64 / 1024 cells  0.40    0.18    6.7    7.3   11 / 10
+//   structured RB V(2,2), overcorrection 1.8 / 2.2   0.36    0.19    7.5    8.1   13 / 12
+//   structured RB V(2,2), reused <= 10 solves        0.33    0.05   22.4   22.8   41
+//   (older rows: BoomerAMG rebuilt 28.3, BoomerAMG reused <= 10 steps 290 (a lagged AMG fails at a
+//   moving 1000:1 jump), GAMG 45.) In the water dam break (-log_view) the pressure KSPSolve went
+//   from ~23 to ~10 ms per step (wall, busy machine; 12.1 -> 8.9 CG iterations per step).
+//
+// StructuredMultigrid (the default on one rank; PressurePoisson::usesStructuredMultigrid()) is a
+// PCSHELL V-cycle written on the cell arrays (5-/7-point coefficients per cell), the same kind of
+// multigrid as the PCMG one below but a few plain array sweeps per level:
+//   piecewise-constant P with aggregates of 2 cells per coarsened axis, the last one of an odd
+//     count taking 3 (25 -> 12), so the grid coarsens to a tiny one: 320 x 100 -> 160 x 50 ->
+//     80 x 25 -> 40 x 12 -> 20 x 6 (coarsen while > multigrid_coarse_cells = 256 cells; an axis
+//     that cannot halve (< 4 cells, or odd without odd aggregation) stays, semi-coarsening);
+//     halving only the even axes (80 x 25 -> 40 x 25 -> ... 5 x 25) costs 28 iterations: point
+//     smoothing fails on the stretched cells;
+//   coarse operators P^T A_a P / s_a axis by axis, s_a = overcorrection (2) x (n / n_coarse) / 2
+//     on a coarsened axis and 1 on one that is not (the rediscretised operator, as below);
+//   red-black Gauss-Seidel, 2 sweeps red-then-black before the correction (the first from the
+//     zero guess, fused with the restriction of the red-only residual) and 2 black-then-red after
+//     (the adjoint order, so the V-cycle is symmetric); lexicographic with
+//     multigrid_red_black = false;
+//   a banded Cholesky on the coarsest grid (a zero pivot, the constant mode of a closed box,
+//     drops its unknown).
+// Options: -<prefix>pc_smg false (use PCMG instead), -<prefix>pc_smg_smooths N,
+// -<prefix>pc_smg_coarse_cells N, -<prefix>pc_smg_red_black, -<prefix>pc_smg_odd_aggregation,
+// -<prefix>pc_smg_semi_coarsening, -<prefix>pc_mg_overcorrection. On several ranks (or a coarsest
+// grid too big for a banded factorisation) GeometricMultigrid is used instead:
+// geometric multigrid (PCMG V-cycle) on the cell DMDA with
 //   piecewise-constant prolongation P (fine cell i <- coarse cell i/2; levels halve every axis,
 //     so their number is limited by the powers of 2 dividing every cell count: 320 x 100 -> 3
 //     levels, coarse 80 x 25), restriction P^T;
@@ -38,9 +77,12 @@
 //   one forward Gauss-Seidel sweep before and one backward sweep after the coarse correction
 //     (rank-local in parallel);
 //   an LU coarse solve (redundant on every rank in parallel; shifted when singular).
-// It is rebuilt whenever the matrix changed (< 1 ms: two sparse triple products and the coarse
-// factorisation). -<prefix>pc_rebuild_interval N reuses any preconditioner for up to N solves (a
-// lagged SPD preconditioner keeps CG correct), rebuilding earlier when the iteration count grows
+// Assembly on one rank writes the AIJ value array directly (slots found once in the DMDA's
+// pattern; 2.5 -> 0.4 ms), in parallel it goes through MatSetValuesStencil.
+// The preconditioner is rebuilt whenever the matrix changed (structured: ~0.2 ms; PCMG: two sparse
+// triple products and the coarse LU). -<prefix>pc_rebuild_interval N reuses any preconditioner for
+// up to N solves (a lagged SPD preconditioner keeps CG correct; structured: the fine level always
+// follows the matrix, the coarse ones lag), rebuilding earlier when the iteration count grows
 // beyond 1.5x + 4 the count right after the last rebuild. All KSP/PC options can be changed with
 // the prefix (-ns_ksp_rtol, -ns_pc_type hypre, ...; PressurePreconditioner::FromOptions leaves
 // everything to them).
@@ -49,6 +91,7 @@
 #include <petscksp.h>
 
 #include <array>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -58,7 +101,8 @@
 namespace granflow {
 
 enum class PressurePreconditioner {
-  GeometricMultigrid,  // PCMG on the cell DMDA (default)
+  StructuredMultigrid,  // our own V-cycle on the cell arrays, one rank (default; PCMG on more)
+  GeometricMultigrid,   // PCMG on the cell DMDA
   BoomerAMG,           // hypre BoomerAMG (HMIS coarsening, ext+i interpolation, P_max 4)
   GAMG,                // PETSc smoothed aggregation
   FromOptions,         // only what the options database says (PETSc defaults otherwise)
@@ -67,7 +111,7 @@ enum class PressurePreconditioner {
 enum class MultigridInterpolation { PiecewiseConstant, Linear };
 
 struct PressureSolverSettings {
-  PressurePreconditioner preconditioner = PressurePreconditioner::GeometricMultigrid;
+  PressurePreconditioner preconditioner = PressurePreconditioner::StructuredMultigrid;
   double rtol = 1e-10;  // relative to ||b||_2 (b: right-hand side after null-space removal)
   double atol = 1e-50;  // absolute floor on ||b - A p||_2
   int max_iterations = 1000;
@@ -82,7 +126,16 @@ struct PressureSolverSettings {
   // Smoothing: a forward Gauss-Seidel sweep down and a backward one up (true), or a symmetric
   // SOR sweep both ways (false).
   bool multigrid_split_sweeps = true;
+  // StructuredMultigrid only (-<prefix>pc_smg_smooths, -<prefix>pc_smg_coarse_cells,
+  // -<prefix>pc_smg_semi_coarsening, -<prefix>pc_smg_red_black):
+  int multigrid_smoothing_steps = 2;   // Gauss-Seidel sweeps before and after the correction
+  int multigrid_coarse_cells = 256;    // coarsen while the grid has more cells than this
+  bool multigrid_semi_coarsening = true;  // coarsen the axes that can be (false: all or none)
+  bool multigrid_odd_aggregation = true;  // odd counts coarsen too (last aggregate of 3 cells)
+  bool multigrid_red_black = true;     // red-black (false: lexicographic) Gauss-Seidel
 };
+
+struct StructuredMultigrid;  // pressure_poisson.cpp
 
 class PressurePoisson {
  public:
@@ -108,7 +161,8 @@ class PressurePoisson {
   double lastSetupSeconds() const { return last_setup_s_; }  // preconditioner set-up
   double lastSolveSeconds() const { return last_solve_s_; }  // the CG iterations
   bool hasNullSpace() const { return null_space_ != nullptr; }
-  int multigridLevels() const { return levels_; }  // 0 unless PCMG is the default
+  int multigridLevels() const { return levels_; }  // 0 unless a default multigrid is in use
+  bool usesStructuredMultigrid() const { return structured_ != nullptr; }
   KSP ksp() const { return ksp_; }
   Mat matrix() const { return matrix_; }
 
@@ -128,6 +182,9 @@ class PressurePoisson {
   MatNullSpace null_space_ = nullptr;
   int levels_ = 0;
   bool manages_multigrid_ = false;
+  std::unique_ptr<StructuredMultigrid> structured_;  // StructuredMultigrid: levels and arrays
+  std::vector<PetscInt> row_offsets_;  // serial AIJ fast path: value offsets, 1 + 2 dim per row
+  PetscInt value_count_ = 0;           // ... and the number of stored values
   double overcorrection_ = 1.0;
   std::vector<Mat> interpolations_;    // [level]: level - 1 -> level, for levels 1..L-1
   std::vector<Mat> coarse_operators_;  // [level] for levels 0..L-2

@@ -20,14 +20,12 @@ pkg_check_modules(HDF5 REQUIRED IMPORTED_TARGET hdf5-mpi)
 find_package(MPI REQUIRED COMPONENTS C CXX)
 find_package(yaml-cpp REQUIRED)
 
-# Version string with the git commit, baked in at configure time.
-execute_process(COMMAND git rev-parse --short=12 HEAD WORKING_DIRECTORY ${CMAKE_SOURCE_DIR}
-                OUTPUT_VARIABLE GRANFLOW_GIT_COMMIT OUTPUT_STRIP_TRAILING_WHITESPACE
-                ERROR_QUIET RESULT_VARIABLE git_result)
-if(NOT git_result EQUAL 0 OR GRANFLOW_GIT_COMMIT STREQUAL "")
-  set(GRANFLOW_GIT_COMMIT "unknown")
-endif()
-configure_file(src/granflow/version.hpp.in ${CMAKE_BINARY_DIR}/generated/granflow/version.hpp @ONLY)
+# Version string with the git commit, refreshed at every build (cmake/write_version.cmake).
+add_custom_target(granflow_version
+  COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${CMAKE_SOURCE_DIR} -DBINARY_DIR=${CMAKE_BINARY_DIR}
+          -DPROJECT_VERSION=${PROJECT_VERSION} -P ${CMAKE_SOURCE_DIR}/cmake/write_version.cmake
+  BYPRODUCTS ${CMAKE_BINARY_DIR}/generated/granflow/version.hpp
+  COMMENT "Refreshing the version header")
 
 add_library(granflow_warnings INTERFACE)
 target_compile_options(granflow_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow
@@ -42,6 +40,7 @@ endif()
 
 file(GLOB_RECURSE GRANFLOW_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/src/granflow/*.cpp)
 add_library(granflow ${GRANFLOW_SOURCES})
+add_dependencies(granflow granflow_version)
 target_include_directories(granflow PUBLIC ${CMAKE_SOURCE_DIR}/src ${CMAKE_BINARY_DIR}/generated)
 target_link_libraries(granflow PUBLIC PkgConfig::PETSC PkgConfig::HDF5 MPI::MPI_CXX yaml-cpp PRIVATE granflow_warnings)
 

@@ -4,35 +4,20 @@
 #include <cmath>
 #include <numbers>
 
-#include "granflow/grid/boundary_ghosts.hpp"
-#include "granflow/physics/phase_properties.hpp"
-
 namespace granflow {
 
 KinematicVofSolver::KinematicVofSolver(const CaseConfig& config, FieldSet& fields)
     : config_(config),
       fields_(fields),
       grid_(fields.grid()),
-      scheme_(config.solver.advection_scheme == "plic" ? VofFluxScheme::Plic
-                                                       : VofFluxScheme::Upwind) {
+      phases_(phasePairOf(config)),
+      transport_(grid_, config.solver.advection_scheme == "plic" ? VofFluxScheme::Plic
+                                                                 : VofFluxScheme::Upwind) {
   fields_.add("gamma", Location::cell());
   fields_.add("density", Location::cell());
   fields_.add("viscosity", Location::cell());
   for (int a = 0; a < grid_.dimension(); ++a)
     fields_.add(velocityFieldName(a, grid_.dimension()), Location::faceNormalTo(a));
-  dilation_.assign(grid_.ownedCells().count(), 0.0);
-  auto material = [&](const std::string& name) -> const MaterialConfig* {
-    const auto it = config.materials.find(name);
-    return it == config.materials.end() ? nullptr : &it->second;
-  };
-  if (const MaterialConfig* heavy = material(config.physics.heavy_material)) {
-    rho_heavy_ = heavy->density;
-    eta_heavy_ = heavy->viscosity;
-  }
-  if (const MaterialConfig* light = material(config.physics.light_material)) {
-    rho_light_ = light->density;
-    eta_light_ = light->viscosity;
-  }
 }
 
 void KinematicVofSolver::attach(StagePipeline& pipeline) {
@@ -116,40 +101,12 @@ void KinematicVofSolver::setVelocity(double time) {
 }
 
 void KinematicVofSolver::advect(const StepContext& context) {
-  const int dim = grid_.dimension();
-  Field& gamma = fields_.get("gamma");
-  const IndexBox& owned = grid_.ownedCells();
-  const std::array<double, 3> spacing{grid_.spacing(0), grid_.spacing(1), grid_.spacing(2)};
-  {
-    auto g = gamma.readOwned();
-    computeDilationIndicator(owned, g.view(), FieldView(dilation_.data(), owned));
-  }
-  last_stats_ = VofSweepStats{};
-  const auto order = vofSweepOrder(context.step, dim);
-  for (int s = 0; s < dim; ++s) {
-    const int axis = order[static_cast<std::size_t>(s)];
-    gamma.updateGhosts();
-    extrapolateBoundaryGhosts(gamma);
-    const Field& u = fields_.get(velocityFieldName(axis, dim));
-    VofSweepParams params{dim,     axis,    context.dt,
-                          spacing, scheme_, InterfaceNormalMethod::MixedYoungsCentred};
-    auto in = gamma.readGhosted();
-    auto out = gamma.writeOwned();
-    auto face = u.readGhosted();
-    last_stats_.merge(vofSweep(params, owned, in.view(), face.view(),
-                               ConstFieldView(dilation_.data(), owned), out.view()));
-  }
+  last_stats_ = transport_.advect(fields_, context.dt, context.step);
 }
 
 void KinematicVofSolver::updateProperties() {
-  const Field& gamma = fields_.get("gamma");
-  auto g = gamma.readOwned();
-  auto rho = fields_.get("density").writeOwned();
-  auto eta = fields_.get("viscosity").writeOwned();
-  forEach(gamma.owned(), [&](int i, int j, int k) {
-    rho(i, j, k) = mixtureDensity(g(i, j, k), rho_heavy_, rho_light_);
-    eta(i, j, k) = mixtureViscosity(g(i, j, k), eta_heavy_, eta_light_);
-  });
+  updatePhaseProperties(fields_.get("gamma"), phases_, fields_.get("density"),
+                        fields_.get("viscosity"));
 }
 
 std::optional<double> KinematicVofSolver::monitor(const std::string& name) const {

@@ -17,7 +17,7 @@
 
 #include <vector>
 
-#include "granflow/numerics/vof_advection.hpp"
+#include "granflow/solvers/phase_transport.hpp"
 #include "granflow/solvers/solver.hpp"
 
 namespace granflow {
@@ -49,10 +49,9 @@ class KinematicVofSolver : public Solver {
   const CaseConfig& config_;
   FieldSet& fields_;
   const Grid& grid_;
-  VofFluxScheme scheme_;
-  double rho_heavy_ = 1.0, rho_light_ = 1.0, eta_heavy_ = 0.0, eta_light_ = 0.0;
+  PhasePair phases_;
+  VolumeFractionTransport transport_;
   double courant_rate_ = 0.0;  // max over cells of sum_d |u_d| / h_d, per second
-  std::vector<double> dilation_;
   VofSweepStats last_stats_;
 };
 

@@ -12,17 +12,15 @@
 namespace granflow {
 
 TwoPhaseSolver::TwoPhaseSolver(const CaseConfig& config, FieldSet& fields)
-    : config_(config), fields_(fields), grid_(fields.grid()) {
+    : config_(config),
+      fields_(fields),
+      grid_(fields.grid()),
+      phases_(phasePairOf(config)),
+      transport_(grid_, VofFluxScheme::Plic) {
   const int dim = grid_.dimension();
   for (int s = 0; s < 6; ++s)
     boundaries_.sides[static_cast<std::size_t>(s)] =
         config.boundaries[static_cast<std::size_t>(s)].kind;
-  const MaterialConfig& heavy = config.materials.at(config.physics.heavy_material);
-  const MaterialConfig& light = config.materials.at(config.physics.light_material);
-  rho_heavy_ = heavy.density;
-  eta_heavy_ = heavy.viscosity;
-  rho_light_ = light.density;
-  eta_light_ = light.viscosity;
   for (int a = 0; a < dim; ++a)
     gravity_[static_cast<std::size_t>(a)] = config.physics.gravity[static_cast<std::size_t>(a)];
 
@@ -42,7 +40,6 @@ TwoPhaseSolver::TwoPhaseSolver(const CaseConfig& config, FieldSet& fields)
     blocked_[slot] = std::make_unique<Field>(grid_, face, "blocked");
   }
   divergence_ = std::make_unique<Field>(grid_, Location::cell(), "divergence");
-  dilation_.assign(grid_.ownedCells().count(), 0.0);
   pressure_solver_ = std::make_unique<PressurePoisson>(grid_, boundaries_.sides, "ns_");
   viscous_solver_ = std::make_unique<ViscousDiffusion>(grid_, boundaries_.sides, "viscous_");
 }
@@ -122,44 +119,12 @@ void TwoPhaseSolver::updateProperties() {
 }
 
 void TwoPhaseSolver::updateCellProperties() {
-  const Field& gamma = fields_.get("gamma");
-  auto g = gamma.readOwned();
-  auto rho = fields_.get("density").writeOwned();
-  auto eta = fields_.get("viscosity").writeOwned();
-  forEach(gamma.owned(), [&](int i, int j, int k) {
-    rho(i, j, k) = mixtureDensity(g(i, j, k), rho_heavy_, rho_light_);
-    eta(i, j, k) = mixtureViscosity(g(i, j, k), eta_heavy_, eta_light_);
-  });
+  updatePhaseProperties(fields_.get("gamma"), phases_, fields_.get("density"),
+                        fields_.get("viscosity"));
 }
 
 void TwoPhaseSolver::advectInterface(const StepContext& context) {
-  const int dim = grid_.dimension();
-  Field& gamma = fields_.get("gamma");
-  const IndexBox& owned = grid_.ownedCells();
-  const std::array<double, 3> spacing{grid_.spacing(0), grid_.spacing(1), grid_.spacing(2)};
-  {
-    auto g = gamma.readOwned();
-    computeDilationIndicator(owned, g.view(), FieldView(dilation_.data(), owned));
-  }
-  const auto order = vofSweepOrder(context.step, dim);
-  for (int s = 0; s < dim; ++s) {
-    const int axis = order[static_cast<std::size_t>(s)];
-    gamma.updateGhosts();
-    extrapolateBoundaryGhosts(gamma);
-    VofSweepParams params{dim,
-                          axis,
-                          context.dt,
-                          spacing,
-                          VofFluxScheme::Plic,
-                          InterfaceNormalMethod::MixedYoungsCentred};
-    auto in = gamma.readGhosted();
-    auto out = gamma.writeOwned();
-    auto face = velocity(axis).readGhosted();
-    vofSweep(params, owned, in.view(), face.view(), ConstFieldView(dilation_.data(), owned),
-             out.view());
-  }
-  gamma.updateGhosts();
-  extrapolateBoundaryGhosts(gamma);
+  transport_.advect(fields_, context.dt, context.step);
 }
 
 void TwoPhaseSolver::computeFaceDensities(FaceFields& target) {
@@ -183,7 +148,7 @@ void TwoPhaseSolver::computeFaceDensities(FaceFields& target) {
       }
       const double gamma_face =
           0.5 * (g(left[0], left[1], left[2]) + g(right[0], right[1], right[2]));
-      rho(i, j, k) = mixtureDensity(gamma_face, rho_heavy_, rho_light_);
+      rho(i, j, k) = mixtureDensity(gamma_face, phases_.rho_heavy, phases_.rho_light);
     });
   }
 }
@@ -214,8 +179,8 @@ void TwoPhaseSolver::advanceMomentum(const StepContext& context) {
       }
     }
   }
-  const double rho_low = std::min(rho_heavy_, rho_light_);
-  const double rho_high = std::max(rho_heavy_, rho_light_);
+  const double rho_low = std::min(phases_.rho_heavy, phases_.rho_light);
+  const double rho_high = std::max(phases_.rho_heavy, phases_.rho_light);
   for (int a = 0; a < dim; ++a) {
     const auto slot = static_cast<std::size_t>(a);
     auto u = velocity(a).writeOwned();
@@ -236,7 +201,7 @@ void TwoPhaseSolver::advanceMomentum(const StepContext& context) {
   }
   for (int a = 0; a < dim; ++a) enforceWallNormalVelocity(velocity(a), a, boundaries_);
   computeFaceDensities(face_density_);
-  if (eta_heavy_ > 0.0 || eta_light_ > 0.0) applyViscosity(context.dt);
+  if (phases_.eta_heavy > 0.0 || phases_.eta_light > 0.0) applyViscosity(context.dt);
   // Gravity last, right before the projection that balances it: a fluid at rest then stays
   // exactly at rest (added before the viscous step, g Δt would shear against the side walls).
   for (int a = 0; a < dim; ++a) {

@@ -28,7 +28,7 @@
 #include "granflow/numerics/pressure_poisson.hpp"
 #include "granflow/numerics/velocity_boundaries.hpp"
 #include "granflow/numerics/viscous_diffusion.hpp"
-#include "granflow/numerics/vof_advection.hpp"
+#include "granflow/solvers/phase_transport.hpp"
 #include "granflow/solvers/solver.hpp"
 
 namespace granflow {
@@ -73,14 +73,14 @@ class TwoPhaseSolver : public Solver {
   FieldSet& fields_;
   const Grid& grid_;
   VelocityBoundaries boundaries_;
-  double rho_heavy_ = 1000.0, rho_light_ = 1.0, eta_heavy_ = 1e-3, eta_light_ = 1.8e-5;
+  PhasePair phases_;
+  VolumeFractionTransport transport_;
   std::array<double, 3> gravity_{0, 0, 0};
   // ρ_f of γⁿ⁺¹ (viscous step, projection) and of γⁿ (mass-consistent momentum advection).
   FaceFields face_density_, old_face_density_, mass_divergence_, beta_, advection_, blocked_;
   std::unique_ptr<Field> divergence_;
   std::unique_ptr<PressurePoisson> pressure_solver_;
   std::unique_ptr<ViscousDiffusion> viscous_solver_;
-  std::vector<double> dilation_;
   int last_pressure_iterations_ = 0, last_viscous_iterations_ = 0;
   double last_diffusion_number_ = 0.0;
 };

@@ -1,0 +1,65 @@
+#include "granflow/solvers/phase_transport.hpp"
+
+#include "granflow/grid/boundary_ghosts.hpp"
+#include "granflow/physics/phase_properties.hpp"
+
+namespace granflow {
+
+PhasePair phasePairOf(const CaseConfig& config) {
+  PhasePair phases;
+  const auto heavy = config.materials.find(config.physics.heavy_material);
+  if (heavy != config.materials.end()) {
+    phases.rho_heavy = heavy->second.density;
+    phases.eta_heavy = heavy->second.viscosity;
+  }
+  const auto light = config.materials.find(config.physics.light_material);
+  if (light != config.materials.end()) {
+    phases.rho_light = light->second.density;
+    phases.eta_light = light->second.viscosity;
+  }
+  return phases;
+}
+
+VolumeFractionTransport::VolumeFractionTransport(const Grid& grid, VofFluxScheme scheme)
+    : grid_(grid), scheme_(scheme), dilation_(grid.ownedCells().count(), 0.0) {}
+
+VofSweepStats VolumeFractionTransport::advect(FieldSet& fields, double dt, long long step) {
+  const int dim = grid_.dimension();
+  Field& gamma = fields.get("gamma");
+  const IndexBox& owned = grid_.ownedCells();
+  const std::array<double, 3> spacing{grid_.spacing(0), grid_.spacing(1), grid_.spacing(2)};
+  {
+    auto g = gamma.readOwned();
+    computeDilationIndicator(owned, g.view(), FieldView(dilation_.data(), owned));
+  }
+  VofSweepStats stats;
+  const auto order = vofSweepOrder(step, dim);
+  for (int s = 0; s < dim; ++s) {
+    const int axis = order[static_cast<std::size_t>(s)];
+    gamma.updateGhosts();
+    extrapolateBoundaryGhosts(gamma);
+    const VofSweepParams params{dim,     axis,    dt,
+                                spacing, scheme_, InterfaceNormalMethod::MixedYoungsCentred};
+    auto in = gamma.readGhosted();
+    auto out = gamma.writeOwned();  // in place: the sweep reads the ghosted copy
+    auto face = fields.get(velocityFieldName(axis, dim)).readGhosted();
+    stats.merge(vofSweep(params, owned, in.view(), face.view(),
+                         ConstFieldView(dilation_.data(), owned), out.view()));
+  }
+  gamma.updateGhosts();
+  extrapolateBoundaryGhosts(gamma);
+  return stats;
+}
+
+void updatePhaseProperties(const Field& gamma, const PhasePair& phases, Field& density,
+                           Field& viscosity) {
+  auto g = gamma.readOwned();
+  auto rho = density.writeOwned();
+  auto eta = viscosity.writeOwned();
+  forEach(gamma.owned(), [&](int i, int j, int k) {
+    rho(i, j, k) = mixtureDensity(g(i, j, k), phases.rho_heavy, phases.rho_light);
+    eta(i, j, k) = mixtureViscosity(g(i, j, k), phases.eta_heavy, phases.eta_light);
+  });
+}
+
+}  // namespace granflow

@@ -1,0 +1,42 @@
+#pragma once
+// What every solver that carries a volume fraction γ shares: one step of split VOF advection on
+// the distributed grid (the driver of numerics/vof_advection.hpp: dilation indicator, sweeps in
+// alternating order with a ghost exchange before each, zero-gradient ghosts outside the domain),
+// and the phase properties from γ, computed here and nowhere else (eqs 4.5-4.6):
+//   ρ = γ ρ_heavy + (1 − γ) ρ_light,   η = γ η_heavy + (1 − γ) η_light   (cell centres).
+
+#include <vector>
+
+#include "granflow/grid/field.hpp"
+#include "granflow/numerics/vof_advection.hpp"
+#include "granflow/solvers/solver.hpp"
+
+namespace granflow {
+
+struct PhasePair {
+  double rho_heavy = 1.0, rho_light = 1.0;  // kg/m³
+  double eta_heavy = 0.0, eta_light = 0.0;  // Pa s
+};
+
+// The heavy and light materials of a case (physics.heavy_material / light_material); a
+// material that is not set keeps the defaults above.
+PhasePair phasePairOf(const CaseConfig& config);
+
+class VolumeFractionTransport {
+ public:
+  VolumeFractionTransport(const Grid& grid, VofFluxScheme scheme);
+  // Advances γ over dt with the face velocities in `fields` (ghosts up to date), sweep order from
+  // the step index. γ's ghosts are fresh on return. Returns the sweeps' bound statistics.
+  VofSweepStats advect(FieldSet& fields, double dt, long long step);
+
+ private:
+  const Grid& grid_;
+  VofFluxScheme scheme_;
+  std::vector<double> dilation_;  // Weymouth & Yue's c_c, frozen at the start of a step
+};
+
+// density and viscosity (cell fields) from gamma.
+void updatePhaseProperties(const Field& gamma, const PhasePair& phases, Field& density,
+                           Field& viscosity);
+
+}  // namespace granflow

@@ -2,7 +2,7 @@
 # Installs granflow's build and run dependencies from Debian packages. Idempotent: packages already
 # present are left alone. Run as root or with sudo.
 set -euo pipefail
-packages=(build-essential cmake pkg-config git libpetsc-real-dev libyaml-cpp-dev libgtest-dev
+packages=(build-essential cmake pkg-config git clang-format libpetsc-real-dev libyaml-cpp-dev libgtest-dev
           libgmock-dev libhdf5-mpi-dev openmpi-bin)
 missing=()
 for p in "${packages[@]}"; do

@@ -11,3 +11,12 @@ target_compile_definitions(unit_tests PRIVATE
 gtest_discover_tests(unit_tests PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
 
 add_subdirectory(integration)
+
+# The code follows .clang-format (a test, so CI fails on unformatted code).
+find_program(CLANG_FORMAT_EXECUTABLE clang-format)
+if(CLANG_FORMAT_EXECUTABLE)
+  add_test(NAME format_check
+           COMMAND bash -c "git ls-files '*.cpp' '*.hpp' | xargs '${CLANG_FORMAT_EXECUTABLE}' --dry-run --Werror"
+           WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
+  set_tests_properties(format_check PROPERTIES LABELS "style")
+endif()

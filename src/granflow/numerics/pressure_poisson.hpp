@@ -103,9 +103,9 @@ namespace granflow {
 enum class PressurePreconditioner {
   StructuredMultigrid,  // our own V-cycle on the cell arrays, one rank (default; PCMG on more)
   GeometricMultigrid,   // PCMG on the cell DMDA
-  BoomerAMG,           // hypre BoomerAMG (HMIS coarsening, ext+i interpolation, P_max 4)
-  GAMG,                // PETSc smoothed aggregation
-  FromOptions,         // only what the options database says (PETSc defaults otherwise)
+  BoomerAMG,            // hypre BoomerAMG (HMIS coarsening, ext+i interpolation, P_max 4)
+  GAMG,                 // PETSc smoothed aggregation
+  FromOptions,          // only what the options database says (PETSc defaults otherwise)
 };
 
 enum class MultigridInterpolation { PiecewiseConstant, Linear };
@@ -128,11 +128,11 @@ struct PressureSolverSettings {
   bool multigrid_split_sweeps = true;
   // StructuredMultigrid only (-<prefix>pc_smg_smooths, -<prefix>pc_smg_coarse_cells,
   // -<prefix>pc_smg_semi_coarsening, -<prefix>pc_smg_red_black):
-  int multigrid_smoothing_steps = 2;   // Gauss-Seidel sweeps before and after the correction
-  int multigrid_coarse_cells = 256;    // coarsen while the grid has more cells than this
+  int multigrid_smoothing_steps = 2;      // Gauss-Seidel sweeps before and after the correction
+  int multigrid_coarse_cells = 256;       // coarsen while the grid has more cells than this
   bool multigrid_semi_coarsening = true;  // coarsen the axes that can be (false: all or none)
   bool multigrid_odd_aggregation = true;  // odd counts coarsen too (last aggregate of 3 cells)
-  bool multigrid_red_black = true;     // red-black (false: lexicographic) Gauss-Seidel
+  bool multigrid_red_black = true;        // red-black (false: lexicographic) Gauss-Seidel
 };
 
 struct StructuredMultigrid;  // pressure_poisson.cpp

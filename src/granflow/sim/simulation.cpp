@@ -106,15 +106,6 @@ CellArray cellCentredVelocity(FieldSet& fields) {
   return array;
 }
 
-// Case-file field names -> FieldSet names.
-std::string storedFieldName(const std::string& output_name) {
-  if (output_name == "gamma") return "gamma";
-  if (output_name == "pressure") return "pressure";
-  if (output_name == "density") return "density";
-  if (output_name == "viscosity") return "viscosity";
-  return output_name;
-}
-
 }  // namespace
 
 Simulation::Simulation(MPI_Comm comm, CaseConfig config, RunOptions options)
@@ -390,7 +381,7 @@ void Simulation::writeFrameNow() {
     if (name == "velocity")
       arrays.push_back(cellCentredVelocity(*fields_));
     else
-      arrays.push_back(cellValues(fields_->get(storedFieldName(name)), name));
+      arrays.push_back(cellValues(fields_->get(name), name));  // case names = field names
   }
   outputs_->frames.writeFrame(frameIndex(time_), time_, arrays);
 }

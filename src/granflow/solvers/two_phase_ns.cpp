@@ -299,7 +299,6 @@ void TwoPhaseSolver::project(const StepContext& context) {
   pressure_solver_->assemble(beta);
   Field& pressure = fields_.get("pressure");
   last_pressure_iterations_ = pressure_solver_->solve(*divergence_, pressure);
-  pressure.updateGhosts();
   projectVelocity(beta, pressure, u, boundaries_.sides, 0.0);
   refreshVelocityGhosts();
 }

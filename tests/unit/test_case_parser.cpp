@@ -333,5 +333,22 @@ TEST(CaseParser, BrokenCasesFailAsAnnounced) {
   }
 }
 
+TEST(CaseParser, GranularMaterialParametersAreRead) {
+  const CaseConfig config = parseCase(R"(name: beads
+grid: {extent: [1.0, 1.0], cells: [10, 10]}
+time: {end: 1.0}
+materials:
+  beads: {model: mu_of_i, density: 1550, mu_s: 0.48, mu_2: 0.73, I0: 0.279,
+          grain_diameter: 0.7e-3, grain_density: 2500}
+  sand: {model: constant_friction, density: 1259.6, friction_angle_deg: 33}
+)");
+  const MaterialConfig& beads = config.materials.at("beads");
+  EXPECT_EQ(beads.model, "mu_of_i");
+  EXPECT_DOUBLE_EQ(beads.density, 1550.0);
+  EXPECT_DOUBLE_EQ(beads.parameters.at("mu_2"), 0.73);
+  EXPECT_DOUBLE_EQ(beads.parameters.at("grain_diameter"), 0.7e-3);
+  EXPECT_DOUBLE_EQ(config.materials.at("sand").parameters.at("friction_angle_deg"), 33.0);
+}
+
 }  // namespace
 }  // namespace granflow

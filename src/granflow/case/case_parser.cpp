@@ -22,6 +22,7 @@
 #include <vector>
 
 #include "granflow/case/case_yaml.hpp"
+#include "granflow/physics/rheology.hpp"
 
 namespace granflow {
 
@@ -184,39 +185,37 @@ TimeConfig parseTime(const Value& v) {
 // ---------------------------------------------------------------------------------------------
 // materials
 
-// A model-specific material parameter (beyond density and viscosity) and its allowed range.
-struct ModelParameter {
-  std::string_view key;
-  Range range;
-};
-struct MaterialModel {
-  std::string_view name;
-  std::span<const ModelParameter> parameters;
-};
-// One line per model; e.g. a mu(I) model would be {"mu_i", kMuIParameters} with
-// constexpr ModelParameter kMuIParameters[] = {{"mu_s", kNonNegative}, {"mu_2", kNonNegative}}.
-constexpr MaterialModel kMaterialModels[] = {
-    {"newtonian", {}},
-};
-constexpr std::string_view kMaterialKeys[] = {"model", "density", "viscosity"};
-
+// The material models are the rheologies of physics/rheology.hpp (kRheologyModels): "newtonian"
+// takes `viscosity`; every other model requires each of its parameters, and makeRheologyModel
+// checks their ranges (its message names the parameter).
 MaterialConfig parseMaterial(const std::string& name, const Value& v) {
   const Map map(v);
   MaterialConfig material;
   material.name = name;
-  const MaterialModel* model = &kMaterialModels[0];
-  if (auto model_value = map.find("model")) model = &toEntry(*model_value, kMaterialModels);
+  const RheologyModelInfo* model = &kRheologyModels[0];
+  if (auto model_value = map.find("model")) model = &toEntry(*model_value, kRheologyModels);
   material.model = model->name;
-
-  std::vector<std::string_view> allowed(std::begin(kMaterialKeys), std::end(kMaterialKeys));
-  for (const auto& parameter : model->parameters) allowed.push_back(parameter.key);
-  map.allowOnly(allowed);
-
   material.density = toNumber(map.require("density"), kPositive);
-  material.viscosity = optionalNumber(map, "viscosity", 0.0, kNonNegative);
-  for (const auto& parameter : model->parameters)
-    if (auto value = map.find(parameter.key))
-      material.parameters[std::string(parameter.key)] = toNumber(*value, parameter.range);
+  if (material.model == "newtonian") {
+    constexpr std::string_view kNewtonianKeys[] = {"model", "density", "viscosity"};
+    map.allowOnly(kNewtonianKeys);
+    material.viscosity = optionalNumber(map, "viscosity", 0.0, kNonNegative);
+    return material;
+  }
+  std::vector<std::string_view> allowed{"model", "density"};
+  for (const auto& parameter : model->parameters) allowed.push_back(parameter.name);
+  map.allowOnly(allowed);
+  std::vector<double> values;
+  for (const auto& parameter : model->parameters) {
+    const double value = toNumber(map.require(std::string(parameter.name)));
+    material.parameters[std::string(parameter.name)] = value;
+    values.push_back(value);
+  }
+  try {
+    makeRheologyModel(model->name, values);
+  } catch (const std::invalid_argument& error) {
+    v.fail(error.what());
+  }
   return material;
 }
 
@@ -559,9 +558,15 @@ constexpr SolverType kSolverTypes[] = {
     {"two_phase", kTwoPhaseKeys, readTwoPhaseSolver},
 };
 
-// A flow solver needs both phases' materials.
+// A flow solver needs both phases' materials, and (until the granular rheologies are wired into
+// it) Newtonian ones: a friction material must not silently run as a zero-viscosity fluid.
 void checkSolverMaterials(const Value& solver, const CaseConfig& config) {
   if (config.solver.type == "advection") return;
+  for (const auto& [name, material] : config.materials)
+    if (material.model != "newtonian")
+      solver.fail("solver '" + config.solver.type +
+                  "' supports only newtonian materials so far; '" + name + "' is " +
+                  material.model);
   if (config.physics.heavy_material.empty())
     solver.fail("solver '" + config.solver.type +
                 "' needs a heavy phase: set physics.heavy_material or an initial region");

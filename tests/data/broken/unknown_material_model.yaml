@@ -1,4 +1,4 @@
-# expect: materials.water.model: unknown value 'bingham' (allowed: newtonian)
+# expect: materials.water.model: unknown value 'bingam' (allowed: newtonian, herschel_bulkley, bingham, constant_friction, mu_of_i, saturated_mixture, saturated_mixture_mu_of_i)
 # expect-line: 10
 name: broken
 grid:
@@ -7,4 +7,4 @@ grid:
 time:
   end: 1.0
 materials:
-  water: {model: bingham, density: 1000}
+  water: {model: bingam, density: 1000}

@@ -1,0 +1,92 @@
+#include "granflow/numerics/strain_rate.hpp"
+
+#include <cmath>
+#include <stdexcept>
+#include <string>
+
+namespace granflow {
+namespace {
+
+using Index = std::array<int, 3>;
+inline Index shifted(Index p, int axis, int by) {
+  p[static_cast<std::size_t>(axis)] += by;
+  return p;
+}
+inline double at(const ConstFieldView& v, const Index& p) {
+  return v(p[0], p[1], p[2]);
+}
+
+// Whether `storage` holds every index of [lo, hi] (inclusive) per axis.
+bool covers(const IndexBox& storage, const Index& lo, const Index& hi) {
+  for (std::size_t s = 0; s < 3; ++s)
+    if (lo[s] < storage.lo[s] || hi[s] >= storage.hi(static_cast<int>(s))) return false;
+  return true;
+}
+
+void checkInputs(int dimension, const std::array<double, 3>& spacing, const IndexBox& cells,
+                 const std::array<ConstFieldView, 3>& velocity, const FieldView& norm) {
+  if (dimension != 2 && dimension != 3)
+    throw std::invalid_argument("strainRateNorm: dimension must be 2 or 3");
+  for (int a = 0; a < dimension; ++a)
+    if (!(spacing[static_cast<std::size_t>(a)] > 0.0))
+      throw std::invalid_argument("strainRateNorm: spacing of axis " + std::to_string(a) +
+                                  " must be positive");
+  if (cells.count() == 0) return;
+  const Index first{cells.lo[0], cells.lo[1], cells.lo[2]};
+  const Index last{cells.hi(0) - 1, cells.hi(1) - 1, cells.hi(2) - 1};
+  if (norm.data() == nullptr || !covers(norm.storage(), first, last))
+    throw std::invalid_argument("strainRateNorm: the output view does not cover the cells");
+  for (int a = 0; a < dimension; ++a) {
+    // Component a: faces up to hi_a along a, one layer on either side along the other axes.
+    Index lo = first, hi = last;
+    hi[static_cast<std::size_t>(a)] += 1;
+    for (int b = 0; b < dimension; ++b) {
+      if (b == a) continue;
+      lo[static_cast<std::size_t>(b)] -= 1;
+      hi[static_cast<std::size_t>(b)] += 1;
+    }
+    const ConstFieldView& ua = velocity[static_cast<std::size_t>(a)];
+    if (ua.data() == nullptr || !covers(ua.storage(), lo, hi))
+      throw std::invalid_argument("strainRateNorm: velocity component " + std::to_string(a) +
+                                  " needs one ghost layer around the cells");
+  }
+}
+
+// D_ab at the edge n (between the cells n − {0, e_a, e_b, e_a + e_b}), as in viscous_stress.cpp.
+inline double edgeShear(const ConstFieldView& ua, const ConstFieldView& ub, int a, int b, double ha,
+                        double hb, const Index& n) {
+  return 0.5 * ((at(ua, n) - at(ua, shifted(n, b, -1))) / hb +
+                (at(ub, n) - at(ub, shifted(n, a, -1))) / ha);
+}
+
+}  // namespace
+
+void strainRateNorm(int dimension, const std::array<double, 3>& spacing, const IndexBox& cells,
+                    const std::array<ConstFieldView, 3>& velocity, FieldView norm) {
+  checkInputs(dimension, spacing, cells, velocity, norm);
+  forEach(cells, [&](int i, int j, int k) {
+    const Index c{i, j, k};
+    double normal = 0.0;  // Σ_a D_aa²
+    double shear = 0.0;   // Σ_{a<b} ¼ Σ_edges D_ab²
+    for (int a = 0; a < dimension; ++a) {
+      const auto sa = static_cast<std::size_t>(a);
+      const ConstFieldView& ua = velocity[sa];
+      const double ha = spacing[sa];
+      const double d_aa = (at(ua, shifted(c, a, 1)) - at(ua, c)) / ha;
+      normal += d_aa * d_aa;
+      for (int b = a + 1; b < dimension; ++b) {
+        const auto sb = static_cast<std::size_t>(b);
+        const ConstFieldView& ub = velocity[sb];
+        const double hb = spacing[sb];
+        const double d00 = edgeShear(ua, ub, a, b, ha, hb, c);
+        const double d10 = edgeShear(ua, ub, a, b, ha, hb, shifted(c, a, 1));
+        const double d01 = edgeShear(ua, ub, a, b, ha, hb, shifted(c, b, 1));
+        const double d11 = edgeShear(ua, ub, a, b, ha, hb, shifted(shifted(c, a, 1), b, 1));
+        shear += 0.25 * (d00 * d00 + d10 * d10 + d01 * d01 + d11 * d11);
+      }
+    }
+    norm(i, j, k) = std::sqrt(2.0 * normal + 4.0 * shear);
+  });
+}
+
+}  // namespace granflow

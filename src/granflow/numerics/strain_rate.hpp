@@ -1,0 +1,47 @@
+#pragma once
+// Strain-rate norm ‖D‖ at the cell centres of the MAC grid, from the face velocities: the input
+// of the granular rheology (physics/rheology.hpp), which lives at cell centres with p and γ.
+//
+// Dissertation (Pophet 2019) §4.4:
+//   D = (∇u + ∇uᵀ)/2                                               1/s
+//   ‖D‖ = sqrt(2 D_ij D_ij)        (simple shear u_x = S z gives ‖D‖ = |S|)   1/s
+//   η_eff = μ p / ‖D‖                                              (4.18)  Pa s
+// used in τ = 2 η_eff D (4.17), whose divergence the momentum equation (4.11-4.13) carries.
+//
+// Discretisation (h_a the spacing of axis a, c a cell, e_a the unit index step along a):
+//   normal   D_aa(c) = (u_a(c + e_a) − u_a(c)) / h_a                         exact on the MAC cell
+//   shear    D_ab(n) = ½ [(u_a(n) − u_a(n − e_b)) / h_b + (u_b(n) − u_b(n − e_a)) / h_a]
+//            at the edge n between the four cells n − {0, e_a, e_b, e_a + e_b} (in 2-D a cell
+//            corner), the same edge value as the shear stress of viscous_stress.cpp;
+//   ‖D‖²(c) = 2 Σ_a D_aa(c)² + 4 Σ_{a<b} ¼ Σ_{n ∈ edges(c, a, b)} D_ab(n)²
+// where edges(c, a, b) are the four edges c + {0, e_a, e_b, e_a + e_b} bounding c in the (a, b)
+// plane. The SQUARES of the four edge values are averaged, not the values:
+//   - averaging D_ab itself cancels a shear whose sign alternates around the cell: a shear band
+//     u_x = S |z − z_c| centred on a cell row, or the checkerboard u_x = A (−1)^j, would get
+//     ‖D‖ = 0 at that row and η = η_max (rigid) although the viscous operator shears it;
+//   - the squares average is ≥ 0 term by term, so ‖D‖ is real and never underestimates a shear;
+//   - it is consistent with the dissipation of the discrete viscous operator: with uniform η and
+//     periodic (or fully ghosted) data, Σ_c η ‖D‖²(c) V = −Σ_faces u_a f_a V exactly, f the
+//     explicit viscous force of viscous_stress.hpp (each edge is shared by four cells, ¼ each).
+// The norm is exact for every linear velocity field (uniform gradient) and second order accurate
+// (max norm) for smooth fields.
+//
+// Velocity views are ghosted: component a is read on the faces [lo_a, hi_a] along its own axis
+// and on [lo_b − 1, hi_b] along every other in-plane axis b (hi = lo + size), i.e. one ghost
+// layer around `cells`, which must be filled (ghost exchange and fillVelocityGhosts(), so that
+// at a wall the edge shear is the wall shear of the boundary rule). The output is written over
+// `cells` only. 2-D: axes (x, z), k = 0, velocity[2] is not read.
+
+#include <array>
+
+#include "granflow/grid/field_view.hpp"
+
+namespace granflow {
+
+// norm(c) = ‖D‖(c) for every cell c of `cells` (1/s), spacing in m, velocities in m/s.
+// Throws std::invalid_argument if dimension is not 2 or 3, a spacing is not positive, or a
+// velocity view (or `norm`) does not cover the stencil above.
+void strainRateNorm(int dimension, const std::array<double, 3>& spacing, const IndexBox& cells,
+                    const std::array<ConstFieldView, 3>& velocity, FieldView norm);
+
+}  // namespace granflow

@@ -88,6 +88,18 @@ struct MacData {
     return worst;
   }
 
+  // max over the cells of |‖D‖² − exact(centre)²|.
+  double maxSquaredError(const NormFunction& exact) {
+    compute();
+    const FieldView n = norm();
+    double worst = 0.0;
+    forEach(cells, [&](int i, int j, int k) {
+      const double e = exact(cellCentre(i, j, k));
+      worst = std::max(worst, std::abs(n(i, j, k) * n(i, j, k) - e * e));
+    });
+    return worst;
+  }
+
   int dimension;
   Point h;
   IndexBox cells;
@@ -260,79 +272,112 @@ TEST(StrainRate, MatchesViscousDissipationOnPeriodicBox) {
   }
 }
 
-// Max-norm error over the cells for a smooth field on [0, 2π]^d with N cells per axis (ghosts
-// filled from the exact field).
-double smoothError2D(int N, const VelocityFunction& u, const NormFunction& exact) {
-  const double h = 2.0 * kPi / N;
-  MacData d(2, {h, h, 1.0}, box2(0, 0, N, N));
-  d.setVelocity(u);
-  return d.maxError(exact);
+// Max-norm errors over the cells for a smooth field on [0, 2π]^d with 16, 32, 64 (2-D) or 12, 24,
+// 48 (3-D) cells per axis, ghosts filled from the exact field; of ‖D‖, or of ‖D‖² if `squared`.
+std::array<double, 3> smoothErrors(int dim, const VelocityFunction& u, const NormFunction& exact,
+                                   bool squared = false) {
+  std::array<double, 3> errors{};
+  for (std::size_t r = 0; r < 3; ++r) {
+    const int N = (dim == 2 ? 16 : 12) << r;
+    const double h = 2.0 * kPi / N;
+    MacData d(dim, {h, h, dim == 2 ? 1.0 : h},
+              dim == 2 ? box2(0, 0, N, N) : box3(0, 0, 0, N, N, N));
+    d.setVelocity(u);
+    errors[r] = squared ? d.maxSquaredError(exact) : d.maxError(exact);
+  }
+  return errors;
 }
 
-void expectSecondOrder(const std::array<double, 3>& errors, const std::array<double, 3>& measured,
-                       const char* what) {
+// Errors within 2 % of the measured ones; observed orders between levels in (min, max).
+void expectErrors(const std::array<double, 3>& errors, const std::array<double, 3>& measured,
+                  double min_order, const char* what, double max_order = 10.0) {
   for (std::size_t r = 0; r < 3; ++r) {
     EXPECT_NEAR(errors[r], measured[r], 0.02 * measured[r]) << what << " level " << r;
-    if (r > 0) EXPECT_GT(std::log2(errors[r - 1] / errors[r]), 1.8) << what << " level " << r;
+    if (r > 0) {
+      const double order = std::log2(errors[r - 1] / errors[r]);
+      EXPECT_GT(order, min_order) << what << " level " << r;
+      EXPECT_LT(order, max_order) << what << " level " << r;
+    }
   }
 }
 
-TEST(StrainRate, SecondOrderForSmoothField2D) {
-  // u = (sin x cos z, −cos x sin z): D = diag(cos x cos z, −cos x cos z), D_xz = 0,
-  // ‖D‖ = 2 |cos x cos z|.
-  const VelocityFunction taylor_green = [](int a, const Point& x) {
-    return a == 0 ? std::sin(x[0]) * std::cos(x[1]) : -std::cos(x[0]) * std::sin(x[1]);
+// 2-D fields. Taylor-Green u = (sin x cos z, −cos x sin z): D = diag(c, −c), c = cos x cos z,
+// D_xz = 0, ‖D‖ = 2 |c|.
+double taylorGreen(int a, const Point& x) {
+  return a == 0 ? std::sin(x[0]) * std::cos(x[1]) : -std::cos(x[0]) * std::sin(x[1]);
+}
+double taylorGreenNorm(const Point& x) {
+  return 2.0 * std::abs(std::cos(x[0]) * std::cos(x[1]));
+}
+// Shear and normal strain everywhere: u = (sin x sin z + S z, cos(x + z)); for S = 3 the shear
+// D_xz ≥ 1/2, so ‖D‖ ≥ 1 has no zero.
+VelocityFunction shearedField2D(double S) {
+  return [S](int a, const Point& x) {
+    return a == 0 ? std::sin(x[0]) * std::sin(x[1]) + S * x[1] : std::cos(x[0] + x[1]);
   };
-  const NormFunction taylor_green_norm = [](const Point& x) {
-    return 2.0 * std::abs(std::cos(x[0]) * std::cos(x[1]));
-  };
-  std::array<double, 3> errors{};
-  for (std::size_t r = 0; r < 3; ++r)
-    errors[r] = smoothError2D(16 << r, taylor_green, taylor_green_norm);
-  expectSecondOrder(errors, {0, 0, 0}, "Taylor-Green");
-
-  // A field with shear and normal strain everywhere: u = (sin x sin z, cos(x + z)).
-  const VelocityFunction general = [](int a, const Point& x) {
-    return a == 0 ? std::sin(x[0]) * std::sin(x[1]) : std::cos(x[0] + x[1]);
-  };
-  const NormFunction general_norm = [](const Point& x) {
+}
+NormFunction shearedNorm2D(double S) {
+  return [S](const Point& x) {
     const double dxx = std::cos(x[0]) * std::sin(x[1]);
     const double dzz = -std::sin(x[0] + x[1]);
-    const double dxz = 0.5 * (std::sin(x[0]) * std::cos(x[1]) - std::sin(x[0] + x[1]));
+    const double dxz = 0.5 * (std::sin(x[0]) * std::cos(x[1]) + S - std::sin(x[0] + x[1]));
     return std::sqrt(2.0 * (dxx * dxx + dzz * dzz) + 4.0 * dxz * dxz);
   };
-  for (std::size_t r = 0; r < 3; ++r) errors[r] = smoothError2D(16 << r, general, general_norm);
-  expectSecondOrder(errors, {0, 0, 0}, "general");
 }
-
-TEST(StrainRate, SecondOrderForSmoothField3D) {
-  // u = (sin x cos y cos z + sin z, cos x sin y cos z, −2 cos x cos y sin z).
-  const VelocityFunction u = [](int a, const Point& x) {
+// 3-D: u = (sin x cos y cos z + sin z + S y, cos x sin y cos z, −2 cos x cos y sin z); for S = 3
+// D_xy ≥ 1/2.
+VelocityFunction shearedField3D(double S) {
+  return [S](int a, const Point& x) {
     const double cx = std::cos(x[0]), sx = std::sin(x[0]), cy = std::cos(x[1]), sy = std::sin(x[1]),
                  cz = std::cos(x[2]), sz = std::sin(x[2]);
-    if (a == 0) return sx * cy * cz + sz;
+    if (a == 0) return sx * cy * cz + sz + S * x[1];
     if (a == 1) return cx * sy * cz;
     return -2.0 * cx * cy * sz;
   };
-  const NormFunction exact = [](const Point& x) {
+}
+NormFunction shearedNorm3D(double S) {
+  return [S](const Point& x) {
     const double cx = std::cos(x[0]), sx = std::sin(x[0]), cy = std::cos(x[1]), sy = std::sin(x[1]),
                  cz = std::cos(x[2]), sz = std::sin(x[2]);
     // Gradient G_ab = ∂_b u_a.
     const std::array<std::array<double, 3>, 3> G{
-        {{cx * cy * cz, -sx * sy * cz, -sx * cy * sz + cz},
+        {{cx * cy * cz, -sx * sy * cz + S, -sx * cy * sz + cz},
          {-sx * sy * cz, cx * cy * cz, -cx * sy * sz},
          {2.0 * sx * cy * sz, 2.0 * cx * sy * sz, -2.0 * cx * cy * cz}}};
     return linearFieldNorm(G, 3);
   };
-  std::array<double, 3> errors{};
-  for (std::size_t r = 0; r < 3; ++r) {
-    const int N = 8 << r;
-    const double h = 2.0 * kPi / N;
-    MacData d(3, {h, h, h}, box3(0, 0, 0, N, N, N));
-    d.setVelocity(u);
-    errors[r] = d.maxError(exact);
-  }
-  expectSecondOrder(errors, {0, 0, 0}, "3-D");
+}
+
+TEST(StrainRate, SecondOrderForSmoothField2D) {
+  // Orders 1.96, 1.99.
+  expectErrors(smoothErrors(2, taylorGreen, taylorGreenNorm),
+               {1.233813e-02, 3.180363e-03, 8.011601e-04}, 1.8, "Taylor-Green");
+  // Orders 1.94, 1.98.
+  expectErrors(smoothErrors(2, shearedField2D(3.0), shearedNorm2D(3.0)),
+               {4.340213e-02, 1.132961e-02, 2.863226e-03}, 1.8, "sheared 2-D");
+}
+
+TEST(StrainRate, SecondOrderForSmoothField3D) {
+  // Orders 1.84, 1.96.
+  expectErrors(smoothErrors(3, shearedField3D(3.0), shearedNorm3D(3.0)),
+               {1.435605e-01, 3.996802e-02, 1.026746e-02}, 1.8, "sheared 3-D");
+}
+
+// Where the shear rate vanishes, the average of the squared corner shears exceeds the squared
+// centre shear by Σ_{a<b} h_a² (∂_a D_ab)² + h_b² (∂_b D_ab)² (the variance of the four corners):
+// ‖D‖² stays second order everywhere, ‖D‖ is first order at its zeros (the price of not
+// cancelling sign-alternating shear, see the header).
+TEST(StrainRate, AtZerosOfTheShearOnlyTheSquareIsSecondOrder) {
+  // ‖D‖²: orders 1.88, 1.97 (2-D); 1.70, 1.92 (3-D, pre-asymptotic on 12 cells).
+  expectErrors(smoothErrors(2, shearedField2D(0.0), shearedNorm2D(0.0), true),
+               {1.266257e-01, 3.437518e-02, 8.774051e-03}, 1.8, "|D|^2 2-D");
+  expectErrors(smoothErrors(3, shearedField3D(0.0), shearedNorm3D(0.0), true),
+               {5.519456e-01, 1.701285e-01, 4.487747e-02}, 1.65, "|D|^2 3-D");
+  // ‖D‖: orders 0.75, 0.94 (2-D); 0.90, 0.94 (3-D).
+  expectErrors(smoothErrors(2, shearedField2D(0.0), shearedNorm2D(0.0)),
+               {4.179034e-02, 2.489504e-02, 1.297471e-02}, 0.7, "|D| 2-D", 1.2);
+  expectErrors(smoothErrors(3, shearedField3D(0.0), shearedNorm3D(0.0)),
+               {1.365468e-01, 7.310747e-02, 3.809937e-02}, 0.7, "|D| 3-D", 1.2);
 }
 
 TEST(StrainRate, RejectsBadInput) {

@@ -19,12 +19,20 @@
 //   - averaging D_ab itself cancels a shear whose sign alternates around the cell: a shear band
 //     u_x = S |z − z_c| centred on a cell row, or the checkerboard u_x = A (−1)^j, would get
 //     ‖D‖ = 0 at that row and η = η_max (rigid) although the viscous operator shears it;
-//   - the squares average is ≥ 0 term by term, so ‖D‖ is real and never underestimates a shear;
+//   - the squares average is a sum of squares: nothing cancels, ‖D‖ is real, and its error errs
+//     on the side of more shear (a lower η), see below;
 //   - it is consistent with the dissipation of the discrete viscous operator: with uniform η and
-//     periodic (or fully ghosted) data, Σ_c η ‖D‖²(c) V = −Σ_faces u_a f_a V exactly, f the
-//     explicit viscous force of viscous_stress.hpp (each edge is shared by four cells, ¼ each).
-// The norm is exact for every linear velocity field (uniform gradient) and second order accurate
-// (max norm) for smooth fields.
+//     periodic data, Σ_c η ‖D‖²(c) V = −Σ_faces u_a f_a V exactly, f the explicit viscous force
+//     of viscous_stress.hpp (each edge is shared by four cells, ¼ each).
+// Accuracy (max norm, tests/unit/test_strain_rate.cpp): exact for every linear velocity field
+// (uniform gradient: simple shear, extension, rotation). For smooth fields ‖D‖² is second order
+// everywhere, and so is ‖D‖ wherever it is bounded away from zero. The squares average exceeds the
+// squared centre shear by the variance of the four edge values,
+//   ¼ Σ_n D_ab(n)² = D_ab(c)² + (h_a² (∂_a D_ab)² + h_b² (∂_b D_ab)²)/4 + O(h² |D_ab| + h⁴),
+// so at a zero of ‖D‖ the norm is only first order, ‖D‖ ≈ sqrt(Σ_{a<b} h_a² (∂_a D_ab)² +
+// h_b² (∂_b D_ab)²), an overestimate. That is the price of not cancelling a sign-alternating
+// shear, which no four-edge stencil can tell from a steep smooth gradient; near such zeros
+// η = μ p / ‖D‖ is usually capped at η_max anyway.
 //
 // Velocity views are ghosted: component a is read on the faces [lo_a, hi_a] along its own axis
 // and on [lo_b − 1, hi_b] along every other in-plane axis b (hi = lo + size), i.e. one ghost

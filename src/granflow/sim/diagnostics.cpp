@@ -30,10 +30,7 @@ double kineticEnergy(const FieldSet& fields) {
   const Grid& grid = fields.grid();
   const int dim = grid.dimension();
   const Field& density = fields.get("density");
-  std::vector<Field::Access<const double>> velocity;
-  velocity.reserve(3);
-  for (int a = 0; a < dim; ++a)
-    velocity.push_back(fields.get(velocityFieldName(a, dim)).readGhosted());
+  const GhostedVelocity velocity(fields);
   auto rho = density.readOwned();
   double energy = 0.0;
   forEach(grid.ownedCells(), [&](int i, int j, int k) {

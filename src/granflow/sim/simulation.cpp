@@ -83,13 +83,8 @@ CellArray cellValues(const Field& field, const std::string& name) {
 CellArray cellCentredVelocity(FieldSet& fields) {
   const Grid& grid = fields.grid();
   const int dim = grid.dimension();
-  std::vector<Field::Access<const double>> faces;
-  faces.reserve(3);
-  for (int a = 0; a < dim; ++a) {
-    Field& component = fields.get(velocityFieldName(a, dim));
-    component.updateGhosts();
-    faces.push_back(component.readGhosted());
-  }
+  for (int a = 0; a < dim; ++a) fields.get(velocityFieldName(a, dim)).updateGhosts();
+  const GhostedVelocity faces(fields);
   CellArray array{"velocity", 3, {}};
   array.values.reserve(3 * grid.ownedCells().count());
   forEach(grid.ownedCells(), [&](int i, int j, int k) {

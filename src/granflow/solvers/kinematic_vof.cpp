@@ -33,22 +33,7 @@ void KinematicVofSolver::prepare(double time) {
   // the same constant whatever the start time, and a restart takes the same steps.
   setVelocity(config_.solver.velocity.kind == PrescribedVelocityConfig::Kind::SingleVortex ? 0.0
                                                                                            : time);
-  const int dim = grid_.dimension();
-  std::vector<Field::Access<const double>> u;
-  for (int a = 0; a < dim; ++a) u.push_back(fields_.get(velocityFieldName(a, dim)).readGhosted());
-  double rate = 0.0;
-  forEach(grid_.ownedCells(), [&](int i, int j, int k) {
-    double sum = 0.0;
-    for (int a = 0; a < dim; ++a) {
-      std::array<int, 3> up{i, j, k};
-      up[a] += 1;
-      sum +=
-          std::max(std::abs(u[a](i, j, k)), std::abs(u[a](up[0], up[1], up[2]))) / grid_.spacing(a);
-    }
-    rate = std::max(rate, sum);
-  });
-  u.clear();
-  courant_rate_ = grid_.max(rate);
+  courant_rate_ = courantRate(fields_);
   setVelocity(time);
   updateProperties();
 }

@@ -3,6 +3,7 @@
 // the shared FieldSet), plugs its modules into the time-step stages, and answers Δt and monitor
 // questions. The driver owns time, outputs, checkpoints and the run folder.
 
+#include <array>
 #include <map>
 #include <memory>
 #include <optional>
@@ -34,6 +35,25 @@ class FieldSet {
 
 // Name of the face-velocity field normal to grid axis `axis`.
 std::string velocityFieldName(int axis, int dimension);
+
+// Read access to the ghosted arrays of every velocity component at once (views of unused axes
+// are empty). The ghosts must be up to date.
+class GhostedVelocity {
+ public:
+  explicit GhostedVelocity(const FieldSet& fields);
+  const std::array<ConstFieldView, 3>& views() const { return views_; }
+  const ConstFieldView& operator[](int axis) const {
+    return views_[static_cast<std::size_t>(axis)];
+  }
+
+ private:
+  std::vector<Field::Access<const double>> access_;
+  std::array<ConstFieldView, 3> views_{};
+};
+
+// Collective: max over cells of sum_a max(|u_a| on the two faces) / h_a, in 1/s. The split-VOF
+// bound (Weymouth & Yue) and the advective CFL are Δt <= CFL / rate. Ghosts up to date.
+double courantRate(const FieldSet& fields);
 
 class Solver {
  public:

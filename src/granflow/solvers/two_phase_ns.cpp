@@ -82,22 +82,7 @@ void TwoPhaseSolver::refreshVelocityGhosts() {
 
 double TwoPhaseSolver::stableDt(double cfl) const {
   const int dim = grid_.dimension();
-  std::vector<Field::Access<const double>> u;
-  u.reserve(3);
-  for (int a = 0; a < dim; ++a) u.push_back(fields_.get(velocityFieldName(a, dim)).readGhosted());
-  double rate = 0.0;
-  forEach(grid_.ownedCells(), [&](int i, int j, int k) {
-    double sum = 0.0;
-    for (int a = 0; a < dim; ++a) {
-      std::array<int, 3> up{i, j, k};
-      up[static_cast<std::size_t>(a)] += 1;
-      sum += std::max(std::abs(u[static_cast<std::size_t>(a)](i, j, k)),
-                      std::abs(u[static_cast<std::size_t>(a)](up[0], up[1], up[2]))) /
-             grid_.spacing(a);
-    }
-    rate = std::max(rate, sum);
-  });
-  rate = grid_.max(rate);
+  const double rate = courantRate(fields_);
   double h_min = grid_.spacing(0), g2 = 0.0;
   for (int a = 0; a < dim; ++a) {
     h_min = std::min(h_min, grid_.spacing(a));
@@ -159,13 +144,8 @@ void TwoPhaseSolver::advanceMomentum(const StepContext& context) {
   // Advection terms of all components from uⁿ (and ρ_fⁿ) before any component changes.
   const bool consistent = config_.solver.momentum_advection == "consistent";
   {
-    std::vector<Field::Access<const double>> u;
-    u.reserve(3);
-    std::array<ConstFieldView, 3> views{};
-    for (int a = 0; a < dim; ++a) {
-      u.push_back(velocity(a).readGhosted());
-      views[static_cast<std::size_t>(a)] = u.back().view();
-    }
+    const GhostedVelocity u(fields_);
+    const auto& views = u.views();
     for (int a = 0; a < dim; ++a) {
       const auto slot = static_cast<std::size_t>(a);
       auto momentum = advection_[slot]->writeOwned();
@@ -235,20 +215,15 @@ void TwoPhaseSolver::applyViscosity(double dt) {
   refreshVelocityGhosts();
   if (last_diffusion_number_ <= kExplicitViscosityLimit) {
     // Far inside forward Euler's stability bound (water and air): explicit, no linear solve.
-    std::vector<Field::Access<const double>> u;
-    u.reserve(3);
-    std::array<ConstFieldView, 3> views{};
-    for (int a = 0; a < dim; ++a) {
-      u.push_back(velocity(a).readGhosted());
-      views[static_cast<std::size_t>(a)] = u.back().view();
+    {
+      const GhostedVelocity u(fields_);
+      auto eta_view = eta.readGhosted();
+      for (int a = 0; a < dim; ++a) {
+        Field& force = *advection_[static_cast<std::size_t>(a)];
+        auto out = force.writeOwned();
+        viscousForce(dim, a, spacing, force.owned(), u.views(), eta_view.view(), out.view());
+      }
     }
-    auto eta_view = eta.readGhosted();
-    for (int a = 0; a < dim; ++a) {
-      Field& force = *advection_[static_cast<std::size_t>(a)];
-      auto out = force.writeOwned();
-      viscousForce(dim, a, spacing, force.owned(), views, eta_view.view(), out.view());
-    }
-    u.clear();
     for (int a = 0; a < dim; ++a) {
       const auto slot = static_cast<std::size_t>(a);
       auto velocity_owned = velocity(a).writeOwned();

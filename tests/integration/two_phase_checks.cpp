@@ -2,6 +2,8 @@
 //   - hydrostatic water under air (1000:1), 2-D and 3-D, open top: after 1 s max |u| <= 1e-8 m/s
 //     and the bed pressure within 1e-6 relative of ρ_w g h_w + ρ_a g h_a (issue 3);
 //   - a closed box of water under air stays at rest too (pure-Neumann pressure, null space);
+//   - the same with a 1e5 Pa s heavy phase (the implicit viscous path);
+//   - a small 3-D dam break conserves the heavy-phase volume to round-off, 0 <= gamma <= 1;
 //   - a gate of blocked faces holds a water column: no flux through it after 0.2 s.
 // Prints "N passed, M failed"; exits non-zero on any failure.
 
@@ -34,15 +36,19 @@ void expect(bool ok, const std::string& what) {
   if (rank == 0) std::printf("%s: %s\n", ok ? "ok" : "FAILED", what.c_str());
 }
 
-std::string tankCase(int dimension, const std::string& top, double end) {
+std::string tankCase(int dimension, const std::string& top, double end,
+                     double heavy_viscosity = 1.0e-3) {
   const bool three = dimension == 3;
   std::string text = "name: tank\ngrid:\n  dimension: " + std::to_string(dimension) + "\n";
   text += three ? "  extent: [0.2, 0.1, 0.5]\n  cells: [10, 5, 25]\n"
                 : "  extent: [0.2, 0.5]\n  cells: [20, 50]\n";
   text += "time: {end: " + std::to_string(end) + ", cfl: 0.5, max_dt: 0.01}\n";
-  text +=
-      "materials:\n  water: {density: 1000, viscosity: 1.0e-3}\n"
-      "  air: {density: 1.0, viscosity: 1.8e-5}\n";
+  char materials[160];
+  std::snprintf(materials, sizeof materials,
+                "materials:\n  water: {density: 1000, viscosity: %.17g}\n"
+                "  air: {density: 1.0, viscosity: 1.8e-5}\n",
+                heavy_viscosity);
+  text += materials;
   text +=
       three ? "initial: {regions: [{type: box, material: water, min: [0, 0, 0], "
               "max: [0.2, 0.1, 0.3]}]}\n"
@@ -80,17 +86,28 @@ double bedPressure(Simulation& sim) {
   return sim.grid().sum(local);
 }
 
-void hydrostatic(int dimension, const std::string& top) {
+void hydrostatic(int dimension, const std::string& top, double heavy_viscosity = 1.0e-3) {
   RunOptions options;
   options.output_folder =
       std::filesystem::temp_directory_path() / ("gf_hydro_" + std::to_string(dimension) + top);
   options.force = true;
   options.echo_log = false;
-  Simulation sim(PETSC_COMM_WORLD, parseCase(tankCase(dimension, top, 1.0), "tank.yaml"), options);
+  options.progress = false;
+  Simulation sim(PETSC_COMM_WORLD,
+                 parseCase(tankCase(dimension, top, 1.0, heavy_viscosity), "tank.yaml"), options);
   sim.initialise();
   while (!sim.finished()) sim.step();
   sim.finish();
-  const std::string label = std::to_string(dimension) + "-D hydrostatic, top " + top;
+  std::string label = std::to_string(dimension) + "-D hydrostatic, top " + top;
+  if (heavy_viscosity > 1.0) {
+    // 1e5 Pa s next to air's 1.8e-5: the implicit viscous solve must be the one taken.
+    label += ", heavy phase 1e5 Pa s";
+    const double diffusion = sim.solver().monitor("viscous_diffusion_number").value_or(0.0);
+    char line[160];
+    std::snprintf(line, sizeof line, "%s: diffusion number %.3g (> 0.1: implicit)", label.c_str(),
+                  diffusion);
+    expect(diffusion > 0.1, line);
+  }
   const double speed = maxSpeed(sim);
   char text[200];
   std::snprintf(text, sizeof text, "%s: max |u| after %.2f s = %.2e m/s (<= 1e-8)", label.c_str(),
@@ -106,11 +123,57 @@ void hydrostatic(int dimension, const std::string& top) {
 }
 
 // A water column held by a full-height gate (blocked x-faces at x = 0.1) in a tank open on top.
+// A small 3-D dam break: the heavy-phase volume is conserved to round-off and 0 <= gamma <= 1.
+void damBreak3d() {
+  RunOptions options;
+  options.output_folder = std::filesystem::temp_directory_path() / "gf_dam3d";
+  options.force = true;
+  options.echo_log = false;
+  options.progress = false;
+  const std::string text =
+      "name: dam3d\ngrid: {dimension: 3, extent: [0.4, 0.1, 0.2], cells: [32, 8, 16]}\n"
+      "time: {end: 0.1, cfl: 0.5, max_dt: 0.01}\n"
+      "materials: {water: {density: 1000, viscosity: 1.0e-3}, air: {density: 1.0, viscosity: "
+      "1.8e-5}}\n"
+      "initial: {regions: [{type: box, material: water, min: [0, 0, 0], max: [0.1, 0.1, 0.15]}]}\n"
+      "boundaries: {z_max: open, y_min: free_slip, y_max: free_slip}\n"
+      "output: {fields: [gamma], monitors: [volume]}\nsolver: {type: two_phase}\n";
+  Simulation sim(PETSC_COMM_WORLD, parseCase(text, "dam3d.yaml"), options);
+  sim.initialise();
+  const Field& gamma = sim.fields().get("gamma");
+  auto volume = [&] {
+    auto g = gamma.readOwned();
+    double local = 0.0;
+    forEach(gamma.owned(), [&](int i, int j, int k) { local += g(i, j, k); });
+    return sim.grid().sum(local);
+  };
+  const double initial = volume();
+  double low = 0.0, high = 1.0;
+  while (!sim.finished()) {
+    sim.step();
+    auto g = gamma.readOwned();
+    forEach(gamma.owned(), [&](int i, int j, int k) {
+      low = std::min(low, g(i, j, k));
+      high = std::max(high, g(i, j, k));
+    });
+  }
+  sim.finish();
+  low = sim.grid().min(low);
+  high = sim.grid().max(high);
+  const double change = std::abs(volume() - initial) / initial;
+  char line[200];
+  std::snprintf(line, sizeof line,
+                "3-D dam break: %lld steps, volume change %.2e (<= 1e-12), gamma in [%.3g, %.17g]",
+                sim.stepCount(), change, low, high);
+  expect(change <= 1e-12 && low >= 0.0 && high <= 1.0 && sim.stepCount() > 10, line);
+}
+
 void gateHoldsWater() {
   RunOptions options;
   options.output_folder = std::filesystem::temp_directory_path() / "gf_gate";
   options.force = true;
   options.echo_log = false;
+  options.progress = false;
   std::string text = tankCase(2, "open", 0.2);
   const std::string from = "max: [0.2, 0.3]";
   text.replace(text.find(from), from.size(), "max: [0.1, 0.3]");
@@ -155,6 +218,8 @@ int main(int argc, char** argv) {
     hydrostatic(2, "open");
     hydrostatic(3, "open");
     hydrostatic(2, "no_slip");
+    hydrostatic(2, "open", 1.0e5);
+    damBreak3d();
     gateHoldsWater();
     int rank = 0;
     MPI_Comm_rank(PETSC_COMM_WORLD, &rank);

@@ -4,6 +4,7 @@
 //   - a closed box of water under air stays at rest too (pure-Neumann pressure, null space);
 //   - the same with a 1e5 Pa s heavy phase (the implicit viscous path);
 //   - a small 3-D dam break conserves the heavy-phase volume to round-off, 0 <= gamma <= 1;
+//   - a granular column (constant friction) collapses without losing volume;
 //   - a gate of blocked faces holds a water column: no flux through it after 0.2 s.
 // Prints "N passed, M failed"; exits non-zero on any failure.
 
@@ -15,6 +16,7 @@
 #include <string>
 
 #include "granflow/case/case_parser.hpp"
+#include "granflow/sim/diagnostics.hpp"
 #include "granflow/sim/simulation.hpp"
 #include "granflow/solvers/two_phase_ns.hpp"
 #include "granflow/util/petsc_error.hpp"
@@ -168,6 +170,45 @@ void damBreak3d() {
   expect(change <= 1e-12 && low >= 0.0 && high <= 1.0 && sim.stepCount() > 10, line);
 }
 
+// A column of grains (constant friction, φ = 30°, first wiring of the rheology) collapses for
+// 0.2 s: the solid volume is kept to round-off, no NaN appears (the run would stop), and the
+// front moves but stays inside the tank. Not a validation (issue 4).
+void granularColumn() {
+  RunOptions options;
+  options.output_folder = std::filesystem::temp_directory_path() / "gf_grains";
+  options.force = true;
+  options.echo_log = false;
+  options.progress = false;
+  const std::string text =
+      "name: grains\ngrid: {extent: [0.4, 0.2], cells: [40, 20]}\n"
+      "time: {end: 0.2, cfl: 0.5, max_dt: 0.005}\n"
+      "materials: {sand: {model: constant_friction, density: 1500, friction_angle_deg: 30},"
+      " air: {density: 1.0, viscosity: 1.8e-5}}\n"
+      "initial: {regions: [{type: box, material: sand, min: [0, 0], max: [0.1, 0.15]}]}\n"
+      "boundaries: {z_max: open}\noutput: {fields: [gamma], monitors: [volume]}\n"
+      "solver: {type: two_phase}\n";
+  Simulation sim(PETSC_COMM_WORLD, parseCase(text, "grains.yaml"), options);
+  sim.initialise();
+  const Field& gamma = sim.fields().get("gamma");
+  auto volume = [&] {
+    auto g = gamma.readOwned();
+    double local = 0.0;
+    forEach(gamma.owned(), [&](int i, int j, int k) { local += g(i, j, k); });
+    return sim.grid().sum(local);
+  };
+  const double initial = volume();
+  while (!sim.finished()) sim.step();
+  sim.finish();
+  const double change = std::abs(volume() - initial) / initial;
+  const double front = frontPosition(gamma);
+  char line[200];
+  std::snprintf(line, sizeof line,
+                "granular collapse: %lld steps, volume change %.2e (<= 1e-12), front %.3f m "
+                "(moved beyond 0.1 m, stayed below 0.4 m)",
+                sim.stepCount(), change, front);
+  expect(change <= 1e-12 && front > 0.1 && front < 0.4, line);
+}
+
 void gateHoldsWater() {
   RunOptions options;
   options.output_folder = std::filesystem::temp_directory_path() / "gf_gate";
@@ -220,6 +261,7 @@ int main(int argc, char** argv) {
     hydrostatic(2, "no_slip");
     hydrostatic(2, "open", 1.0e5);
     damBreak3d();
+    granularColumn();
     gateHoldsWater();
     int rank = 0;
     MPI_Comm_rank(PETSC_COMM_WORLD, &rank);

@@ -558,15 +558,17 @@ constexpr SolverType kSolverTypes[] = {
     {"two_phase", kTwoPhaseKeys, readTwoPhaseSolver},
 };
 
-// A flow solver needs both phases' materials, and (until the granular rheologies are wired into
-// it) Newtonian ones: a friction material must not silently run as a zero-viscosity fluid.
+// A flow solver needs both phases' materials. The light phase must be Newtonian, and the
+// saturated-mixture models need the pore pressure of the coupled solver (issue 7).
 void checkSolverMaterials(const Value& solver, const CaseConfig& config) {
   if (config.solver.type == "advection") return;
-  for (const auto& [name, material] : config.materials)
-    if (material.model != "newtonian")
-      solver.fail("solver '" + config.solver.type +
-                  "' supports only newtonian materials so far; '" + name + "' is " +
-                  material.model);
+  for (const auto& [name, material] : config.materials) {
+    if (material.model.rfind("saturated_mixture", 0) == 0)
+      solver.fail("solver '" + config.solver.type + "' has no pore pressure for '" + name + "' (" +
+                  material.model + "): that needs the coupled mixture solver");
+    if (name == config.physics.light_material && material.model != "newtonian")
+      solver.fail("the light phase '" + name + "' must be newtonian, not " + material.model);
+  }
   if (config.physics.heavy_material.empty())
     solver.fail("solver '" + config.solver.type +
                 "' needs a heavy phase: set physics.heavy_material or an initial region");

@@ -1,5 +1,7 @@
 #include "granflow/solvers/phase_transport.hpp"
 
+#include <stdexcept>
+
 #include "granflow/grid/boundary_ghosts.hpp"
 #include "granflow/physics/phase_properties.hpp"
 
@@ -11,6 +13,14 @@ PhasePair phasePairOf(const CaseConfig& config) {
   if (heavy != config.materials.end()) {
     phases.rho_heavy = heavy->second.density;
     phases.eta_heavy = heavy->second.viscosity;
+    if (heavy->second.model != "newtonian") {
+      // Parameters in the order of the model's table (the parser checked them all).
+      const RheologyModelInfo* info = findRheologyModel(heavy->second.model);
+      std::vector<double> values;
+      for (const auto& parameter : info->parameters)
+        values.push_back(heavy->second.parameters.at(std::string(parameter.name)));
+      phases.heavy_rheology = makeRheologyModel(heavy->second.model, values);
+    }
   }
   const auto light = config.materials.find(config.physics.light_material);
   if (light != config.materials.end()) {
@@ -51,15 +61,37 @@ VofSweepStats VolumeFractionTransport::advect(FieldSet& fields, double dt, long 
   return stats;
 }
 
-void updatePhaseProperties(const Field& gamma, const PhasePair& phases, Field& density,
-                           Field& viscosity) {
+PropertyStats updatePhaseProperties(const Field& gamma, const PhasePair& phases, Field& density,
+                                    Field& viscosity, const Field* strain_rate,
+                                    const Field* pressure) {
   auto g = gamma.readOwned();
   auto rho = density.writeOwned();
   auto eta = viscosity.writeOwned();
+  PropertyStats stats;
+  if (!phases.heavy_rheology) {
+    forEach(gamma.owned(), [&](int i, int j, int k) {
+      rho(i, j, k) = mixtureDensity(g(i, j, k), phases.rho_heavy, phases.rho_light);
+      eta(i, j, k) = mixtureViscosity(g(i, j, k), phases.eta_heavy, phases.eta_light);
+    });
+    return stats;
+  }
+  if (!strain_rate || !pressure)
+    throw std::invalid_argument("a non-Newtonian phase needs the strain rate and the pressure");
+  auto shear = strain_rate->readOwned();
+  auto p = pressure->readOwned();
+  long long clipped = 0, invalid = 0;
   forEach(gamma.owned(), [&](int i, int j, int k) {
     rho(i, j, k) = mixtureDensity(g(i, j, k), phases.rho_heavy, phases.rho_light);
-    eta(i, j, k) = mixtureViscosity(g(i, j, k), phases.eta_heavy, phases.eta_light);
+    const RheologyResult heavy =
+        effectiveViscosity(*phases.heavy_rheology, {shear(i, j, k), p(i, j, k), 0.0, g(i, j, k)},
+                           phases.regularisation);
+    clipped += heavy.pressure_clipped ? 1 : 0;
+    invalid += heavy.invalid_input ? 1 : 0;
+    eta(i, j, k) = mixtureViscosity(g(i, j, k), heavy.eta, phases.eta_light);
   });
+  stats.pressure_clipped = gamma.grid().sum(clipped);
+  stats.invalid_input = gamma.grid().sum(invalid);
+  return stats;
 }
 
 }  // namespace granflow

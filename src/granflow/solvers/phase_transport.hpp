@@ -3,19 +3,31 @@
 // the distributed grid (the driver of numerics/vof_advection.hpp: dilation indicator, sweeps in
 // alternating order with a ghost exchange before each, zero-gradient ghosts outside the domain),
 // and the phase properties from γ, computed here and nowhere else (eqs 4.5-4.6):
-//   ρ = γ ρ_heavy + (1 − γ) ρ_light,   η = γ η_heavy + (1 − γ) η_light   (cell centres).
+//   ρ = γ ρ_heavy + (1 − γ) ρ_light,   η = γ η_heavy + (1 − γ) η_light   (cell centres),
+// where a granular or viscoplastic heavy phase has η_heavy = η_eff(‖D‖, p) from
+// physics/rheology.hpp (eqs 4.16-4.20), evaluated with the cell's strain-rate norm and the
+// pressure of the previous step (negative pressure clipped to 0 and counted).
 
+#include <optional>
 #include <vector>
 
 #include "granflow/grid/field.hpp"
 #include "granflow/numerics/vof_advection.hpp"
+#include "granflow/physics/rheology.hpp"
 #include "granflow/solvers/solver.hpp"
 
 namespace granflow {
 
 struct PhasePair {
-  double rho_heavy = 1.0, rho_light = 1.0;  // kg/m³
-  double eta_heavy = 0.0, eta_light = 0.0;  // Pa s
+  double rho_heavy = 1.0, rho_light = 1.0;      // kg/m³
+  double eta_heavy = 0.0, eta_light = 0.0;      // Pa s (Newtonian phases)
+  std::optional<RheologyModel> heavy_rheology;  // set for a non-Newtonian heavy phase
+  Regularisation regularisation;
+};
+
+struct PropertyStats {
+  long long pressure_clipped = 0;  // cells whose (effective) pressure was negative
+  long long invalid_input = 0;     // cells whose ‖D‖ or p was not finite (η set to η_max)
 };
 
 // The heavy and light materials of a case (physics.heavy_material / light_material); a
@@ -35,8 +47,10 @@ class VolumeFractionTransport {
   std::vector<double> dilation_;  // Weymouth & Yue's c_c, frozen at the start of a step
 };
 
-// density and viscosity (cell fields) from gamma.
-void updatePhaseProperties(const Field& gamma, const PhasePair& phases, Field& density,
-                           Field& viscosity);
+// density and viscosity (cell fields) from gamma. A non-Newtonian heavy phase needs the cell
+// fields strain_rate (‖D‖) and pressure (throws std::invalid_argument without them). Collective.
+PropertyStats updatePhaseProperties(const Field& gamma, const PhasePair& phases, Field& density,
+                                    Field& viscosity, const Field* strain_rate = nullptr,
+                                    const Field* pressure = nullptr);
 
 }  // namespace granflow

@@ -6,6 +6,7 @@
 #include "granflow/grid/boundary_ghosts.hpp"
 #include "granflow/numerics/momentum_advection.hpp"
 #include "granflow/numerics/projection.hpp"
+#include "granflow/numerics/strain_rate.hpp"
 #include "granflow/numerics/viscous_stress.hpp"
 #include "granflow/physics/phase_properties.hpp"
 
@@ -28,6 +29,7 @@ TwoPhaseSolver::TwoPhaseSolver(const CaseConfig& config, FieldSet& fields)
   fields_.add("density", Location::cell());
   fields_.add("viscosity", Location::cell());
   fields_.add("pressure", Location::cell());
+  if (phases_.heavy_rheology) fields_.add("strain_rate", Location::cell());
   for (int a = 0; a < dim; ++a) {
     const Location face = Location::faceNormalTo(a);
     fields_.add(velocityFieldName(a, dim), face);
@@ -104,8 +106,22 @@ void TwoPhaseSolver::updateProperties() {
 }
 
 void TwoPhaseSolver::updateCellProperties() {
-  updatePhaseProperties(fields_.get("gamma"), phases_, fields_.get("density"),
-                        fields_.get("viscosity"));
+  if (!phases_.heavy_rheology) {
+    updatePhaseProperties(fields_.get("gamma"), phases_, fields_.get("density"),
+                          fields_.get("viscosity"));
+    return;
+  }
+  // A granular heavy phase: η from ‖D‖ of uⁿ (ghosts fresh after the last projection) and pⁿ.
+  Field& strain_rate = fields_.get("strain_rate");
+  {
+    const GhostedVelocity u(fields_);
+    auto out = strain_rate.writeOwned();
+    strainRateNorm(grid_.dimension(), {grid_.spacing(0), grid_.spacing(1), grid_.spacing(2)},
+                   grid_.ownedCells(), u.views(), out.view());
+  }
+  last_property_stats_ =
+      updatePhaseProperties(fields_.get("gamma"), phases_, fields_.get("density"),
+                            fields_.get("viscosity"), &strain_rate, &fields_.get("pressure"));
 }
 
 void TwoPhaseSolver::advectInterface(const StepContext& context) {
@@ -283,6 +299,8 @@ std::optional<double> TwoPhaseSolver::monitor(const std::string& name) const {
     return static_cast<double>(last_pressure_iterations_ + last_viscous_iterations_);
   if (name == "pressure_iterations") return static_cast<double>(last_pressure_iterations_);
   if (name == "viscous_diffusion_number") return last_diffusion_number_;
+  if (name == "pressure_clipped_cells")
+    return static_cast<double>(last_property_stats_.pressure_clipped);
   return std::nullopt;
 }
 

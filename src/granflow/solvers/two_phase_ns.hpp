@@ -7,6 +7,8 @@
 //   ∇·u = 0                                                       (eq 4.9)
 //   ρ (∂u/∂t + ∇·(u u)) = −∇p + ∇·(η (∇u + ∇uᵀ)) + ρ g             (eq 4.10)
 //   ρ = γ ρ_heavy + (1 − γ) ρ_light,  η likewise                  (eqs 4.5-4.6)
+//   a granular heavy phase: η_heavy = η_eff(‖D‖ⁿ, pⁿ)              (eqs 4.16-4.20; first wiring,
+//                            not yet validated: issue 4)
 // p is the true pressure (gravity is a body force), as the granular rheology needs.
 //
 // One step from (γⁿ, uⁿ, pⁿ), in the stages of the pipeline:
@@ -83,6 +85,7 @@ class TwoPhaseSolver : public Solver {
   std::unique_ptr<ViscousDiffusion> viscous_solver_;
   int last_pressure_iterations_ = 0, last_viscous_iterations_ = 0;
   double last_diffusion_number_ = 0.0;
+  PropertyStats last_property_stats_;
 };
 
 }  // namespace granflow

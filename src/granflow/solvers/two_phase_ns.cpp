@@ -197,7 +197,8 @@ void TwoPhaseSolver::advanceMomentum(const StepContext& context) {
   }
   for (int a = 0; a < dim; ++a) enforceWallNormalVelocity(velocity(a), a, boundaries_);
   computeFaceDensities(face_density_);
-  if (phases_.eta_heavy > 0.0 || phases_.eta_light > 0.0) applyViscosity(context.dt);
+  if (phases_.heavy_rheology || phases_.eta_heavy > 0.0 || phases_.eta_light > 0.0)
+    applyViscosity(context.dt);
   // Gravity last, right before the projection that balances it: a fluid at rest then stays
   // exactly at rest (added before the viscous step, g Δt would shear against the side walls).
   for (int a = 0; a < dim; ++a) {

@@ -57,6 +57,18 @@ class BasicFieldView {
 using FieldView = BasicFieldView<double>;
 using ConstFieldView = BasicFieldView<const double>;
 
+// A grid index (i, j, k) as a value, for stencils written per axis.
+using GridIndex = std::array<int, 3>;
+// `p` moved by `by` along `axis`.
+inline GridIndex shifted(GridIndex p, int axis, int by) {
+  p[static_cast<std::size_t>(axis)] += by;
+  return p;
+}
+template <typename T>
+inline T& at(const BasicFieldView<T>& view, const GridIndex& p) {
+  return view(p[0], p[1], p[2]);
+}
+
 // Calls f(i, j, k) for every index of the box, x fastest.
 template <typename F>
 inline void forEach(const IndexBox& box, F&& f) {

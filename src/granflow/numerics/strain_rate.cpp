@@ -7,14 +7,7 @@
 namespace granflow {
 namespace {
 
-using Index = std::array<int, 3>;
-inline Index shifted(Index p, int axis, int by) {
-  p[static_cast<std::size_t>(axis)] += by;
-  return p;
-}
-inline double at(const ConstFieldView& v, const Index& p) {
-  return v(p[0], p[1], p[2]);
-}
+using Index = GridIndex;
 
 // Whether `storage` holds every index of [lo, hi] (inclusive) per axis.
 bool covers(const IndexBox& storage, const Index& lo, const Index& hi) {

@@ -4,16 +4,7 @@
 
 namespace granflow {
 namespace {
-
-using Index = std::array<int, 3>;
-inline Index shifted(Index p, int axis, int by) {
-  p[static_cast<std::size_t>(axis)] += by;
-  return p;
-}
-inline double at(const ConstFieldView& v, const Index& p) {
-  return v(p[0], p[1], p[2]);
-}
-
+using Index = GridIndex;
 }  // namespace
 
 void viscousForce(int dimension, int axis, const std::array<double, 3>& spacing,

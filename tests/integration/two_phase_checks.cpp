@@ -38,6 +38,16 @@ void expect(bool ok, const std::string& what) {
   if (rank == 0) std::printf("%s: %s\n", ok ? "ok" : "FAILED", what.c_str());
 }
 
+// Options for a quiet run into a scratch folder (emptied first).
+RunOptions scratchRun(const std::string& folder) {
+  RunOptions options;
+  options.output_folder = std::filesystem::temp_directory_path() / folder;
+  options.force = true;
+  options.echo_log = false;
+  options.progress = false;
+  return options;
+}
+
 std::string tankCase(int dimension, const std::string& top, double end,
                      double heavy_viscosity = 1.0e-3) {
   const bool three = dimension == 3;
@@ -89,12 +99,7 @@ double bedPressure(Simulation& sim) {
 }
 
 void hydrostatic(int dimension, const std::string& top, double heavy_viscosity = 1.0e-3) {
-  RunOptions options;
-  options.output_folder =
-      std::filesystem::temp_directory_path() / ("gf_hydro_" + std::to_string(dimension) + top);
-  options.force = true;
-  options.echo_log = false;
-  options.progress = false;
+  const RunOptions options = scratchRun("gf_hydro_" + std::to_string(dimension) + top);
   Simulation sim(PETSC_COMM_WORLD,
                  parseCase(tankCase(dimension, top, 1.0, heavy_viscosity), "tank.yaml"), options);
   sim.initialise();
@@ -127,11 +132,7 @@ void hydrostatic(int dimension, const std::string& top, double heavy_viscosity =
 // A water column held by a full-height gate (blocked x-faces at x = 0.1) in a tank open on top.
 // A small 3-D dam break: the heavy-phase volume is conserved to round-off and 0 <= gamma <= 1.
 void damBreak3d() {
-  RunOptions options;
-  options.output_folder = std::filesystem::temp_directory_path() / "gf_dam3d";
-  options.force = true;
-  options.echo_log = false;
-  options.progress = false;
+  const RunOptions options = scratchRun("gf_dam3d");
   const std::string text =
       "name: dam3d\ngrid: {dimension: 3, extent: [0.4, 0.1, 0.2], cells: [32, 8, 16]}\n"
       "time: {end: 0.1, cfl: 0.5, max_dt: 0.01}\n"
@@ -143,13 +144,7 @@ void damBreak3d() {
   Simulation sim(PETSC_COMM_WORLD, parseCase(text, "dam3d.yaml"), options);
   sim.initialise();
   const Field& gamma = sim.fields().get("gamma");
-  auto volume = [&] {
-    auto g = gamma.readOwned();
-    double local = 0.0;
-    forEach(gamma.owned(), [&](int i, int j, int k) { local += g(i, j, k); });
-    return sim.grid().sum(local);
-  };
-  const double initial = volume();
+  const double initial = heavyVolume(gamma);
   double low = 0.0, high = 1.0;
   while (!sim.finished()) {
     sim.step();
@@ -162,7 +157,7 @@ void damBreak3d() {
   sim.finish();
   low = sim.grid().min(low);
   high = sim.grid().max(high);
-  const double change = std::abs(volume() - initial) / initial;
+  const double change = std::abs(heavyVolume(gamma) - initial) / initial;
   char line[200];
   std::snprintf(line, sizeof line,
                 "3-D dam break: %lld steps, volume change %.2e (<= 1e-12), gamma in [%.3g, %.17g]",
@@ -174,11 +169,7 @@ void damBreak3d() {
 // 0.2 s: the solid volume is kept to round-off, no NaN appears (the run would stop), and the
 // front moves but stays inside the tank. Not a validation (issue 4).
 void granularColumn() {
-  RunOptions options;
-  options.output_folder = std::filesystem::temp_directory_path() / "gf_grains";
-  options.force = true;
-  options.echo_log = false;
-  options.progress = false;
+  const RunOptions options = scratchRun("gf_grains");
   const std::string text =
       "name: grains\ngrid: {extent: [0.4, 0.2], cells: [40, 20]}\n"
       "time: {end: 0.2, cfl: 0.5, max_dt: 0.005}\n"
@@ -190,16 +181,10 @@ void granularColumn() {
   Simulation sim(PETSC_COMM_WORLD, parseCase(text, "grains.yaml"), options);
   sim.initialise();
   const Field& gamma = sim.fields().get("gamma");
-  auto volume = [&] {
-    auto g = gamma.readOwned();
-    double local = 0.0;
-    forEach(gamma.owned(), [&](int i, int j, int k) { local += g(i, j, k); });
-    return sim.grid().sum(local);
-  };
-  const double initial = volume();
+  const double initial = heavyVolume(gamma);
   while (!sim.finished()) sim.step();
   sim.finish();
-  const double change = std::abs(volume() - initial) / initial;
+  const double change = std::abs(heavyVolume(gamma) - initial) / initial;
   const double front = frontPosition(gamma);
   char line[200];
   std::snprintf(line, sizeof line,
@@ -210,11 +195,7 @@ void granularColumn() {
 }
 
 void gateHoldsWater() {
-  RunOptions options;
-  options.output_folder = std::filesystem::temp_directory_path() / "gf_gate";
-  options.force = true;
-  options.echo_log = false;
-  options.progress = false;
+  const RunOptions options = scratchRun("gf_gate");
   std::string text = tankCase(2, "open", 0.2);
   const std::string from = "max: [0.2, 0.3]";
   text.replace(text.find(from), from.size(), "max: [0.1, 0.3]");

@@ -9,11 +9,13 @@
 // Prints "N passed, M failed"; exits non-zero on any failure.
 
 #include <petscsys.h>
+#include <unistd.h>
 
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <string>
+#include <vector>
 
 #include "granflow/case/case_parser.hpp"
 #include "granflow/sim/diagnostics.hpp"
@@ -26,6 +28,7 @@ using namespace granflow;
 namespace {
 
 int g_passed = 0, g_failed = 0;
+std::vector<std::filesystem::path> g_scratch_folders;  // removed at exit
 
 void expect(bool ok, const std::string& what) {
   int rank = 0;
@@ -38,10 +41,17 @@ void expect(bool ok, const std::string& what) {
   if (rank == 0) std::printf("%s: %s\n", ok ? "ok" : "FAILED", what.c_str());
 }
 
-// Options for a quiet run into a scratch folder (emptied first).
+// Options for a quiet run into a scratch folder (emptied first), unique to this process so that
+// the 1-rank and 2-rank runs of this test may run at the same time.
 RunOptions scratchRun(const std::string& folder) {
+  int size = 1;
+  long id = static_cast<long>(getpid());
+  MPI_Comm_size(PETSC_COMM_WORLD, &size);
+  MPI_Bcast(&id, 1, MPI_LONG, 0, PETSC_COMM_WORLD);
   RunOptions options;
-  options.output_folder = std::filesystem::temp_directory_path() / folder;
+  options.output_folder = std::filesystem::temp_directory_path() /
+                          (folder + "_np" + std::to_string(size) + "_" + std::to_string(id));
+  g_scratch_folders.push_back(options.output_folder);
   options.force = true;
   options.echo_log = false;
   options.progress = false;
@@ -246,7 +256,10 @@ int main(int argc, char** argv) {
     gateHoldsWater();
     int rank = 0;
     MPI_Comm_rank(PETSC_COMM_WORLD, &rank);
-    if (rank == 0) std::printf("two_phase_checks: %d passed, %d failed\n", g_passed, g_failed);
+    if (rank == 0) {
+      std::printf("two_phase_checks: %d passed, %d failed\n", g_passed, g_failed);
+      for (const auto& folder : g_scratch_folders) std::filesystem::remove_all(folder);
+    }
     status = g_failed == 0 ? 0 : 1;
   } catch (const std::exception& error) {
     std::fprintf(stderr, "two_phase_checks: %s\n", error.what());

@@ -5,7 +5,10 @@
 //   - the same with a 1e5 Pa s heavy phase (the implicit viscous path);
 //   - a small 3-D dam break conserves the heavy-phase volume to round-off, 0 <= gamma <= 1;
 //   - a granular column (constant friction) collapses without losing volume;
-//   - a gate of blocked faces holds a water column: no flux through it after 0.2 s.
+//   - a gate of blocked faces holds a water column: no flux through it after 0.2 s;
+//   - the case file's gate (issue 4): a closed gate holds a granular column at rest, the lip
+//     follows eq 4.21, the upstream face drags the grains upward (no faster than the lip),
+//     grains pass once it opens, and the volume is conserved.
 // Prints "N passed, M failed"; exits non-zero on any failure.
 
 #include <petscsys.h>
@@ -240,6 +243,67 @@ void gateHoldsWater() {
   expect(downstream < 1e-12 && through == 0.0, line);
 }
 
+// Grains (constant friction) behind a gate at x = 0.1 m that starts to rise at t = 0.1 s
+// (uniform speed 1 m/s), run to t = 0.25 s.
+void granularGate() {
+  const RunOptions options = scratchRun("gf_grain_gate");
+  const std::string text =
+      "name: grain_gate\ngrid: {extent: [0.4, 0.2], cells: [40, 20]}\n"
+      "time: {end: 0.25, cfl: 0.5, max_dt: 0.005}\n"
+      "materials: {sand: {model: constant_friction, density: 1500, friction_angle_deg: 30},"
+      " air: {density: 1.0, viscosity: 1.8e-5}}\n"
+      "initial: {regions: [{type: box, material: sand, min: [0, 0], max: [0.1, 0.15]}]}\n"
+      "boundaries: {z_max: open}\noutput: {fields: [gamma], monitors: [volume, gate_lip]}\n"
+      "solver: {type: two_phase}\n"
+      "gate: {position: 0.1, motion: uniform, speed: 1.0, start_time: 0.1}\n";
+  const CaseConfig config = parseCase(text, "grain_gate.yaml");
+  Simulation sim(PETSC_COMM_WORLD, config, options);
+  sim.initialise();
+  const Field& gamma = sim.fields().get("gamma");
+  const double initial = heavyVolume(gamma);
+  auto beyondGate = [&] {
+    double local = 0.0;
+    auto g = gamma.readOwned();
+    forEach(gamma.owned(), [&](int i, int j, int k) {
+      if (i >= 10) local += g(i, j, k);
+    });
+    return sim.grid().sum(local) * sim.grid().cellVolume();
+  };
+  auto maxSpeed = [&](const std::string& name, int column) {
+    const Field& u = sim.fields().get(name);
+    auto v = u.readOwned();
+    double local = 0.0;
+    forEach(u.owned(), [&](int i, int j, int k) {
+      if (column < 0 || i == column) local = std::max(local, std::abs(v(i, j, k)));
+    });
+    return sim.grid().max(local);
+  };
+  while (sim.time() < 0.09) sim.step();  // the gate is still closed
+  const double held_speed = std::max(maxSpeed("velocity_x", -1), maxSpeed("velocity_z", -1));
+  const double held_beyond = beyondGate();
+  double max_drag = 0.0;  // upward speed of the grains touching the gate while it rises
+  while (sim.time() < 0.2 - 1e-12) {
+    sim.step();
+    max_drag = std::max(max_drag, maxSpeed("velocity_z", 9));
+  }
+  while (!sim.finished()) sim.step();
+  const double lip = sim.solver().monitor("gate_lip").value_or(-1.0);
+  const double expected_lip =
+      std::min(gateLipHeight(config.gate->motion, sim.time()), 0.2);  // capped at the top
+  sim.finish();
+  const double change = std::abs(heavyVolume(gamma) - initial) / initial;
+  const double passed = beyondGate();
+  char line[400];
+  std::snprintf(line, sizeof line,
+                "case gate: closed max |u| %.1e (<= 1e-8), grains beyond %.1e (0); lip %.6f vs "
+                "eq 4.21 %.6f; drag speed %.3f (in (0, 1]); passed %.2e m^2 (> 1e-4); volume "
+                "change %.1e (<= 1e-12)",
+                held_speed, held_beyond, lip, expected_lip, max_drag, passed, change);
+  expect(held_speed <= 1e-8 && held_beyond == 0.0 && std::abs(lip - expected_lip) <= 1e-12 &&
+             max_drag > 0.0 && max_drag <= 1.0 + 1e-12 && passed > 1e-4 && change <= 1e-12,
+         line);
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -254,6 +318,7 @@ int main(int argc, char** argv) {
     damBreak3d();
     granularColumn();
     gateHoldsWater();
+    granularGate();
     int rank = 0;
     MPI_Comm_rank(PETSC_COMM_WORLD, &rank);
     if (rank == 0) {

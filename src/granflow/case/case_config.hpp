@@ -12,6 +12,8 @@
 #include <string>
 #include <vector>
 
+#include "granflow/physics/gate_motion.hpp"
+
 namespace granflow {
 
 using Vec3 = std::array<double, 3>;
@@ -37,6 +39,10 @@ struct MaterialConfig {
   double density = 0.0;                      // kg/m^3 (> 0)
   double viscosity = 0.0;                    // Pa s (>= 0), Newtonian part
   std::map<std::string, double> parameters;  // model-specific extras, validated by the parser
+  // Regularisation of a non-Newtonian model (physics/rheology.hpp; unset: its defaults).
+  std::optional<double> strain_rate_floor;  // δ, 1/s (> 0)
+  std::optional<double> viscosity_min;      // η_min, Pa s (>= 0)
+  std::optional<double> viscosity_max;      // η_max, Pa s (>= η_min)
 };
 
 // Initial regions fill the heavy phase (gamma = 1) with `material`, in order; later regions win.
@@ -93,6 +99,15 @@ struct PhysicsConfig {
   std::string light_material;     // material of gamma = 0 (default: "air" if defined)
 };
 
+// The gate that holds the reservoir (on the low-x side) and releases it (§4.6): a thin wall in
+// the plane x = position (snapped to the nearest cell face) from its lower edge (the lip, at
+// z_min + gateLipHeight(motion, t)) up to the top of the domain. Two-phase solver only.
+struct GateConfig {
+  double position = 0.0;  // x of the gate, m (inside the domain)
+  GateMotion motion;      // lift law (eq 4.21)
+  int line = 0;           // line in the case file
+};
+
 struct CaseConfig {
   std::string source_path;  // file it was read from ("<string>" for in-memory text)
   std::string name;         // run folder name: [A-Za-z0-9_.-]+
@@ -107,6 +122,7 @@ struct CaseConfig {
   std::array<BoundaryConfig, 6> boundaries;
   OutputConfig output;
   SolverConfig solver;
+  std::optional<GateConfig> gate;
   // PETSc options per solver prefix, e.g. {"ns", "-ksp_type cg -pc_type hypre"}: each option is
   // applied as -ns_ksp_type cg ... unless the command line already sets it.
   std::map<std::string, std::string> solver_options;

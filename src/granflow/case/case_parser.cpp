@@ -202,9 +202,19 @@ MaterialConfig parseMaterial(const std::string& name, const Value& v) {
     material.viscosity = optionalNumber(map, "viscosity", 0.0, kNonNegative);
     return material;
   }
-  std::vector<std::string_view> allowed{"model", "density"};
+  std::vector<std::string_view> allowed{"model", "density", "strain_rate_floor", "viscosity_min",
+                                        "viscosity_max"};
   for (const auto& parameter : model->parameters) allowed.push_back(parameter.name);
   map.allowOnly(allowed);
+  Regularisation regularisation;
+  if (auto floor = map.find("strain_rate_floor"))
+    regularisation.strain_rate_floor = *(material.strain_rate_floor = toNumber(*floor, kPositive));
+  if (auto low = map.find("viscosity_min"))
+    regularisation.viscosity_min = *(material.viscosity_min = toNumber(*low, kNonNegative));
+  const auto high = map.find("viscosity_max");
+  if (high) regularisation.viscosity_max = *(material.viscosity_max = toNumber(*high, kPositive));
+  if (const std::string error = validationError(regularisation); !error.empty())
+    (high ? *high : v).fail(error);
   std::vector<double> values;
   for (const auto& parameter : model->parameters) {
     const double value = toNumber(map.require(std::string(parameter.name)));
@@ -442,9 +452,18 @@ constexpr std::string_view kOutputKeys[] = {
     "profile_times", "checkpoint_interval", "checkpoint_keep"};
 constexpr std::string_view kFieldNames[] = {"gamma", "velocity", "pressure", "density",
                                             "viscosity"};
-constexpr std::string_view kMonitorNames[] = {
-    "volume",          "kinetic_energy",    "front",       "gamma_min", "gamma_max",
-    "residual_height", "linear_iterations", "light_volume"};
+constexpr std::string_view kMonitorNames[] = {"volume",
+                                              "kinetic_energy",
+                                              "front",
+                                              "gamma_min",
+                                              "gamma_max",
+                                              "residual_height",
+                                              "linear_iterations",
+                                              "light_volume",
+                                              "pressure_iterations",
+                                              "viscous_diffusion_number",
+                                              "pressure_clipped_cells",
+                                              "gate_lip"};
 
 std::vector<std::string> toNameList(const Value& v, Names allowed) {
   std::vector<std::string> names;
@@ -589,6 +608,49 @@ SolverConfig parseSolver(const Value& v, int dimension) {
 }
 
 // ---------------------------------------------------------------------------------------------
+// gate
+
+struct GateKind {
+  std::string_view name;
+  GateMotion::Kind kind;
+};
+constexpr GateKind kGateKinds[] = {{"two_stage", GateMotion::TwoStage},
+                                   {"uniform", GateMotion::UniformSpeed},
+                                   {"instantaneous", GateMotion::Instantaneous}};
+constexpr std::string_view kGateKeys[] = {"position", "motion", "speed", "acceleration_time",
+                                          "start_time"};
+
+GateConfig parseGate(const Value& v, const GridConfig& grid, const SolverConfig& solver) {
+  const Map map(v);
+  map.allowOnly(kGateKeys);
+  if (solver.type != "two_phase") v.fail("a gate needs solver.type two_phase");
+  GateConfig gate;
+  gate.line = v.line;
+  const Value position = map.require("position");
+  gate.position = toNumber(position);
+  const double x_low = grid.origin[0], x_high = grid.origin[0] + grid.extent[0];
+  const double h = grid.extent[0] / grid.cells[0];
+  if (gate.position < x_low + h || gate.position > x_high - h)
+    position.fail("must lie inside the domain, at least one cell from its x sides (" +
+                  std::to_string(x_low + h) + " to " + std::to_string(x_high - h) + ")");
+  const Value motion = map.require("motion");
+  gate.motion.kind = toEntry(motion, kGateKinds).kind;
+  gate.motion.start_time = optionalNumber(map, "start_time", 0.0, kNonNegative);
+  const bool moving = gate.motion.kind != GateMotion::Instantaneous;
+  const bool accelerates = gate.motion.kind == GateMotion::TwoStage;
+  if (!moving)
+    for (const char* key : {"speed", "acceleration_time"})
+      if (auto extra = map.find(key))
+        extra->fail("an instantaneous gate has no " + std::string(key));
+  if (!accelerates)
+    if (auto extra = map.find("acceleration_time"))
+      extra->fail("only a two_stage gate has an acceleration_time");
+  if (moving) gate.motion.v0 = toNumber(map.require("speed"), kPositive);
+  if (accelerates) gate.motion.t0 = toNumber(map.require("acceleration_time"), kPositive);
+  return gate;
+}
+
+// ---------------------------------------------------------------------------------------------
 // solver_options
 
 constexpr std::string_view kOptionPrefixes[] = {"ns", "vof", "viscous", "richards", "porous"};
@@ -617,9 +679,9 @@ std::map<std::string, std::string> parseSolverOptions(const Value& v) {
 // ---------------------------------------------------------------------------------------------
 // the whole case
 
-constexpr std::string_view kTopKeys[] = {"name",    "description", "grid",          "time",
-                                         "physics", "materials",   "initial",       "boundaries",
-                                         "output",  "solver",      "solver_options"};
+constexpr std::string_view kTopKeys[] = {"name",    "description", "grid",           "time",
+                                         "physics", "materials",   "initial",        "boundaries",
+                                         "output",  "solver",      "solver_options", "gate"};
 
 int markLine(const YAML::Mark& mark) {
   return mark.line >= 0 ? mark.line + 1 : 0;
@@ -649,6 +711,7 @@ CaseConfig parseDocument(const YAML::Node& root, const std::string& file) {
     checkSolverMaterials(*solver, config);
   }
   config.solver_options = parseSolverOptions(section(top, "solver_options"));
+  if (auto gate = top.find("gate")) config.gate = parseGate(*gate, config.grid, config.solver);
   return config;
 }
 

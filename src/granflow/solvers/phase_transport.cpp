@@ -20,6 +20,11 @@ PhasePair phasePairOf(const CaseConfig& config) {
       for (const auto& parameter : info->parameters)
         values.push_back(heavy->second.parameters.at(std::string(parameter.name)));
       phases.heavy_rheology = makeRheologyModel(heavy->second.model, values);
+      const MaterialConfig& material = heavy->second;
+      if (material.strain_rate_floor)
+        phases.regularisation.strain_rate_floor = *material.strain_rate_floor;
+      if (material.viscosity_min) phases.regularisation.viscosity_min = *material.viscosity_min;
+      if (material.viscosity_max) phases.regularisation.viscosity_max = *material.viscosity_max;
     }
   }
   const auto light = config.materials.find(config.physics.light_material);

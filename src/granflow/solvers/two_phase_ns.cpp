@@ -42,6 +42,9 @@ TwoPhaseSolver::TwoPhaseSolver(const CaseConfig& config, FieldSet& fields)
     blocked_[slot] = std::make_unique<Field>(grid_, face, "blocked");
   }
   divergence_ = std::make_unique<Field>(grid_, Location::cell(), "divergence");
+  if (config.gate)
+    gate_face_ =
+        static_cast<int>(std::lround((config.gate->position - grid_.origin(0)) / grid_.spacing(0)));
   pressure_solver_ = std::make_unique<PressurePoisson>(grid_, boundaries_.sides, "ns_");
   viscous_solver_ = std::make_unique<ViscousDiffusion>(grid_, boundaries_.sides, "viscous_");
 }
@@ -58,8 +61,10 @@ std::vector<std::string> TwoPhaseSolver::stateFields() const {
 }
 
 void TwoPhaseSolver::attach(StagePipeline& pipeline) {
-  pipeline.add("properties", "phase_properties",
-               [this](const StepContext&) { updateProperties(); });
+  pipeline.add("properties", "phase_properties", [this](const StepContext& c) {
+    if (config_.gate) updateGate(c.time + c.dt);
+    updateProperties();
+  });
   pipeline.add("interface_advection", "vof_plic",
                [this](const StepContext& c) { advectInterface(c); });
   pipeline.add("momentum", "advection_gravity_viscous",
@@ -67,7 +72,8 @@ void TwoPhaseSolver::attach(StagePipeline& pipeline) {
   pipeline.add("projection", "pressure_poisson", [this](const StepContext& c) { project(c); });
 }
 
-void TwoPhaseSolver::prepare(double) {
+void TwoPhaseSolver::prepare(double time) {
+  if (config_.gate) updateGate(time);
   for (int a = 0; a < grid_.dimension(); ++a)
     enforceWallNormalVelocity(velocity(a), a, boundaries_);
   refreshVelocityGhosts();
@@ -92,6 +98,10 @@ double TwoPhaseSolver::stableDt(double cfl) const {
   }
   double dt = rate > 0.0 ? cfl / rate : config_.time.max_dt;
   if (g2 > 0.0) dt = std::min(dt, cfl * std::sqrt(h_min / std::sqrt(g2)));
+  // A moving gate: its lip crosses at most CFL cells per step while it is in the domain.
+  if (config_.gate && config_.gate->motion.kind != GateMotion::Instantaneous &&
+      gate_lip_ < grid_.cells(dim - 1) * grid_.spacing(dim - 1) && config_.gate->motion.v0 > 0.0)
+    dt = std::min(dt, cfl * grid_.spacing(dim - 1) / config_.gate->motion.v0);
   return dt;
 }
 
@@ -183,9 +193,7 @@ void TwoPhaseSolver::advanceMomentum(const StepContext& context) {
     auto momentum = advection_[slot]->readOwned();
     auto mass = mass_divergence_[slot]->readOwned();
     auto rho = old_face_density_[slot]->readOwned();
-    auto blocked = blocked_[slot]->readOwned();
     forEach(velocity(a).owned(), [&](int i, int j, int k) {
-      if (blocked(i, j, k) > 0.5) return;  // a gate holds
       if (!consistent) {
         u(i, j, k) -= context.dt * momentum(i, j, k);
         return;
@@ -199,18 +207,82 @@ void TwoPhaseSolver::advanceMomentum(const StepContext& context) {
   computeFaceDensities(face_density_);
   if (phases_.heavy_rheology || phases_.eta_heavy > 0.0 || phases_.eta_light > 0.0)
     applyViscosity(context.dt);
+  if (config_.gate) applyGateDrag(context.dt);
   // Gravity last, right before the projection that balances it: a fluid at rest then stays
   // exactly at rest (added before the viscous step, g Δt would shear against the side walls).
   for (int a = 0; a < dim; ++a) {
     const double g = gravity_[static_cast<std::size_t>(a)];
     if (g == 0.0) continue;
     auto u = velocity(a).writeOwned();
-    auto blocked = blocked_[static_cast<std::size_t>(a)]->readOwned();
-    forEach(velocity(a).owned(), [&](int i, int j, int k) {
-      if (blocked(i, j, k) <= 0.5) u(i, j, k) += context.dt * g;
-    });
+    forEach(velocity(a).owned(), [&](int i, int j, int k) { u(i, j, k) += context.dt * g; });
     enforceWallNormalVelocity(velocity(a), a, boundaries_);
   }
+  applyBlockedFaces();
+}
+
+void TwoPhaseSolver::applyBlockedFaces() {
+  for (int a = 0; a < grid_.dimension(); ++a) {
+    auto u = velocity(a).writeOwned();
+    auto blocked = blocked_[static_cast<std::size_t>(a)]->readOwned();
+    forEach(velocity(a).owned(),
+            [&](int i, int j, int k) { u(i, j, k) *= 1.0 - blocked(i, j, k); });
+  }
+}
+
+void TwoPhaseSolver::updateGate(double time) {
+  const int vertical = grid_.dimension() - 1;
+  const double h = grid_.spacing(vertical), bed = grid_.origin(vertical);
+  gate_lip_ = gateLipHeight(config_.gate->motion, time);
+  gate_lip_velocity_ = gateLipVelocity(config_.gate->motion, time);
+  Field& cover = *blocked_[0];
+  auto b = cover.writeOwned();
+  forEach(cover.owned(), [&](int i, int j, int k) {
+    const int row = vertical == 1 ? j : k;
+    const double face_low = bed + row * h;
+    b(i, j, k) = i == gate_face_ ? coveredFraction(bed + gate_lip_, face_low, face_low + h) : 0.0;
+  });
+}
+
+void TwoPhaseSolver::applyGateDrag(double dt) {
+  const int dim = grid_.dimension(), vertical = dim - 1;
+  const double hx = grid_.spacing(0), hz = grid_.spacing(vertical), bed = grid_.origin(vertical);
+  const int column = gate_face_ - 1;  // the cells touching the gate's upstream face
+  Field& gamma = fields_.get("gamma");
+  Field& pressure = fields_.get("pressure");
+  for (Field* f : {&gamma, &pressure}) {
+    f->updateGhosts();
+    extrapolateBoundaryGhosts(*f);
+  }
+  auto g = gamma.readGhosted();
+  auto p = pressure.readGhosted();
+  auto rho = face_density_[static_cast<std::size_t>(vertical)]->readOwned();
+  Field& w_field = velocity(vertical);
+  auto w = w_field.writeOwned();
+  const int top = grid_.cells(vertical);
+  forEach(w_field.owned(), [&](int i, int j, int k) {
+    const int row = vertical == 1 ? j : k;
+    if (i != column || row == 0 || row == top) return;  // wall faces stay as they are
+    const double z = bed + row * hz;
+    const double cover = coveredFraction(bed + gate_lip_, z - 0.5 * hz, z + 0.5 * hz);
+    if (cover <= 0.0) return;
+    auto face_mean = [&](const auto& view) {
+      return vertical == 1 ? 0.5 * (view(i, j - 1, k) + view(i, j, k))
+                           : 0.5 * (view(i, j, k - 1) + view(i, j, k));
+    };
+    // The wall's viscosity at the wall's own shear rate |v_gate − w|/(h/2): a frictional heavy
+    // phase then carries at most its yield stress μ p along the gate (it slides against the
+    // gate rather than being lifted as a block), a Newtonian one its η.
+    const double wall_shear = std::abs(gate_lip_velocity_ - w(i, j, k)) / (0.5 * hx);
+    double eta_heavy = phases_.eta_heavy;
+    if (phases_.heavy_rheology)
+      eta_heavy =
+          effectiveViscosity(*phases_.heavy_rheology, {wall_shear, face_mean(p), 0.0, face_mean(g)},
+                             phases_.regularisation)
+              .eta;
+    const double eta_face = mixtureViscosity(face_mean(g), eta_heavy, phases_.eta_light);
+    const double coupling = cover * dt * 2.0 * eta_face / (rho(i, j, k) * hx * hx);
+    w(i, j, k) = (w(i, j, k) + coupling * gate_lip_velocity_) / (1.0 + coupling);
+  });
 }
 
 void TwoPhaseSolver::applyViscosity(double dt) {
@@ -246,9 +318,7 @@ void TwoPhaseSolver::applyViscosity(double dt) {
       auto velocity_owned = velocity(a).writeOwned();
       auto force = advection_[slot]->readOwned();
       auto rho = face_density_[slot]->readOwned();
-      auto blocked = blocked_[slot]->readOwned();
       forEach(velocity(a).owned(), [&](int i, int j, int k) {
-        if (blocked(i, j, k) > 0.5) return;
         velocity_owned(i, j, k) += dt * force(i, j, k) / rho(i, j, k);
       });
     }
@@ -279,7 +349,7 @@ void TwoPhaseSolver::project(const StepContext& context) {
       auto rho = face_density_[slot]->readOwned();
       auto blocked = blocked_[slot]->readOwned();
       forEach(beta_[slot]->owned(), [&](int i, int j, int k) {
-        b(i, j, k) = blocked(i, j, k) > 0.5 ? 0.0 : context.dt / rho(i, j, k);
+        b(i, j, k) = (1.0 - blocked(i, j, k)) * context.dt / rho(i, j, k);
       });
     }
     beta[slot] = beta_[slot].get();
@@ -300,6 +370,9 @@ std::optional<double> TwoPhaseSolver::monitor(const std::string& name) const {
     return static_cast<double>(last_pressure_iterations_ + last_viscous_iterations_);
   if (name == "pressure_iterations") return static_cast<double>(last_pressure_iterations_);
   if (name == "viscous_diffusion_number") return last_diffusion_number_;
+  if (name == "gate_lip" && config_.gate)
+    return std::min(gate_lip_, grid_.cells(grid_.dimension() - 1) *
+                                   grid_.spacing(grid_.dimension() - 1));  // capped once clear
   if (name == "pressure_clipped_cells")
     return static_cast<double>(last_property_stats_.pressure_clipped);
   return std::nullopt;

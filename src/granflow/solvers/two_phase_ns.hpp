@@ -57,8 +57,13 @@ class TwoPhaseSolver : public Solver {
   void advanceMomentum(const StepContext& context);
   void project(const StepContext& context);
 
-  // Internal blocked faces (a gate): 1 blocks the face normal to `axis`. Between steps.
+  // Internal blocked faces (a gate): the covered fraction b in [0, 1] of each face normal to
+  // `axis` (1 = a wall). The flux through a face is scaled by its open fraction 1 − b, in the
+  // predicted velocity and in the projection's coefficient. Set between steps, or by the case's
+  // gate (updateGate) at every step.
   Field& blockedFaces(int axis) { return *blocked_[static_cast<std::size_t>(axis)]; }
+  // The case's gate at time t: covered fractions of its faces from the lip height (eq 4.21).
+  void updateGate(double time);
   void refreshVelocityGhosts();
 
  private:
@@ -69,6 +74,11 @@ class TwoPhaseSolver : public Solver {
   // ρ_f (u** − u*)/Δt = ∇·(η (∇u + ∇uᵀ)): explicit when the diffusion number is far below
   // forward Euler's bound (≤ kExplicitViscosityLimit), else the implicit solve.
   void applyViscosity(double dt);
+  // No-slip on the gate's upstream face: the vertical velocity of the cells touching it relaxes
+  // implicitly to the lip's velocity through the wall shear η (v_gate − w)/(h/2).
+  void applyGateDrag(double dt);
+  // u ← (1 − b) u on every partly or fully blocked face.
+  void applyBlockedFaces();
   static constexpr double kExplicitViscosityLimit = 0.1;
 
   const CaseConfig& config_;
@@ -86,6 +96,9 @@ class TwoPhaseSolver : public Solver {
   int last_pressure_iterations_ = 0, last_viscous_iterations_ = 0;
   double last_diffusion_number_ = 0.0;
   PropertyStats last_property_stats_;
+  // The gate (config_.gate): index of its x-face, lip height above the bed and lip speed.
+  int gate_face_ = -1;
+  double gate_lip_ = 0.0, gate_lip_velocity_ = 0.0;
 };
 
 }  // namespace granflow

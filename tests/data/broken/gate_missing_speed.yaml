@@ -1,0 +1,20 @@
+# expect: gate.speed: missing required key
+# expect-line: 17
+name: broken
+grid:
+  extent: [1.0, 1.0]
+  cells: [10, 10]
+time:
+  end: 1.0
+materials:
+  sand: {model: constant_friction, density: 1500, friction_angle_deg: 30}
+  air: {density: 1.0}
+initial:
+  regions:
+    - {type: box, material: sand, min: [0, 0], max: [0.5, 0.5]}
+solver:
+  type: two_phase
+gate:
+  position: 0.5
+  motion: two_stage
+  acceleration_time: 0.01

@@ -8,7 +8,9 @@
 //   - a gate of blocked faces holds a water column: no flux through it after 0.2 s;
 //   - the case file's gate (issue 4): a closed gate holds a granular column at rest, the lip
 //     follows eq 4.21, the upstream face drags the grains upward (no faster than the lip),
-//     grains pass once it opens, and the volume is conserved.
+//     grains pass once it opens, and the volume is conserved;
+//   - Coulomb slip: a frictional layer on a 20° slope slides as a block with the acceleration
+//     g (sin θ − μ_bed cos θ) (within 1 %) when μ_bed < tan θ, and stays put when μ_bed > tan θ.
 // Prints "N passed, M failed"; exits non-zero on any failure.
 
 #include <petscsys.h>
@@ -21,6 +23,7 @@
 #include <vector>
 
 #include "granflow/case/case_parser.hpp"
+#include "granflow/physics/rheology.hpp"
 #include "granflow/sim/diagnostics.hpp"
 #include "granflow/sim/simulation.hpp"
 #include "granflow/solvers/two_phase_ns.hpp"
@@ -304,6 +307,65 @@ void granularGate() {
          line);
 }
 
+// Mean x velocity of the heavy phase, Σ γ u / Σ γ, after sliding for `end` s on a slope of
+// 20° with bed friction `bed_friction`; also its max |u| anywhere in the heavy phase.
+std::pair<double, double> slidingLayer(double bed_friction, double end) {
+  const RunOptions options = scratchRun("gf_slide");
+  const double theta = 20.0 * M_PI / 180.0;
+  char text[900];
+  std::snprintf(text, sizeof text,
+                "name: slide\ngrid: {extent: [0.1, 0.1], cells: [10, 20]}\n"
+                "time: {end: %.17g, cfl: 0.5, max_dt: 5.0e-4}\n"
+                "physics: {gravity: [%.17g, %.17g]}\n"
+                "materials: {sand: {model: constant_friction, density: 1500, friction_angle_deg: "
+                "35}, air: {density: 1.0, viscosity: 1.8e-5}}\n"
+                "initial: {regions: [{type: box, material: sand, min: [0, 0], max: [0.1, 0.05]}]}\n"
+                "boundaries: {x_min: periodic, x_max: periodic, z_max: open, z_min: {type: "
+                "coulomb_slip, friction_coefficient: %.17g}}\n"
+                "output: {fields: [gamma], monitors: [volume]}\nsolver: {type: two_phase}\n",
+                end, 9.81 * std::sin(theta), -9.81 * std::cos(theta), bed_friction);
+  Simulation sim(PETSC_COMM_WORLD, parseCase(text, "slide.yaml"), options);
+  sim.initialise();
+  while (!sim.finished()) sim.step();
+  sim.finish();
+  double momentum = 0.0, mass = 0.0, fastest = 0.0;
+  {
+    const Field& gamma = sim.fields().get("gamma");
+    const Field& u = sim.fields().get("velocity_x");
+    auto g = gamma.readOwned();
+    auto v = u.readOwned();
+    forEach(gamma.owned(), [&](int i, int j, int k) {
+      if (g(i, j, k) < 0.5) return;
+      momentum += g(i, j, k) * v(i, j, k);  // the cell's low face (periodic: all faces alike)
+      mass += g(i, j, k);
+      fastest = std::max(fastest, std::abs(v(i, j, k)));
+    });
+  }
+  return {sim.grid().sum(momentum) / sim.grid().sum(mass), sim.grid().max(fastest)};
+}
+
+void coulombSlip() {
+  const double theta = 20.0 * M_PI / 180.0, end = 0.2;
+  const double expected = 9.81 * (std::sin(theta) - 0.2 * std::cos(theta)) * end;
+  const auto [sliding, sliding_max] = slidingLayer(0.2, end);
+  const auto [stuck_mean, stuck] = slidingLayer(0.5, end);
+  // Held, the layer ends each step with the velocity of that step's gravity kick g sin θ Δt
+  // (gravity is added after the viscous step) plus the creep of the capped grains,
+  // ρ g sin θ H² / η_max (physics/rheology.hpp), and no more: it does not accelerate.
+  const double kick = 9.81 * std::sin(theta) * 5.0e-4 +
+                      creepVelocityScale(1500.0, 9.81 * std::sin(theta), 0.05,
+                                         kDefaultViscosityMax);
+  char line[300];
+  std::snprintf(line, sizeof line,
+                "Coulomb slip: mu_bed 0.2 block speed %.5f m/s vs g (sin - mu cos) t = %.5f "
+                "(error %.2f %%, <= 1 %%); mu_bed 0.5 max |u| %.3e m/s (<= kick + creep %.3e)",
+                sliding, expected, 100.0 * std::abs(sliding - expected) / expected, stuck,
+                kick);
+  expect(std::abs(sliding - expected) <= 0.01 * expected && stuck <= kick, line);
+  (void)sliding_max;
+  (void)stuck_mean;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -319,6 +381,7 @@ int main(int argc, char** argv) {
     granularColumn();
     gateHoldsWater();
     granularGate();
+    coulombSlip();
     int rank = 0;
     MPI_Comm_rank(PETSC_COMM_WORLD, &rank);
     if (rank == 0) {

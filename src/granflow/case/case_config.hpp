@@ -62,6 +62,9 @@ struct RegionConfig {
 enum class BoundaryKind { NoSlipWall, FreeSlipWall, Open, Periodic };
 struct BoundaryConfig {
   BoundaryKind kind = BoundaryKind::NoSlipWall;
+  // Coulomb slip (physics/bed_friction.hpp): a no-slip wall that lets the heavy phase slide once
+  // the wall shear stress reaches friction_coefficient × normal stress. Two-phase solver only.
+  std::optional<double> friction_coefficient;
 };
 
 struct OutputConfig {

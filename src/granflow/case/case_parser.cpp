@@ -410,7 +410,9 @@ struct BoundaryChoice {
 constexpr BoundaryChoice kBoundaryKinds[] = {{"no_slip", BoundaryKind::NoSlipWall},
                                              {"free_slip", BoundaryKind::FreeSlipWall},
                                              {"open", BoundaryKind::Open},
-                                             {"periodic", BoundaryKind::Periodic}};
+                                             {"periodic", BoundaryKind::Periodic},
+                                             // only in its map form (parseBoundaries)
+                                             {"coulomb_slip", BoundaryKind::NoSlipWall}};
 
 // Periodicity couples opposite sides, so both must say so.
 void checkPeriodicPairs(const Map& map, const std::array<BoundaryConfig, 6>& boundaries,
@@ -437,9 +439,27 @@ std::array<BoundaryConfig, 6> parseBoundaries(const Value& v, int dimension) {
   map.allowOnly(dimension == 2 ? Names(kSideNames2d) : Names(kSideNames3d));
 
   std::array<BoundaryConfig, 6> boundaries;
-  for (const Side& side : kSides)
-    if (auto value = map.find(side.name))
+  for (const Side& side : kSides) {
+    const auto value = map.find(side.name);
+    if (!value) continue;
+    if (!value->node.IsMap()) {
+      if (value->node.IsScalar() && value->node.Scalar() == "coulomb_slip")
+        value->fail(
+            "coulomb_slip needs its friction: write {type: coulomb_slip, "
+            "friction_coefficient: mu}");
       boundaries[side.index].kind = toEntry(*value, kBoundaryKinds).kind;
+      continue;
+    }
+    // {type: coulomb_slip, friction_coefficient: mu}: a no-slip wall limited by friction.
+    const Map wall(*value);
+    constexpr std::string_view kCoulombKeys[] = {"type", "friction_coefficient"};
+    wall.allowOnly(kCoulombKeys);
+    constexpr std::string_view kCoulombType[] = {"coulomb_slip"};
+    toChoice(wall.require("type"), kCoulombType);
+    boundaries[side.index].kind = BoundaryKind::NoSlipWall;
+    boundaries[side.index].friction_coefficient =
+        toNumber(wall.require("friction_coefficient"), kNonNegative);
+  }
   checkPeriodicPairs(map, boundaries, dimension);
   return boundaries;
 }
@@ -712,6 +732,11 @@ CaseConfig parseDocument(const YAML::Node& root, const std::string& file) {
   }
   config.solver_options = parseSolverOptions(section(top, "solver_options"));
   if (auto gate = top.find("gate")) config.gate = parseGate(*gate, config.grid, config.solver);
+  for (const Side& side : kSides)
+    if (config.boundaries[side.index].friction_coefficient && config.solver.type != "two_phase")
+      Map(section(top, "boundaries"))
+          .require(side.name)
+          .fail("coulomb_slip needs solver.type two_phase");
   return config;
 }
 

@@ -1,5 +1,6 @@
 #include "granflow/numerics/strain_rate.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 #include <string>
@@ -55,8 +56,23 @@ inline double edgeShear(const ConstFieldView& ua, const ConstFieldView& ub, int 
 }  // namespace
 
 void strainRateNorm(int dimension, const std::array<double, 3>& spacing, const IndexBox& cells,
-                    const std::array<ConstFieldView, 3>& velocity, FieldView norm) {
+                    const std::array<ConstFieldView, 3>& velocity, FieldView norm,
+                    const ConstFieldView* heavy_fraction) {
   checkInputs(dimension, spacing, cells, velocity, norm);
+  if (heavy_fraction && cells.count() > 0) {
+    const Index lo{cells.lo[0] - 1, cells.lo[1] - 1, dimension == 3 ? cells.lo[2] - 1 : 0};
+    const Index hi{cells.hi(0), cells.hi(1), dimension == 3 ? cells.hi(2) : 0};
+    if (heavy_fraction->data() == nullptr || !covers(heavy_fraction->storage(), lo, hi))
+      throw std::invalid_argument("strainRateNorm: the volume fraction needs one ghost layer");
+  }
+  // Weight of the edge n in the (a, b) plane from the smallest volume fraction of its four cells.
+  auto edgeWeight = [&](int a, int b, const Index& n) {
+    const ConstFieldView& g = *heavy_fraction;
+    const Index na = shifted(n, a, -1), nb = shifted(n, b, -1);
+    const double smallest =
+        std::min(std::min(at(g, n), at(g, na)), std::min(at(g, nb), at(g, shifted(na, b, -1))));
+    return std::max(0.0, 2.0 * smallest - 1.0);
+  };
   forEach(cells, [&](int i, int j, int k) {
     const Index c{i, j, k};
     double normal = 0.0;  // Σ_a D_aa²
@@ -75,7 +91,18 @@ void strainRateNorm(int dimension, const std::array<double, 3>& spacing, const I
         const double d10 = edgeShear(ua, ub, a, b, ha, hb, shifted(c, a, 1));
         const double d01 = edgeShear(ua, ub, a, b, ha, hb, shifted(c, b, 1));
         const double d11 = edgeShear(ua, ub, a, b, ha, hb, shifted(shifted(c, a, 1), b, 1));
-        shear += 0.25 * (d00 * d00 + d10 * d10 + d01 * d01 + d11 * d11);
+        if (!heavy_fraction) {
+          shear += 0.25 * (d00 * d00 + d10 * d10 + d01 * d01 + d11 * d11);
+          continue;
+        }
+        const double w00 = edgeWeight(a, b, c), w10 = edgeWeight(a, b, shifted(c, a, 1));
+        const double w01 = edgeWeight(a, b, shifted(c, b, 1));
+        const double w11 = edgeWeight(a, b, shifted(shifted(c, a, 1), b, 1));
+        const double weights = w00 + w10 + w01 + w11;
+        shear +=
+            weights > 0.0
+                ? (w00 * d00 * d00 + w10 * d10 * d10 + w01 * d01 * d01 + w11 * d11 * d11) / weights
+                : 0.25 * (d00 * d00 + d10 * d10 + d01 * d01 + d11 * d11);
       }
     }
     norm(i, j, k) = std::sqrt(2.0 * normal + 4.0 * shear);

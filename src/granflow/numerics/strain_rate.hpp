@@ -49,7 +49,17 @@ namespace granflow {
 // norm(c) = ‖D‖(c) for every cell c of `cells` (1/s), spacing in m, velocities in m/s.
 // Throws std::invalid_argument if dimension is not 2 or 3, a spacing is not positive, or a
 // velocity view (or `norm`) does not cover the stencil above.
+//
+// heavy_fraction (optional, a ghosted cell view of γ with one ghost layer): the strain rate of
+// the heavy phase. Each edge's D_ab² is then weighted by the heavy fraction around the edge,
+//   ¼ Σ_n D_ab(n)²  →  Σ_n w_n D_ab(n)² / Σ_n w_n,   w_n = max(0, 2 min γ − 1)
+// (min over the edge's four cells: an edge touching a cell that is mostly light does not count)
+// (the plain average where all four weights are 0), so that the shear of the light phase over
+// the interface (air streaming over a granular surface) does not count as shear of the grains
+// in the cells under it: unweighted, it lowers η = μ p/‖D‖ of the top grain cells and lets the
+// air's shear yield a surface layer that is below its yield stress.
 void strainRateNorm(int dimension, const std::array<double, 3>& spacing, const IndexBox& cells,
-                    const std::array<ConstFieldView, 3>& velocity, FieldView norm);
+                    const std::array<ConstFieldView, 3>& velocity, FieldView norm,
+                    const ConstFieldView* heavy_fraction = nullptr);
 
 }  // namespace granflow

@@ -145,6 +145,15 @@ void ViscousDiffusion::setWallVelocity(int side, std::array<double, 3> velocity)
   wall_velocity_[static_cast<std::size_t>(side)] = velocity;
 }
 
+void ViscousDiffusion::setWallViscosityCap(int side, std::array<const Field*, 3> cap) {
+  if (side < 0 || side >= 6) throw std::out_of_range("ViscousDiffusion: side out of range");
+  for (int a = 0; a < 3; ++a)
+    if (cap[static_cast<std::size_t>(a)] &&
+        cap[static_cast<std::size_t>(a)]->location() != Location::faceNormalTo(a))
+      throw std::invalid_argument("ViscousDiffusion: wall viscosity cap at the wrong place");
+  wall_viscosity_cap_[static_cast<std::size_t>(side)] = cap;
+}
+
 // Ghosts of u*_c outside non-periodic sides. Tangential (the component's points along the axis
 // are cell centres): mirrored about the wall, ghost = -inside + 2 U_wall (no-slip) or +inside
 // (free-slip, open). Normal (the axis is the component's own): a copy of the boundary face, which
@@ -274,6 +283,11 @@ double ViscousDiffusion::assemble(int a, double dt, bool explicit_transpose, con
     return t;
   };
 
+  // Friction caps of the wall edges of this component, by side.
+  std::array<std::optional<Field::Access<const double>>, 6> wall_caps;
+  for (std::size_t s = 0; s < 6; ++s)
+    if (const Field* cap = wall_viscosity_cap_[s][sa]) wall_caps[s].emplace(cap->readOwned());
+
   PetscScalar* rhs_data = nullptr;
   GF_PETSC(VecGetArray(comp.rhs, &rhs_data));
   const FieldView rhs(rhs_data, grid.owned(where));
@@ -317,6 +331,10 @@ double ViscousDiffusion::assemble(int a, double dt, bool explicit_transpose, con
           if (b == a) continue;
           const int wall_side = sideOf(b, side > 0, dim);
           if (sides_[static_cast<std::size_t>(wall_side)] == BoundaryKind::NoSlipWall) {
+            if (wall_caps[static_cast<std::size_t>(wall_side)])
+              coupling = std::min(coupling,
+                                  value(wall_caps[static_cast<std::size_t>(wall_side)]->view(), f) *
+                                      inverse_h2[sb]);
             diagonal += 2.0 * coupling;
             right += 2.0 * coupling * wall_velocity_[static_cast<std::size_t>(wall_side)][sa];
           }

@@ -75,6 +75,13 @@ class ViscousDiffusion {
   // components are used, by no-slip sides (the normal one is the boundary faces' given value).
   void setWallVelocity(int side, std::array<double, 3> velocity);
 
+  // Friction-limited no-slip side `side`: the viscosity of the wall edge of each tangential face
+  // next to it is min(its edge viscosity, cap[a] at that face), so the wall shear stress is at
+  // most cap (u − U_wall)/(h/2) (a Coulomb bed: the solver sets cap = μ_bed σ_n / shear rate).
+  // cap[a] is a face field normal to a (a tangential to the side; only the faces next to the
+  // side are read) that must outlive the solves; {} removes the cap.
+  void setWallViscosityCap(int side, std::array<const Field*, 3> cap);
+
   // One implicit step (*): velocity[a] holds u*_a on entry and u**_a on return (owned values; its
   // ghosts are not touched). rho_faces[a] and velocity[a] (and blocked[a] if given) are face
   // fields normal to a, for a < dimension. Returns the KSP iterations summed over components;
@@ -111,6 +118,7 @@ class ViscousDiffusion {
   std::array<BoundaryKind, 6> sides_;
   std::string prefix_;
   std::array<std::array<double, 3>, 6> wall_velocity_{};
+  std::array<std::array<const Field*, 3>, 6> wall_viscosity_cap_{};
   std::array<Component, 3> components_{};
   Field eta_;          // cell viscosity with ghosts
   Field inverse_eta_;  // 1 / eta (+inf where eta = 0), for the harmonic edge means

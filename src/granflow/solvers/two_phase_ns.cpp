@@ -8,9 +8,19 @@
 #include "granflow/numerics/projection.hpp"
 #include "granflow/numerics/strain_rate.hpp"
 #include "granflow/numerics/viscous_stress.hpp"
+#include "granflow/physics/bed_friction.hpp"
 #include "granflow/physics/phase_properties.hpp"
+#include "granflow/util/petsc_error.hpp"
 
 namespace granflow {
+
+namespace {
+// Grid axis normal to side `side` (0 x_min ... 5 z_min; the vertical is the last grid axis).
+int wallAxis(int side, int dimension) {
+  const int physical = side / 2;
+  return physical == 2 ? dimension - 1 : physical;
+}
+}  // namespace
 
 TwoPhaseSolver::TwoPhaseSolver(const CaseConfig& config, FieldSet& fields)
     : config_(config),
@@ -47,6 +57,18 @@ TwoPhaseSolver::TwoPhaseSolver(const CaseConfig& config, FieldSet& fields)
         static_cast<int>(std::lround((config.gate->position - grid_.origin(0)) / grid_.spacing(0)));
   pressure_solver_ = std::make_unique<PressurePoisson>(grid_, boundaries_.sides, "ns_");
   viscous_solver_ = std::make_unique<ViscousDiffusion>(grid_, boundaries_.sides, "viscous_");
+  for (int side = 0; side < 6; ++side) {
+    if (!config.boundaries[static_cast<std::size_t>(side)].friction_coefficient) continue;
+    const int normal = wallAxis(side, dim);
+    std::array<const Field*, 3> caps{nullptr, nullptr, nullptr};
+    for (int a = 0; a < dim; ++a) {
+      if (a == normal) continue;
+      auto& cap = wall_viscosity_cap_[static_cast<std::size_t>(side)][static_cast<std::size_t>(a)];
+      cap = std::make_unique<Field>(grid_, Location::faceNormalTo(a), "wall_viscosity_cap");
+      caps[static_cast<std::size_t>(a)] = cap.get();
+    }
+    viscous_solver_->setWallViscosityCap(side, caps);
+  }
 }
 
 TwoPhaseSolver::~TwoPhaseSolver() = default;
@@ -77,7 +99,38 @@ void TwoPhaseSolver::prepare(double time) {
   for (int a = 0; a < grid_.dimension(); ++a)
     enforceWallNormalVelocity(velocity(a), a, boundaries_);
   refreshVelocityGhosts();
+  if (phases_.heavy_rheology) initialisePressure();
   updateProperties();
+}
+
+void TwoPhaseSolver::initialisePressure() {
+  // Only a fresh start: a restart (or a user's program) brings its own pressure.
+  Field& pressure = fields_.get("pressure");
+  double norm = 0.0;
+  GF_PETSC(VecNorm(pressure.global(), NORM_INFINITY, &norm));
+  if (norm != 0.0) return;
+  // The pressure that balances gravity in the initial state: project uⁿ + τ g (τ = 1 s; p does
+  // not depend on it) and keep p, not the velocity.
+  const int dim = grid_.dimension();
+  std::array<std::unique_ptr<Field>, 3> saved;
+  for (int a = 0; a < dim; ++a) {
+    saved[static_cast<std::size_t>(a)] =
+        std::make_unique<Field>(grid_, Location::faceNormalTo(a), "saved_velocity");
+    saved[static_cast<std::size_t>(a)]->copyFrom(velocity(a));
+  }
+  updateCellProperties();
+  computeFaceDensities(face_density_);
+  const StepContext unit{0.0, 1.0, 0};
+  for (int a = 0; a < dim; ++a) {
+    const double g = gravity_[static_cast<std::size_t>(a)];
+    auto u = velocity(a).writeOwned();
+    forEach(velocity(a).owned(), [&](int i, int j, int k) { u(i, j, k) += g; });
+  }
+  for (int a = 0; a < dim; ++a) enforceWallNormalVelocity(velocity(a), a, boundaries_);
+  applyBlockedFaces();
+  project(unit);
+  for (int a = 0; a < dim; ++a) velocity(a).copyFrom(*saved[static_cast<std::size_t>(a)]);
+  refreshVelocityGhosts();
 }
 
 void TwoPhaseSolver::refreshVelocityGhosts() {
@@ -123,12 +176,28 @@ void TwoPhaseSolver::updateCellProperties() {
   }
   // A granular heavy phase: η from ‖D‖ of uⁿ (ghosts fresh after the last projection) and pⁿ.
   Field& strain_rate = fields_.get("strain_rate");
+  // At a Coulomb-slip wall the slip is a jump at the wall, not a shear of the material next to
+  // it: the strain rate sees those walls as free-slip (zero wall shear). Restored below.
+  if (hasWallFriction()) {
+    VelocityBoundaries material = boundaries_;
+    for (int side = 0; side < 6; ++side)
+      if (config_.boundaries[static_cast<std::size_t>(side)].friction_coefficient)
+        material.sides[static_cast<std::size_t>(side)] = BoundaryKind::FreeSlipWall;
+    for (int a = 0; a < grid_.dimension(); ++a) fillVelocityGhosts(velocity(a), a, material);
+  }
   {
+    Field& gamma = fields_.get("gamma");
+    gamma.updateGhosts();
+    extrapolateBoundaryGhosts(gamma);
+    auto g = gamma.readGhosted();
+    const ConstFieldView heavy = g.view();
     const GhostedVelocity u(fields_);
     auto out = strain_rate.writeOwned();
     strainRateNorm(grid_.dimension(), {grid_.spacing(0), grid_.spacing(1), grid_.spacing(2)},
-                   grid_.ownedCells(), u.views(), out.view());
+                   grid_.ownedCells(), u.views(), out.view(), &heavy);
   }
+  if (hasWallFriction())
+    for (int a = 0; a < grid_.dimension(); ++a) fillVelocityGhosts(velocity(a), a, boundaries_);
   last_property_stats_ =
       updatePhaseProperties(fields_.get("gamma"), phases_, fields_.get("density"),
                             fields_.get("viscosity"), &strain_rate, &fields_.get("pressure"));
@@ -165,6 +234,8 @@ void TwoPhaseSolver::computeFaceDensities(FaceFields& target) {
 }
 
 void TwoPhaseSolver::advanceMomentum(const StepContext& context) {
+  // The Coulomb caps from uⁿ: a wall that holds stays no-slip for this step.
+  if (hasWallFriction()) updateWallFriction(context.dt);
   const int dim = grid_.dimension();
   const std::array<double, 3> spacing{grid_.spacing(0), grid_.spacing(1), grid_.spacing(2)};
   // Advection terms of all components from uⁿ (and ρ_fⁿ) before any component changes.
@@ -209,7 +280,11 @@ void TwoPhaseSolver::advanceMomentum(const StepContext& context) {
     applyViscosity(context.dt);
   if (config_.gate) applyGateDrag(context.dt);
   // Gravity last, right before the projection that balances it: a fluid at rest then stays
-  // exactly at rest (added before the viscous step, g Δt would shear against the side walls).
+  // exactly at rest. (Before the viscous step, g Δt would shear against the side walls, and its
+  // non-solenoidal part would feed the explicit transposed stress, which is unstable at the
+  // granular viscosity cap. The price: weight that no pressure balances, along a slope, reaches
+  // the viscous stresses one step late, so a deposit at rest on a slope keeps the velocity
+  // g sin θ Δt at the end of each step: a creep of order Δt.)
   for (int a = 0; a < dim; ++a) {
     const double g = gravity_[static_cast<std::size_t>(a)];
     if (g == 0.0) continue;
@@ -218,6 +293,18 @@ void TwoPhaseSolver::advanceMomentum(const StepContext& context) {
     enforceWallNormalVelocity(velocity(a), a, boundaries_);
   }
   applyBlockedFaces();
+}
+
+void TwoPhaseSolver::updateProjectionCoefficients(double dt) {
+  for (int a = 0; a < grid_.dimension(); ++a) {
+    const auto slot = static_cast<std::size_t>(a);
+    auto b = beta_[slot]->writeOwned();
+    auto rho = face_density_[slot]->readOwned();
+    auto blocked = blocked_[slot]->readOwned();
+    forEach(beta_[slot]->owned(), [&](int i, int j, int k) {
+      b(i, j, k) = (1.0 - blocked(i, j, k)) * dt / rho(i, j, k);
+    });
+  }
 }
 
 void TwoPhaseSolver::applyBlockedFaces() {
@@ -302,7 +389,8 @@ void TwoPhaseSolver::applyViscosity(double dt) {
   }
   last_diffusion_number_ = grid_.max(diffusion);
   refreshVelocityGhosts();
-  if (last_diffusion_number_ <= kExplicitViscosityLimit) {
+  // A Coulomb-slip wall lives in the implicit operator only.
+  if (last_diffusion_number_ <= kExplicitViscosityLimit && !hasWallFriction()) {
     // Far inside forward Euler's stability bound (water and air): explicit, no linear solve.
     {
       const GhostedVelocity u(fields_);
@@ -337,21 +425,75 @@ void TwoPhaseSolver::applyViscosity(double dt) {
   last_viscous_iterations_ = viscous_solver_->solve(dt, eta, rho, u, blocked, true);
 }
 
+bool TwoPhaseSolver::hasWallFriction() const {
+  for (const FaceFields& caps : wall_viscosity_cap_)
+    for (const auto& cap : caps)
+      if (cap) return true;
+  return false;
+}
+
+void TwoPhaseSolver::updateWallFriction(double dt) {
+  const int dim = grid_.dimension();
+  Field& pressure = fields_.get("pressure");
+  pressure.updateGhosts();
+  extrapolateBoundaryGhosts(pressure);
+  auto p = pressure.readGhosted();
+  for (int side = 0; side < 6; ++side) {
+    const auto s = static_cast<std::size_t>(side);
+    if (!config_.boundaries[s].friction_coefficient) continue;
+    const double friction = *config_.boundaries[s].friction_coefficient;
+    const int normal = wallAxis(side, dim);
+    const auto sn = static_cast<std::size_t>(normal);
+    const int row = side % 2 == 0 ? 0 : grid_.cells(normal) - 1;  // the cells touching the wall
+    const double distance = 0.5 * grid_.spacing(normal);
+    for (int a = 0; a < dim; ++a) {
+      const auto sa = static_cast<std::size_t>(a);
+      Field* cap_field = wall_viscosity_cap_[s][sa].get();
+      if (!cap_field) continue;
+      auto cap = cap_field->writeOwned();
+      auto u = velocity(a).readOwned();
+      const int faces = grid_.cells(a) + (grid_.periodic(a) ? 0 : 1);
+      forEach(cap_field->owned(), [&](int i, int j, int k) {
+        std::array<int, 3> f{i, j, k};
+        if (f[sn] != row) return;
+        // σ_n: the pressure on the wall, extrapolated linearly from the first two cell rows
+        // (second order; the wall-cell value is half a cell too shallow), averaged over the two
+        // cells the face lies between (one at a boundary).
+        std::array<int, 3> left = f, right = f;
+        left[sa] -= 1;
+        if (!grid_.periodic(a)) {
+          if (f[sa] == 0) left = right;
+          if (f[sa] == faces - 1) right = left;
+        }
+        const int inward = side % 2 == 0 ? 1 : -1;
+        auto wallPressure = [&](std::array<int, 3> cell) {
+          const double first = p(cell[0], cell[1], cell[2]);
+          if (grid_.cells(normal) < 2) return first;
+          cell[sn] += inward;
+          return 1.5 * first - 0.5 * p(cell[0], cell[1], cell[2]);
+        };
+        const double sigma = 0.5 * (wallPressure(left) + wallPressure(right));
+        // Gravity is added after the viscous step, so a block that the wall holds ends every
+        // step with uⁿ = g_a Δt exactly: that kick is not slip (the wall must see 0 and stay
+        // no-slip). A sliding block (uⁿ well away from the kick) uses uⁿ itself.
+        const double kick = dt * gravity_[sa];
+        const bool held = std::abs(u(i, j, k) - kick) < 0.5 * std::abs(kick);
+        const double slip = held ? u(i, j, k) - kick : u(i, j, k);
+        cap(i, j, k) = coulombWallViscosityCap(friction, sigma, slip, distance,
+                                               phases_.regularisation.strain_rate_floor);
+      });
+    }
+  }
+}
+
 void TwoPhaseSolver::project(const StepContext& context) {
   const int dim = grid_.dimension();
   std::array<const Field*, 3> beta{nullptr, nullptr, nullptr};
   std::array<Field*, 3> u{nullptr, nullptr, nullptr};
   std::array<const Field*, 3> u_read{nullptr, nullptr, nullptr};
+  updateProjectionCoefficients(context.dt);
   for (int a = 0; a < dim; ++a) {
     const auto slot = static_cast<std::size_t>(a);
-    {
-      auto b = beta_[slot]->writeOwned();
-      auto rho = face_density_[slot]->readOwned();
-      auto blocked = blocked_[slot]->readOwned();
-      forEach(beta_[slot]->owned(), [&](int i, int j, int k) {
-        b(i, j, k) = (1.0 - blocked(i, j, k)) * context.dt / rho(i, j, k);
-      });
-    }
     beta[slot] = beta_[slot].get();
     u[slot] = &velocity(a);
     u_read[slot] = &velocity(a);

@@ -74,11 +74,20 @@ class TwoPhaseSolver : public Solver {
   // ρ_f (u** − u*)/Δt = ∇·(η (∇u + ∇uᵀ)): explicit when the diffusion number is far below
   // forward Euler's bound (≤ kExplicitViscosityLimit), else the implicit solve.
   void applyViscosity(double dt);
+  // A granular phase needs p from its first step on (η = μ p/‖D‖): on a fresh start (p ≡ 0)
+  // the pressure that holds the initial state against gravity.
+  void initialisePressure();
   // No-slip on the gate's upstream face: the vertical velocity of the cells touching it relaxes
   // implicitly to the lip's velocity through the wall shear η (v_gate − w)/(h/2).
   void applyGateDrag(double dt);
+  // Coulomb-slip sides: the wall-edge viscosity caps μ_w p⁺ / (|u_t − g_t Δt|/(h/2)) from uⁿ
+  // and pⁿ (physics/bed_friction.hpp), for the implicit solve.
+  void updateWallFriction(double dt);
+  bool hasWallFriction() const;
   // u ← (1 − b) u on every partly or fully blocked face.
   void applyBlockedFaces();
+  // β_f = (1 − b_f) Δt / ρ_f of the projection (and of the predictor's −Δt ∇pⁿ/ρ_f).
+  void updateProjectionCoefficients(double dt);
   static constexpr double kExplicitViscosityLimit = 0.1;
 
   const CaseConfig& config_;
@@ -96,6 +105,8 @@ class TwoPhaseSolver : public Solver {
   int last_pressure_iterations_ = 0, last_viscous_iterations_ = 0;
   double last_diffusion_number_ = 0.0;
   PropertyStats last_property_stats_;
+  // Per side, per tangential axis: the cap fields of a Coulomb-slip wall (else null).
+  std::array<FaceFields, 6> wall_viscosity_cap_;
   // The gate (config_.gate): index of its x-face, lip height above the bed and lip speed.
   int gate_face_ = -1;
   double gate_lip_ = 0.0, gate_lip_velocity_ = 0.0;

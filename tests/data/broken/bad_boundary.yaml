@@ -1,4 +1,4 @@
-# expect: boundaries.x_min: unknown value 'sticky' (allowed: no_slip, free_slip, open, periodic)
+# expect: boundaries.x_min: unknown value 'sticky' (allowed: no_slip, free_slip, open, periodic, coulomb_slip)
 # expect-line: 12
 name: broken
 grid:

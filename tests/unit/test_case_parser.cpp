@@ -272,10 +272,11 @@ TEST(CaseParser, ErrorMessageFormat) {
   EXPECT_EQ(e.file(), "inline.yaml");
   EXPECT_EQ(e.line(), 8);
   EXPECT_EQ(e.key(), "boundaries.z_max");
-  EXPECT_EQ(e.problem(), "unknown value 'wet' (allowed: no_slip, free_slip, open, periodic)");
+  EXPECT_EQ(e.problem(),
+            "unknown value 'wet' (allowed: no_slip, free_slip, open, periodic, coulomb_slip)");
   EXPECT_STREQ(e.what(),
                "inline.yaml:8: boundaries.z_max: unknown value 'wet' (allowed: no_slip, "
-               "free_slip, open, periodic)");
+               "free_slip, open, periodic, coulomb_slip)");
 }
 
 TEST(CaseParser, WholeFileErrors) {
@@ -348,6 +349,30 @@ materials:
   EXPECT_DOUBLE_EQ(beads.parameters.at("mu_2"), 0.73);
   EXPECT_DOUBLE_EQ(beads.parameters.at("grain_diameter"), 0.7e-3);
   EXPECT_DOUBLE_EQ(config.materials.at("sand").parameters.at("friction_angle_deg"), 33.0);
+}
+
+TEST(CaseParser, CoulombSlipBoundary) {
+  const CaseConfig config = parseCase(
+      kMinimal2d +
+          "materials: {sand: {model: constant_friction, density: 1500, "
+          "friction_angle_deg: 30}, air: {density: 1.0}}\n"
+          "initial: {regions: [{type: box, material: sand, min: [0, 0], max: [1, 0.5]}]}\n"
+          "boundaries:\n  z_min: {type: coulomb_slip, friction_coefficient: 0.4}\n"
+          "solver: {type: two_phase}\n",
+      "inline.yaml");
+  ASSERT_TRUE(config.boundaries[kSideZMin].friction_coefficient.has_value());
+  EXPECT_EQ(*config.boundaries[kSideZMin].friction_coefficient, 0.4);
+  EXPECT_EQ(config.boundaries[kSideZMin].kind, BoundaryKind::NoSlipWall);
+  EXPECT_FALSE(config.boundaries[kSideZMax].friction_coefficient.has_value());
+  const CaseError bare = errorFor(kMinimal2d + "boundaries:\n  z_min: coulomb_slip\n");
+  EXPECT_EQ(bare.key(), "boundaries.z_min");
+  EXPECT_NE(bare.problem().find("friction_coefficient"), std::string::npos);
+  const CaseError negative = errorFor(
+      kMinimal2d + "boundaries:\n  z_min: {type: coulomb_slip, friction_coefficient: -1}\n");
+  EXPECT_EQ(negative.key(), "boundaries.z_min.friction_coefficient");
+  const CaseError advection = errorFor(
+      kMinimal2d + "boundaries:\n  z_min: {type: coulomb_slip, friction_coefficient: 0.4}\n");
+  EXPECT_EQ(advection.problem(), "coulomb_slip needs solver.type two_phase");
 }
 
 }  // namespace

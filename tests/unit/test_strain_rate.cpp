@@ -136,6 +136,30 @@ double linearFieldNorm(const std::array<std::array<double, 3>, 3>& A, int dimens
   return std::sqrt(2.0 * sum);
 }
 
+// Air streaming over grains: u_x = 0 in the grains (rows j < 5, γ = 1), u_x = S (z − z_i) above
+// (γ = 0). Unweighted, the top grain row sees the air's shear on its top edges; weighted by the
+// heavy fraction it is at rest, and rows away from the interface are unchanged.
+TEST(StrainRate, HeavyFractionIgnoresLightPhaseShear) {
+  const double h = 0.1, S = 10.0, z_interface = 0.5;
+  MacData d(2, {h, h, 1.0}, box2(0, 0, 6, 10));
+  d.setVelocity([&](int a, const Point& x) {
+    return a == 0 && x[1] > z_interface ? S * (x[1] - z_interface) : 0.0;
+  });
+  IndexBox gamma_box = box2(-1, -1, 8, 12);
+  std::vector<double> gamma(gamma_box.count(), 0.0);
+  FieldView g(gamma.data(), gamma_box);
+  forEach(gamma_box, [&](int i, int j, int k) { g(i, j, k) = j < 5 ? 1.0 : 0.0; });
+  const ConstFieldView heavy(gamma.data(), gamma_box);
+  d.compute();
+  const double unweighted_top = d.norm()(2, 4, 0);
+  strainRateNorm(2, d.h, d.cells, d.velocity(), d.norm(), &heavy);
+  const FieldView n = d.norm();
+  EXPECT_GT(unweighted_top, 1.0);     // the air's shear leaks into the grain row ...
+  EXPECT_LT(n(2, 4, 0), 1e-12);       // ... and is gone with the weights
+  EXPECT_LT(n(2, 2, 0), 1e-12);       // grains below: at rest either way
+  EXPECT_NEAR(n(2, 7, 0), S, 1e-12);  // air cells keep their own shear (plain average)
+}
+
 TEST(StrainRate, SimpleShear2D) {
   for (const double S : {1.0, -3.5}) {
     MacData d(2, {0.1, 0.05, 1.0}, box2(3, 2, 12, 9));

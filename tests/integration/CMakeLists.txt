@@ -43,3 +43,13 @@ add_test(NAME validation_dam_break
                  ${CMAKE_SOURCE_DIR})
 set_tests_properties(validation_dam_break PROPERTIES LABELS "validation" ENVIRONMENT
                      "${GRANFLOW_MPI_ENV}" TIMEOUT 900)
+
+# Porous-medium verification (issue 5): Darcy column, still block, volume (seconds).
+add_executable(porous_checks porous_checks.cpp)
+target_link_libraries(porous_checks PRIVATE granflow granflow_warnings)
+foreach(ranks 1 2)
+  add_test(NAME porous_checks_np${ranks}
+           COMMAND ${MPIEXEC_EXECUTABLE} --oversubscribe -np ${ranks} $<TARGET_FILE:porous_checks>)
+  set_tests_properties(porous_checks_np${ranks} PROPERTIES LABELS "mpi;porous"
+                       ENVIRONMENT "${GRANFLOW_MPI_ENV}" TIMEOUT 300)
+endforeach()

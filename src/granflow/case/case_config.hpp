@@ -93,6 +93,20 @@ struct PhysicsConfig {
   std::string light_material;     // material of gamma = 0 (default: "air" if defined)
 };
 
+// A porous medium (solver two_phase; docs/case-format.md, "porous"): where it is, its porosity n
+// and ONE of intrinsic permeability k (m²), hydraulic conductivity K (m/s, converted with the
+// heavy material: k = K μ / (ρ g)) or grain diameter D50 (m, Ergun: physics/darcy_forchheimer).
+struct PorousRegionConfig {
+  RegionConfig shape;  // box, polygon, disk or height; shape.material is unused
+  double porosity = 1.0;
+  enum class Permeability { Intrinsic, Conductivity, GrainDiameter };
+  Permeability given = Permeability::Intrinsic;
+  double value = 0.0;  // k, K or D50 as `given` says
+};
+struct PorousConfig {
+  std::vector<PorousRegionConfig> regions;  // later regions win; none: no medium, no drag
+};
+
 struct CaseConfig {
   std::string source_path;  // file it was read from ("<string>" for in-memory text)
   std::string name;         // run folder name: [A-Za-z0-9_.-]+
@@ -107,6 +121,7 @@ struct CaseConfig {
   std::array<BoundaryConfig, 6> boundaries;
   OutputConfig output;
   SolverConfig solver;
+  PorousConfig porous;
   // PETSc options per solver prefix, e.g. {"ns", "-ksp_type cg -pc_type hypre"}: each option is
   // applied as -ns_ksp_type cg ... unless the command line already sets it.
   std::map<std::string, std::string> solver_options;

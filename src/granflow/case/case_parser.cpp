@@ -22,6 +22,7 @@
 #include <vector>
 
 #include "granflow/case/case_yaml.hpp"
+#include "granflow/case/porous_parser.hpp"
 #include "granflow/physics/rheology.hpp"
 
 namespace granflow {
@@ -303,11 +304,18 @@ constexpr RegionType kRegionTypes[] = {
     {"height", RegionConfig::Kind::Height, kHeightKeys, readHeight, false},
 };
 
-RegionConfig parseRegion(const Value& v, const GridConfig& grid, const Materials& materials) {
+// A region's type and geometry; its keys are its type's (less `material` unless with_material)
+// plus extra_keys.
+RegionConfig readRegionShape(const Value& v, const GridConfig& grid, bool with_material,
+                             Names extra_keys) {
   const Map map(v);
   const Value type_value = map.require("type");
   const RegionType& type = toEntry(type_value, kRegionTypes);
-  map.allowOnly(type.keys);
+  std::vector<std::string_view> keys;
+  for (std::string_view key : type.keys)
+    if (with_material || key != "material") keys.push_back(key);
+  keys.insert(keys.end(), extra_keys.begin(), extra_keys.end());
+  map.allowOnly(keys);
   if (type.only_2d && grid.dimension != 2)
     type_value.fail(std::string(type.name) +
                     " regions exist only in 2-D cases (grid.dimension is " +
@@ -315,10 +323,17 @@ RegionConfig parseRegion(const Value& v, const GridConfig& grid, const Materials
   RegionConfig region;
   region.kind = type.kind;
   region.line = v.line;
-  const Value material = map.require("material");
-  region.material = toString(material);
-  checkMaterialDefined(material, region.material, materials);
+  if (with_material) {
+    const Value material = map.require("material");
+    region.material = toString(material);
+  }
   type.read(map, grid, region);
+  return region;
+}
+
+RegionConfig parseRegion(const Value& v, const GridConfig& grid, const Materials& materials) {
+  RegionConfig region = readRegionShape(v, grid, true, {});
+  checkMaterialDefined(Map(v).require("material"), region.material, materials);
   return region;
 }
 
@@ -440,8 +455,8 @@ std::array<BoundaryConfig, 6> parseBoundaries(const Value& v, int dimension) {
 constexpr std::string_view kOutputKeys[] = {
     "fields",        "field_interval",      "monitors",       "monitor_interval",
     "profile_times", "checkpoint_interval", "checkpoint_keep"};
-constexpr std::string_view kFieldNames[] = {"gamma", "velocity", "pressure", "density",
-                                            "viscosity"};
+constexpr std::string_view kFieldNames[] = {"gamma",     "velocity", "pressure",     "density",
+                                            "viscosity", "porosity", "permeability", "porous_mask"};
 constexpr std::string_view kMonitorNames[] = {
     "volume",          "kinetic_energy",    "front",       "gamma_min", "gamma_max",
     "residual_height", "linear_iterations", "light_volume"};
@@ -617,9 +632,9 @@ std::map<std::string, std::string> parseSolverOptions(const Value& v) {
 // ---------------------------------------------------------------------------------------------
 // the whole case
 
-constexpr std::string_view kTopKeys[] = {"name",    "description", "grid",          "time",
-                                         "physics", "materials",   "initial",       "boundaries",
-                                         "output",  "solver",      "solver_options"};
+constexpr std::string_view kTopKeys[] = {"name",    "description", "grid",           "time",
+                                         "physics", "materials",   "initial",        "boundaries",
+                                         "output",  "solver",      "solver_options", "porous"};
 
 int markLine(const YAML::Mark& mark) {
   return mark.line >= 0 ? mark.line + 1 : 0;
@@ -649,6 +664,7 @@ CaseConfig parseDocument(const YAML::Node& root, const std::string& file) {
     checkSolverMaterials(*solver, config);
   }
   config.solver_options = parseSolverOptions(section(top, "solver_options"));
+  config.porous = parsePorous(section(top, "porous"), config);
   return config;
 }
 
@@ -675,6 +691,11 @@ CaseConfig withCaseErrors(const std::string& file, Read read) {
 }
 
 }  // namespace
+
+RegionConfig case_detail::parseRegionShape(const Value& v, const GridConfig& grid,
+                                           Names extra_keys) {
+  return readRegionShape(v, grid, false, extra_keys);
+}
 
 CaseConfig parseCase(const std::string& yaml_text, const std::string& source_name) {
   return withCaseErrors(source_name, [&] { return parseText(yaml_text, source_name); });

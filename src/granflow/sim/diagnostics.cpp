@@ -90,6 +90,17 @@ double residualHeight(const Field& gamma) {
   return *std::max_element(total.begin(), total.end());
 }
 
+double maxFaceSpeed(const FieldSet& fields) {
+  const Grid& grid = fields.grid();
+  double worst = 0.0;
+  for (int a = 0; a < grid.dimension(); ++a) {
+    const Field& u = fields.get(velocityFieldName(a, grid.dimension()));
+    auto v = u.readOwned();
+    forEach(u.owned(), [&](int i, int j, int k) { worst = std::max(worst, std::abs(v(i, j, k))); });
+  }
+  return grid.max(worst);
+}
+
 std::vector<double> interfaceHeightProfile(const Field& gamma) {
   const Grid& grid = gamma.grid();
   const int vertical = grid.verticalAxis();

@@ -19,6 +19,7 @@ double heavyVolume(const Field& gamma);
 double fieldMin(const Field& field);
 double fieldMax(const Field& field);
 double kineticEnergy(const FieldSet& fields);
+double maxFaceSpeed(const FieldSet& fields);  // max |u_a| over all owned faces and axes, m/s
 double frontPosition(const Field& gamma);  // needs gamma's ghosts up to date
 double residualHeight(const Field& gamma);
 

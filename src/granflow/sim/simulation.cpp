@@ -12,6 +12,7 @@
 #include "granflow/io/run_folder.hpp"
 #include "granflow/io/vtk_writer.hpp"
 #include "granflow/sim/diagnostics.hpp"
+#include "granflow/sim/porous_surfaces.hpp"
 #include "granflow/sim/progress_line.hpp"
 #include "granflow/sim/regions.hpp"
 #include "granflow/util/petsc_error.hpp"
@@ -355,6 +356,7 @@ void Simulation::recordMonitors() {
 }
 
 void Simulation::writeProfile(double at_time) {
+  if (fields_->has("porous_mask")) writeSurfaceProfiles(*fields_, config_, folder_, at_time, time_);
   const std::vector<double> h = interfaceHeightProfile(fields_->get("gamma"));
   if (grid_->rank() != 0) return;
   std::string text =

@@ -9,6 +9,7 @@
 #include "granflow/numerics/strain_rate.hpp"
 #include "granflow/numerics/viscous_stress.hpp"
 #include "granflow/physics/phase_properties.hpp"
+#include "granflow/solvers/porous_medium.hpp"
 
 namespace granflow {
 
@@ -44,6 +45,8 @@ TwoPhaseSolver::TwoPhaseSolver(const CaseConfig& config, FieldSet& fields)
   divergence_ = std::make_unique<Field>(grid_, Location::cell(), "divergence");
   pressure_solver_ = std::make_unique<PressurePoisson>(grid_, boundaries_.sides, "ns_");
   viscous_solver_ = std::make_unique<ViscousDiffusion>(grid_, boundaries_.sides, "viscous_");
+  if (!config.porous.regions.empty())
+    porous_ = std::make_unique<PorousMedium>(config, fields_, phases_);
 }
 
 TwoPhaseSolver::~TwoPhaseSolver() = default;
@@ -103,6 +106,7 @@ void TwoPhaseSolver::updateProperties() {
     rho.updateGhosts();
     extrapolateBoundaryGhosts(rho);
   }
+  if (porous_) porous_->prepareStep(fields_.get("viscosity"));
 }
 
 void TwoPhaseSolver::updateCellProperties() {
@@ -286,6 +290,7 @@ void TwoPhaseSolver::project(const StepContext& context) {
     u[slot] = &velocity(a);
     u_read[slot] = &velocity(a);
   }
+  if (porous_) applyPorousDrag(context.dt);
   refreshVelocityGhosts();
   faceDivergence(grid_, u_read, *divergence_);
   pressure_solver_->assemble(beta);
@@ -293,6 +298,25 @@ void TwoPhaseSolver::project(const StepContext& context) {
   last_pressure_iterations_ = pressure_solver_->solve(*divergence_, pressure);
   projectVelocity(beta, pressure, u, boundaries_.sides, 0.0);
   refreshVelocityGhosts();
+}
+
+std::vector<std::string> TwoPhaseSolver::outputFields() const {
+  std::vector<std::string> names{"gamma", "velocity", "pressure", "density", "viscosity"};
+  if (porous_) names.insert(names.end(), {"porosity", "permeability", "porous_mask"});
+  return names;
+}
+
+// The implicit sink on u** and the projection's β (solvers/porous_medium.hpp).
+void TwoPhaseSolver::applyPorousDrag(double dt) {
+  std::array<const Field*, 3> rho{nullptr, nullptr, nullptr};
+  std::array<Field*, 3> u{nullptr, nullptr, nullptr}, beta{nullptr, nullptr, nullptr};
+  for (int a = 0; a < grid_.dimension(); ++a) {
+    const auto slot = static_cast<std::size_t>(a);
+    rho[slot] = face_density_[slot].get();
+    u[slot] = &velocity(a);
+    beta[slot] = beta_[slot].get();
+  }
+  porous_->applyImplicitDrag(dt, rho, u, beta);
 }
 
 std::optional<double> TwoPhaseSolver::monitor(const std::string& name) const {

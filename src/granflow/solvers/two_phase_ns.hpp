@@ -20,6 +20,7 @@
 //                        ρ_f (u** − u*)/Δt = ∇·(ηⁿ ∇u**) + ∇·(ηⁿ (∇u*)ᵀ)  implicit (eq 4.14),
 //                        or all explicit when Δt η/(ρ h²) is tiny (water, air: no solve)
 //   projection           ∇·(Δt/ρ_f ∇pⁿ⁺¹) = ∇·u**,  uⁿ⁺¹ = u** − Δt/ρ_f ∇pⁿ⁺¹
+//                        (in a porous medium with the implicit sink: solvers/porous_medium.hpp)
 // Δt: Σ_d |u_d| Δt / h_d ≤ CFL (the split-VOF bound) and Δt ≤ CFL √(h / |g|) while the flow
 // is at rest. Boundaries: no-slip, free-slip, open atmosphere (p = 0; air may enter or leave).
 
@@ -35,6 +36,8 @@
 
 namespace granflow {
 
+class PorousMedium;  // solvers/porous_medium.hpp
+
 class TwoPhaseSolver : public Solver {
  public:
   TwoPhaseSolver(const CaseConfig& config, FieldSet& fields);
@@ -45,9 +48,7 @@ class TwoPhaseSolver : public Solver {
   void prepare(double time) override;
   double stableDt(double cfl) const override;
   std::vector<std::string> stateFields() const override;
-  std::vector<std::string> outputFields() const override {
-    return {"gamma", "velocity", "pressure", "density", "viscosity"};
-  }
+  std::vector<std::string> outputFields() const override;
   std::optional<double> monitor(const std::string& name) const override;
 
   // The stages, public so that a user's program can drive them one by one.
@@ -86,6 +87,9 @@ class TwoPhaseSolver : public Solver {
   int last_pressure_iterations_ = 0, last_viscous_iterations_ = 0;
   double last_diffusion_number_ = 0.0;
   PropertyStats last_property_stats_;
+  // Porous media (issue 5): the implicit Darcy-Forchheimer sink; null without a porous section.
+  std::unique_ptr<PorousMedium> porous_;
+  void applyPorousDrag(double dt);
 };
 
 }  // namespace granflow

@@ -1,0 +1,165 @@
+#include "granflow/solvers/porous_medium.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+#include "granflow/grid/boundary_ghosts.hpp"
+#include "granflow/numerics/porous_drag.hpp"
+#include "granflow/physics/darcy_forchheimer.hpp"
+#include "granflow/sim/regions.hpp"
+
+namespace granflow {
+
+namespace {
+
+constexpr int kSamplesPerAxis = 8;  // sub-cell samples of the region fill
+
+double permeabilityOf(const PorousRegionConfig& region, const PhasePair& phases, double gravity) {
+  switch (region.given) {
+    case PorousRegionConfig::Permeability::Intrinsic:
+      return region.value;
+    case PorousRegionConfig::Permeability::Conductivity:
+      return permeabilityFromConductivity(region.value, phases.rho_heavy, phases.eta_heavy,
+                                          gravity);
+    case PorousRegionConfig::Permeability::GrainDiameter:
+      return ergunPermeability(region.value, region.porosity);
+  }
+  throw std::logic_error("unknown permeability kind");
+}
+
+}  // namespace
+
+PorousMedium::PorousMedium(const CaseConfig& config, FieldSet& fields, const PhasePair& phases)
+    : config_(config), fields_(fields), grid_(fields.grid()) {
+  const Vec3& g = config.physics.gravity;
+  const double gravity = std::sqrt(g[0] * g[0] + g[1] * g[1] + g[2] * g[2]);
+  for (const PorousRegionConfig& region : config.porous.regions)
+    region_permeability_.push_back(permeabilityOf(region, phases, gravity));
+  fields_.add("porous_mask", Location::cell());
+  fields_.add("porosity", Location::cell());
+  fields_.add("permeability", Location::cell());
+  cell_d_ = std::make_unique<Field>(grid_, Location::cell(), "drag_d");
+  cell_f_ = std::make_unique<Field>(grid_, Location::cell(), "drag_f");
+  for (int a = 0; a < grid_.dimension(); ++a) {
+    const auto slot = static_cast<std::size_t>(a);
+    const Location face = Location::faceNormalTo(a);
+    linear_[slot] = std::make_unique<Field>(grid_, face, "drag_linear");
+    quadratic_[slot] = std::make_unique<Field>(grid_, face, "drag_quadratic");
+    scratch_[slot] = std::make_unique<Field>(grid_, face, "drag_scratch");
+  }
+  fillFromRegions();
+}
+
+void PorousMedium::fillFromRegions() {
+  const int dim = grid_.dimension();
+  const auto& regions = config_.porous.regions;
+  auto mask = fields_.get("porous_mask").writeOwned();
+  auto porosity = fields_.get("porosity").writeOwned();
+  auto permeability = fields_.get("permeability").writeOwned();
+  std::vector<int> counts(regions.size());
+  const int samples = dim == 3 ? kSamplesPerAxis * kSamplesPerAxis * kSamplesPerAxis
+                               : kSamplesPerAxis * kSamplesPerAxis;
+  forEach(grid_.ownedCells(), [&](int i, int j, int k) {
+    const std::array<int, 3> index{i, j, k};
+    std::fill(counts.begin(), counts.end(), 0);
+    int inside = 0;
+    for (int s = 0; s < samples; ++s) {
+      Vec3 p{0, 0, 0};
+      int rest = s;
+      for (int a = 0; a < dim; ++a) {
+        const int sub = rest % kSamplesPerAxis;
+        rest /= kSamplesPerAxis;
+        p[a] = grid_.faceCoordinate(a, index[a]) + (sub + 0.5) / kSamplesPerAxis * grid_.spacing(a);
+      }
+      for (std::size_t r = regions.size(); r-- > 0;)  // the last region containing p decides
+        if (regionContains(regions[r].shape, dim, p)) {
+          ++counts[r];
+          ++inside;
+          break;
+        }
+    }
+    const auto most = std::max_element(counts.begin(), counts.end());
+    const bool any = inside > 0;
+    const auto r = static_cast<std::size_t>(most - counts.begin());
+    mask(i, j, k) = static_cast<double>(inside) / samples;
+    porosity(i, j, k) = any ? regions[r].porosity : 1.0;
+    permeability(i, j, k) = any ? region_permeability_[r] : 0.0;
+  });
+}
+
+void PorousMedium::prepareStep(Field& viscosity) {
+  const int dim = grid_.dimension();
+  {
+    auto mask = fields_.get("porous_mask").readOwned();
+    auto porosity = fields_.get("porosity").readOwned();
+    auto permeability = fields_.get("permeability").readOwned();
+    auto d = cell_d_->writeOwned();
+    auto f = cell_f_->writeOwned();
+    forEach(grid_.ownedCells(), [&](int i, int j, int k) {
+      const double m = std::clamp(mask(i, j, k), 0.0, 1.0);
+      DragCoefficients c;
+      if (m > 0.0 && permeability(i, j, k) > 0.0)
+        c = dragCoefficients(porosity(i, j, k), permeability(i, j, k));
+      d(i, j, k) = m * c.d;
+      f(i, j, k) = m * c.f;
+    });
+  }
+  for (Field* cell : {cell_d_.get(), cell_f_.get(), &viscosity}) {
+    cell->updateGhosts();
+    extrapolateBoundaryGhosts(*cell);
+  }
+  const GhostedVelocity u(fields_);
+  auto d = cell_d_->readGhosted();
+  auto f = cell_f_->readGhosted();
+  auto eta = viscosity.readGhosted();
+  for (int a = 0; a < dim; ++a) {
+    const auto slot = static_cast<std::size_t>(a);
+    const IndexBox& faces = linear_[slot]->owned();
+    const int cells = grid_.cells(a);
+    const bool periodic = grid_.periodic(a);
+    {
+      // linear ← d_f, quadratic ← f_f, scratch ← η_f; then the products.
+      auto linear = linear_[slot]->writeOwned();
+      auto quadratic = quadratic_[slot]->writeOwned();
+      auto eta_face = scratch_[slot]->writeOwned();
+      cellToFaceMean(a, cells, periodic, faces, d.view(), linear.view());
+      cellToFaceMean(a, cells, periodic, faces, f.view(), quadratic.view());
+      cellToFaceMean(a, cells, periodic, faces, eta.view(), eta_face.view());
+      forEach(faces, [&](int i, int j, int k) {
+        linear(i, j, k) *= eta_face(i, j, k);
+        quadratic(i, j, k) *= 0.5;
+      });
+      faceSpeed(dim, a, faces, u.views(), eta_face.view());
+      forEach(faces, [&](int i, int j, int k) { quadratic(i, j, k) *= eta_face(i, j, k); });
+    }
+  }
+}
+
+void PorousMedium::applyImplicitDrag(double dt, const std::array<const Field*, 3>& face_density,
+                                     const std::array<Field*, 3>& u,
+                                     const std::array<Field*, 3>& beta) {
+  double max_rate = 0.0;
+  for (int a = 0; a < grid_.dimension(); ++a) {
+    const auto slot = static_cast<std::size_t>(a);
+    const IndexBox& faces = linear_[slot]->owned();
+    {
+      auto rate = scratch_[slot]->writeOwned();
+      auto linear = linear_[slot]->readOwned();
+      auto quadratic = quadratic_[slot]->readOwned();
+      auto rho = face_density[slot]->readOwned();
+      forEach(faces, [&](int i, int j, int k) {
+        // a = (η d + ½ ρ |u| f)/ρ, the two parts prepared at the start of the step.
+        rate(i, j, k) = linear(i, j, k) / rho(i, j, k) + quadratic(i, j, k);
+        max_rate = std::max(max_rate, rate(i, j, k));
+      });
+    }
+    auto rate = scratch_[slot]->readOwned();
+    auto velocity = u[slot]->writeOwned();
+    auto coefficient = beta[slot]->writeOwned();
+    scaleByImplicitSink(faces, dt, rate.view(), velocity.view(), coefficient.view());
+  }
+  last_max_rate_ = grid_.max(max_rate);
+}
+
+}  // namespace granflow

@@ -1,0 +1,186 @@
+// Verification of the porous-medium sink in the two-phase solver (issue 5;
+// solvers/porous_medium.hpp), through the library, under mpirun on 1 and 2 ranks:
+//   - Darcy column: water driven by gravity through a porous layer between two open ends (head
+//     difference L over the layer b): the Darcy discharge n ū within 0.5 % of Darcy's law
+//     q = K L / b at low speed and of the Darcy-Forchheimer root (physics/darcy_forchheimer.hpp)
+//     at high speed;
+//   - a still, saturated block of urea under a free surface stays still: max |u| <= 1e-8 m/s;
+//   - a small dam break into a crushed-rock block conserves the water volume to 1e-10 relative.
+// Prints every number and "N passed, M failed"; exits non-zero on any failure.
+
+#include <petscsys.h>
+#include <unistd.h>
+
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "granflow/case/case_parser.hpp"
+#include "granflow/physics/darcy_forchheimer.hpp"
+#include "granflow/sim/diagnostics.hpp"
+#include "granflow/sim/simulation.hpp"
+#include "granflow/util/petsc_error.hpp"
+
+using namespace granflow;
+
+namespace {
+
+struct Tally {
+  int passed = 0, failed = 0;
+  std::vector<std::filesystem::path> folders;  // scratch run folders, removed at exit
+
+  void check(bool ok, const char* text) {
+    ok ? ++passed : ++failed;
+    int rank = 0;
+    MPI_Comm_rank(PETSC_COMM_WORLD, &rank);
+    if (rank == 0) std::printf("%s: %s\n", ok ? "ok" : "FAILED", text);
+  }
+  // A quiet run into a folder unique to this process (1- and 2-rank runs may overlap).
+  RunOptions run(const std::string& name) {
+    int size = 1;
+    long id = static_cast<long>(getpid());
+    MPI_Comm_size(PETSC_COMM_WORLD, &size);
+    MPI_Bcast(&id, 1, MPI_LONG, 0, PETSC_COMM_WORLD);
+    RunOptions options;
+    options.output_folder =
+        std::filesystem::temp_directory_path() /
+        ("gf_porous_" + name + "_np" + std::to_string(size) + "_" + std::to_string(id));
+    folders.push_back(options.output_folder);
+    options.force = true;
+    options.echo_log = false;
+    options.progress = false;
+    return options;
+  }
+};
+Tally g_tally;
+
+const char* kMaterials =
+    "materials:\n  water: {density: 1000, viscosity: 1.0e-3}\n"
+    "  air: {density: 1.0, viscosity: 1.8e-5}\n";
+
+// Mean vertical velocity over the z-faces at height index `face`.
+double meanVerticalVelocity(Simulation& sim, int face) {
+  const Field& w = sim.fields().get(velocityFieldName(1, 2));
+  auto v = w.readOwned();
+  double sum = 0.0;
+  forEach(w.owned(), [&](int i, int j, int k) {
+    if (j == face) sum += v(i, j, k);
+  });
+  return sim.grid().sum(sum) / sim.grid().cells(0);
+}
+
+void runToEnd(Simulation& sim) {
+  sim.initialise();
+  while (!sim.finished()) sim.step();
+  sim.finish();
+}
+
+// Column 0.1 × 1 m (5 × 50 cells), all water, open top and bottom, free-slip sides; the layer
+// 0.3 ≤ z ≤ 0.7 (b = 0.4) of porosity n and permeability k. The drive over the layer is ρ g L/b.
+void darcyColumn(const char* label, double n, double k, double end, bool forchheimer_exact) {
+  char text[1200];
+  std::snprintf(text, sizeof text,
+                "name: darcy_column\ngrid: {extent: [0.1, 1.0], cells: [5, 50]}\n"
+                "time: {end: %g, cfl: 0.5, max_dt: 0.01}\n%s"
+                "initial: {regions: [{type: box, material: water, min: [0, 0], max: [0.1, 1]}]}\n"
+                "boundaries: {x_min: free_slip, x_max: free_slip, z_min: open, z_max: open}\n"
+                "porous: {regions: [{type: box, min: [0, 0.3], max: [0.1, 0.7], porosity: %.17g, "
+                "permeability: %.17g}]}\n"
+                "output: {fields: [gamma], monitors: [volume]}\nsolver: {type: two_phase}\n",
+                end, kMaterials, n, k);
+  Simulation sim(PETSC_COMM_WORLD, parseCase(text, "darcy_column.yaml"), g_tally.run("darcy"));
+  runToEnd(sim);
+  const double q = -n * meanVerticalVelocity(sim, 25);  // Darcy flux, downward positive
+  const double drive = 1000.0 * 9.81 * 1.0 / 0.4;
+  const DragCoefficients c = dragCoefficients(n, k);
+  const double darcy = k / 1.0e-3 * drive;                               // q = (k/μ) ρ g L/b
+  const double forchheimer = n * steadySpeed(c, 1000.0, 1.0e-3, drive);  // eq 5.3 steady
+  const double expected = forchheimer_exact ? forchheimer : darcy;
+  const double error = std::abs(q - expected) / expected;
+  std::snprintf(text, sizeof text,
+                "Darcy column, %s: n u = %.6e m/s vs %s %.6e (Darcy %.6e, Darcy-Forchheimer "
+                "%.6e), relative error %.3e (<= 5e-3)",
+                label, q, forchheimer_exact ? "Darcy-Forchheimer" : "Darcy", expected, darcy,
+                forchheimer, error);
+  g_tally.check(error <= 5e-3, text);
+}
+
+// Tank 0.4 × 0.3 m, 1 cm cells, water to 0.2 m under air, open top; a urea block (Table 5.1)
+// 0.1 ≤ x ≤ 0.3, z ≤ 0.15 under the free surface: hydrostatic, so nothing may move.
+void stillBlock() {
+  char text[1200];
+  std::snprintf(text, sizeof text,
+                "name: still_block\ngrid: {extent: [0.4, 0.3], cells: [40, 30]}\n"
+                "time: {end: 1.0, cfl: 0.5, max_dt: 0.01}\n%s"
+                "initial: {regions: [{type: box, material: water, min: [0, 0], max: [0.4, 0.2]}]}\n"
+                "boundaries: {z_max: open}\n"
+                "porous: {regions: [{type: box, min: [0.1, 0], max: [0.3, 0.15], porosity: 0.422, "
+                "hydraulic_conductivity: 8.51e-3}]}\n"
+                "output: {fields: [gamma], monitors: [volume]}\nsolver: {type: two_phase}\n",
+                kMaterials);
+  Simulation sim(PETSC_COMM_WORLD, parseCase(text, "still_block.yaml"), g_tally.run("still"));
+  runToEnd(sim);
+  const double speed = maxFaceSpeed(sim.fields());
+  std::snprintf(text, sizeof text,
+                "still urea block under water: max |u| after %.2f s = %.2e m/s "
+                "(<= 1e-8)",
+                sim.time(), speed);
+  g_tally.check(speed <= 1e-8, text);
+}
+
+// Lin (1998) geometry at 1 cm (89 × 58 cells), 0.3 s: the reservoir drains into the crushed
+// rock (Ergun permeability from D50 = 15.9 mm, n = 0.49); closed tank, open top.
+void damBreakVolume() {
+  char text[1400];
+  std::snprintf(text, sizeof text,
+                "name: porous_dam_break\ngrid: {extent: [0.89, 0.58], cells: [89, 58]}\n"
+                "time: {end: 0.3, cfl: 0.5, max_dt: 0.01}\n%s"
+                "initial: {regions: [{type: box, material: water, min: [0, 0], max: [0.29, 0.35]},"
+                " {type: box, material: water, min: [0.29, 0], max: [0.89, 0.025]}]}\n"
+                "boundaries: {z_max: open}\n"
+                "porous: {regions: [{type: box, min: [0.3, 0], max: [0.59, 0.58], porosity: 0.49, "
+                "grain_diameter: 0.0159}]}\n"
+                "output: {fields: [gamma], monitors: [volume]}\nsolver: {type: two_phase}\n",
+                kMaterials);
+  Simulation sim(PETSC_COMM_WORLD, parseCase(text, "porous_dam_break.yaml"), g_tally.run("volume"));
+  sim.initialise();
+  const double v0 = heavyVolume(sim.fields().get("gamma"));
+  while (!sim.finished()) sim.step();
+  sim.finish();
+  const double v1 = heavyVolume(sim.fields().get("gamma"));
+  const double error = std::abs(v1 - v0) / v0;
+  std::snprintf(text, sizeof text,
+                "porous dam break (Lin geometry, 1 cm, %.2f s, %lld steps): water volume %.12e -> "
+                "%.12e, relative change %.2e (<= 1e-10)",
+                sim.time(), sim.stepCount(), v0, v1, error);
+  g_tally.check(error <= 1e-10, text);
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  if (PetscInitialize(&argc, &argv, nullptr, nullptr) != 0) return 1;
+  usePetscExceptions();
+  int status = 0;
+  try {
+    darcyColumn("low speed (k = 1e-12 m^2)", 0.4, 1e-12, 0.2, false);
+    darcyColumn("high speed (crushed rock, k = 7.6e-7 m^2)", 0.49, ergunPermeability(0.0159, 0.49),
+                1.0, true);
+    stillBlock();
+    damBreakVolume();
+    int rank = 0;
+    MPI_Comm_rank(PETSC_COMM_WORLD, &rank);
+    if (rank == 0) {
+      std::printf("porous_checks: %d passed, %d failed\n", g_tally.passed, g_tally.failed);
+      for (const auto& folder : g_tally.folders) std::filesystem::remove_all(folder);
+    }
+    status = g_tally.failed == 0 ? 0 : 1;
+  } catch (const std::exception& error) {
+    std::fprintf(stderr, "porous_checks: %s\n", error.what());
+    status = 1;
+  }
+  PetscFinalize();
+  return status;
+}

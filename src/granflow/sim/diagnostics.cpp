@@ -1,6 +1,7 @@
 #include "granflow/sim/diagnostics.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <limits>
 
 namespace granflow {

@@ -20,7 +20,7 @@ double fieldMin(const Field& field);
 double fieldMax(const Field& field);
 double kineticEnergy(const FieldSet& fields);
 double maxFaceSpeed(const FieldSet& fields);  // max |u_a| over all owned faces and axes, m/s
-double frontPosition(const Field& gamma);  // needs gamma's ghosts up to date
+double frontPosition(const Field& gamma);     // needs gamma's ghosts up to date
 double residualHeight(const Field& gamma);
 
 // Collective; the full profile (all nx columns) is returned on every rank.

@@ -103,8 +103,15 @@ struct PorousRegionConfig {
   Permeability given = Permeability::Intrinsic;
   double value = 0.0;  // k, K or D50 as `given` says
 };
+// A reservoir held at a level (the steady drainage, §5.6): after every step γ in the box is reset
+// to 1 below `level` and 0 above (cut cells by their fill); the volume added is monitored.
+struct HeldLevelConfig {
+  Vec3 min{0, 0, 0}, max{0, 0, 0};
+  double level = 0.0;  // m, vertical coordinate
+};
 struct PorousConfig {
   std::vector<PorousRegionConfig> regions;  // later regions win; none: no medium, no drag
+  std::optional<HeldLevelConfig> held_level;
 };
 
 struct CaseConfig {

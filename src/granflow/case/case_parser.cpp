@@ -458,8 +458,8 @@ constexpr std::string_view kOutputKeys[] = {
 constexpr std::string_view kFieldNames[] = {"gamma",     "velocity", "pressure",     "density",
                                             "viscosity", "porosity", "permeability", "porous_mask"};
 constexpr std::string_view kMonitorNames[] = {
-    "volume",          "kinetic_energy",    "front",       "gamma_min", "gamma_max",
-    "residual_height", "linear_iterations", "light_volume"};
+    "volume",          "kinetic_energy",    "front",        "gamma_min",  "gamma_max",
+    "residual_height", "linear_iterations", "light_volume", "held_volume"};
 
 std::vector<std::string> toNameList(const Value& v, Names allowed) {
   std::vector<std::string> names;

@@ -9,7 +9,8 @@ namespace granflow::case_detail {
 
 namespace {
 
-constexpr std::string_view kPorousKeys[] = {"regions"};
+constexpr std::string_view kPorousKeys[] = {"regions", "held_level"};
+constexpr std::string_view kHeldLevelKeys[] = {"type", "min", "max", "level"};
 constexpr std::string_view kMediumKeys[] = {"porosity", "permeability", "hydraulic_conductivity",
                                             "grain_diameter"};
 // The three ways to give the permeability, in the order of PorousRegionConfig::Permeability.
@@ -62,6 +63,17 @@ PorousRegionConfig parseMedium(const Value& v, const CaseConfig& config) {
   return medium;
 }
 
+HeldLevelConfig parseHeldLevel(const Value& v, const GridConfig& grid) {
+  const Map map(v);
+  const RegionConfig box = parseRegionShape(v, grid, kHeldLevelKeys);
+  if (box.kind != RegionConfig::Kind::Box) map.require("type").fail("held_level must be a box");
+  HeldLevelConfig held{box.min, box.max, 0.0};
+  const int vertical = grid.dimension - 1;
+  const Range range{box.min[vertical], box.max[vertical], false, false};
+  held.level = toNumber(map.require("level"), range);
+  return held;
+}
+
 }  // namespace
 
 PorousConfig parsePorous(const Value& v, const CaseConfig& config) {
@@ -69,7 +81,11 @@ PorousConfig parsePorous(const Value& v, const CaseConfig& config) {
   map.allowOnly(kPorousKeys);
   PorousConfig porous;
   const auto regions = map.find("regions");
-  if (!regions) return porous;
+  if (!regions) {
+    if (map.has("held_level")) map.require("held_level").fail("held_level needs porous regions");
+    return porous;
+  }
+  if (auto held = map.find("held_level")) porous.held_level = parseHeldLevel(*held, config.grid);
   if (config.solver.type != "two_phase")
     regions->fail("porous media need solver type two_phase (solver.type is '" + config.solver.type +
                   "')");

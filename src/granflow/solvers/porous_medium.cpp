@@ -163,3 +163,35 @@ void PorousMedium::applyImplicitDrag(double dt, const std::array<const Field*, 3
 }
 
 }  // namespace granflow
+
+namespace granflow {
+
+void PorousMedium::attach(StagePipeline& pipeline) {
+  if (config_.porous.held_level)
+    pipeline.add("post_step", "held_level", [this](const StepContext&) { holdLevel(); });
+}
+
+void PorousMedium::holdLevel() {
+  const HeldLevelConfig& held = *config_.porous.held_level;
+  const int dim = grid_.dimension(), vertical = grid_.verticalAxis();
+  const double h = grid_.spacing(vertical);
+  Field& gamma = fields_.get("gamma");
+  double added = 0.0;
+  {
+    auto g = gamma.writeOwned();
+    forEach(grid_.ownedCells(), [&](int i, int j, int k) {
+      const std::array<int, 3> index{i, j, k};
+      for (int a = 0; a < dim; ++a) {
+        const double centre = grid_.cellCentre(a, index[a]);
+        if (centre < held.min[a] || centre > held.max[a]) return;
+      }
+      const double low = grid_.faceCoordinate(vertical, index[vertical]);
+      const double fill = std::clamp((held.level - low) / h, 0.0, 1.0);
+      added += fill - g(i, j, k);
+      g(i, j, k) = fill;
+    });
+  }
+  held_volume_ += grid_.sum(added) * grid_.cellVolume();
+}
+
+}  // namespace granflow

@@ -20,6 +20,9 @@
 // steps by rewriting them (or call fillFromRegions). Faces take the mean of the two cells'
 // m d and m f, and of the cell viscosities.
 //
+// A held level (the steady drainage of §5.6): after every step γ in a box is reset to the fill
+// below the level; the added volume is summed (monitor held_volume) so balances can close.
+//
 // Implicit sink: a_f = (η_f d_f + ½ ρ_f |uⁿ|_f f_f)/ρ_f (|u| lagged, Picard; exact at a steady
 // state), then u^{n+1} = (u* − Δt/ρ_f ∇p)/(1 + Δt a_f) through the projection
 // (numerics/porous_drag.hpp): the Poisson face coefficient is Δt/(ρ_f (1 + Δt a_f)). Where
@@ -49,6 +52,10 @@ class PorousMedium {
   void applyImplicitDrag(double dt, const std::array<const Field*, 3>& face_density,
                          const std::array<Field*, 3>& u, const std::array<Field*, 3>& beta);
   double lastMaxRate() const { return last_max_rate_; }  // largest a_f of the last step, 1/s
+  // A held reservoir level (porous.held_level): a post_step action resets γ in its box.
+  void attach(StagePipeline& pipeline);
+  void holdLevel();
+  double heldVolume() const { return held_volume_; }  // Σ of the volume added by holdLevel
 
  private:
   using FaceFields = std::array<std::unique_ptr<Field>, 3>;
@@ -59,6 +66,7 @@ class PorousMedium {
   std::unique_ptr<Field> cell_d_, cell_f_;
   FaceFields linear_, quadratic_, scratch_;
   double last_max_rate_ = 0.0;
+  double held_volume_ = 0.0;
 };
 
 }  // namespace granflow

@@ -68,6 +68,7 @@ void TwoPhaseSolver::attach(StagePipeline& pipeline) {
   pipeline.add("momentum", "advection_gravity_viscous",
                [this](const StepContext& c) { advanceMomentum(c); });
   pipeline.add("projection", "pressure_poisson", [this](const StepContext& c) { project(c); });
+  if (porous_) porous_->attach(pipeline);
 }
 
 void TwoPhaseSolver::prepare(double) {
@@ -324,6 +325,7 @@ std::optional<double> TwoPhaseSolver::monitor(const std::string& name) const {
     return static_cast<double>(last_pressure_iterations_ + last_viscous_iterations_);
   if (name == "pressure_iterations") return static_cast<double>(last_pressure_iterations_);
   if (name == "viscous_diffusion_number") return last_diffusion_number_;
+  if (name == "held_volume") return porous_ ? porous_->heldVolume() : 0.0;
   if (name == "pressure_clipped_cells")
     return static_cast<double>(last_property_stats_.pressure_clipped);
   return std::nullopt;

@@ -53,3 +53,13 @@ foreach(ranks 1 2)
   set_tests_properties(porous_checks_np${ranks} PROPERTIES LABELS "mpi;porous"
                        ENVIRONMENT "${GRANFLOW_MPI_ENV}" TIMEOUT 300)
 endforeach()
+
+# Porous-medium validation (issue 5): steady urea drainage vs Dupuit-Charny, Lin (1998) dam break.
+add_executable(porous_validation porous_validation.cpp)
+target_link_libraries(porous_validation PRIVATE granflow granflow_warnings)
+foreach(scenario dupuit lin)
+  add_test(NAME validation_porous_${scenario}
+           COMMAND $<TARGET_FILE:porous_validation> ${scenario} ${CMAKE_SOURCE_DIR})
+  set_tests_properties(validation_porous_${scenario} PROPERTIES LABELS "validation"
+                       ENVIRONMENT "${GRANFLOW_MPI_ENV}" TIMEOUT 1200)
+endforeach()

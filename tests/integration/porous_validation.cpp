@@ -1,0 +1,208 @@
+// Validation of the porous-medium model (issue 5), one scenario per run (label "validation"):
+//   porous_validation dupuit SOURCE_DIR
+//     Steady drainage of the urea of Table 5.1 (§5.6): clear water held at h1 = 0.35 m
+//     (porous.held_level) upstream of a 2.43 m porous zone whose downstream end is the open side
+//     (a seepage face to the atmosphere, h2 = 0), 2 cm cells. The Darcy discharge n ∫ γ u dz
+//     through the zone after 2000 s (steady from ~1400 s) must be within 3 % of Dupuit-Charny's
+//     exact q = K (h1² − h2²) / (2 L); the phreatic surface is printed against the Dupuit parabola
+//     h(x)² = h1² − (h1² − h2²) x / L (reported, not asserted: it is not exact there).
+//   porous_validation lin SOURCE_DIR
+//     cases/lin1998_crushed_rock.yaml: the free surface (γ = ½, sim/porous_surfaces.hpp) at
+//     t = 0.35, 0.75, 1.15, 1.55, 1.95 s against Lin's (1998) measured profiles
+//     (tests/data/reference/porous/, from ../shared/reference/porous/): the mean |Δz| over the
+//     measured points of each time must be <= 0.02 m.
+// Prints the numbers; exits non-zero if a check fails.
+
+#include <petscsys.h>
+#include <unistd.h>
+
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "granflow/case/case_parser.hpp"
+#include "granflow/sim/porous_surfaces.hpp"
+#include "granflow/sim/simulation.hpp"
+#include "granflow/util/petsc_error.hpp"
+
+using namespace granflow;
+
+namespace {
+
+int g_failed = 0;
+std::filesystem::path g_folder;  // the scratch run folder, removed at exit
+
+void report(bool ok, const char* text) {
+  if (!ok) ++g_failed;
+  int rank = 0;
+  MPI_Comm_rank(PETSC_COMM_WORLD, &rank);
+  if (rank == 0) std::printf("%s: %s\n", ok ? "ok" : "FAILED", text);
+}
+
+RunOptions quietRun(const std::string& name) {
+  long id = static_cast<long>(getpid());
+  MPI_Bcast(&id, 1, MPI_LONG, 0, PETSC_COMM_WORLD);
+  RunOptions options;
+  options.output_folder =
+      std::filesystem::temp_directory_path() / ("gf_porous_" + name + "_" + std::to_string(id));
+  g_folder = options.output_folder;
+  options.force = true;
+  options.echo_log = false;
+  options.progress = false;
+  return options;
+}
+
+double interpolate(const Polyline& line, double x) {
+  if (line.empty()) return NAN;
+  if (x <= line.front()[0]) return line.front()[1];
+  for (std::size_t i = 1; i < line.size(); ++i)
+    if (x <= line[i][0])
+      return line[i - 1][1] +
+             (x - line[i - 1][0]) * (line[i][1] - line[i - 1][1]) / (line[i][0] - line[i - 1][0]);
+  return line.back()[1];
+}
+
+// Σ_j γ_f u_x Δz over the x-faces of index `face` (γ_f: mean of the two cells), m²/s.
+double waterFlux(Simulation& sim, int face) {
+  const Field& u = sim.fields().get(velocityFieldName(0, 2));
+  Field& gamma = sim.fields().get("gamma");
+  gamma.updateGhosts();
+  auto v = u.readOwned();
+  auto g = gamma.readGhosted();
+  double sum = 0.0;
+  forEach(u.owned(), [&](int i, int j, int k) {
+    if (i == face) sum += 0.5 * (g(i - 1, j, k) + g(i, j, k)) * v(i, j, k);
+  });
+  return sim.grid().sum(sum) * sim.grid().spacing(1);
+}
+
+void dupuit() {
+  const double h1 = 0.35, L = 2.43, K = 8.51e-3, n = 0.422;
+  const char* text =
+      "name: dupuit_urea\n"
+      "grid: {origin: [-2.63, 0.0], extent: [2.63, 0.4], cells: [132, 20]}\n"
+      "time: {end: 2000, cfl: 0.5, max_dt: 0.5}\n"
+      "materials:\n  water: {density: 1000, viscosity: 1.0e-3}\n"
+      "  air: {density: 1.0, viscosity: 1.48e-5}\n"
+      "physics: {heavy_material: water}\n"
+      "initial: {regions: [{type: box, material: water, min: [-2.63, 0], max: [0, 0.35]}]}\n"
+      "porous:\n"
+      "  regions: [{type: box, min: [-2.43, 0], max: [0, 0.4], porosity: 0.422,\n"
+      "             hydraulic_conductivity: 8.51e-3}]\n"
+      "  held_level: {type: box, min: [-2.63, 0], max: [-2.43, 0.4], level: 0.35}\n"
+      "boundaries: {x_max: open, z_max: open}\n"
+      "output: {fields: [gamma], monitors: [volume, held_volume]}\n"
+      "solver: {type: two_phase}\n";
+  Simulation sim(PETSC_COMM_WORLD, parseCase(text, "dupuit_urea.yaml"), quietRun("dupuit"));
+  sim.initialise();
+  double held_at_1500 = 0.0;
+  while (!sim.finished()) {
+    sim.step();
+    if (held_at_1500 == 0.0 && sim.time() >= 1500.0)
+      held_at_1500 = sim.solver().monitor("held_volume").value_or(0.0);
+  }
+  const double held_rate =
+      (sim.solver().monitor("held_volume").value_or(0.0) - held_at_1500) / (sim.time() - 1500.0);
+  const double exact = K * h1 * h1 / (2.0 * L);
+  char line[400];
+  for (double x : {-2.0, -1.215, -0.5}) {
+    const int face =
+        static_cast<int>(std::lround((x - sim.grid().origin(0)) / sim.grid().spacing(0)));
+    const double q = n * waterFlux(sim, face);
+    std::snprintf(line, sizeof line,
+                  "steady urea drainage after %.0f s (%lld steps): Darcy discharge n*int(gamma u) "
+                  "at x = %.3f m: %.5e m^2/s vs Dupuit-Charny %.5e, error %+.2f %% (<= 3 %%)",
+                  sim.time(), sim.stepCount(), sim.grid().faceCoordinate(0, face), q, exact,
+                  100.0 * (q - exact) / exact);
+    report(std::abs(q - exact) <= 0.03 * exact, line);
+  }
+  std::snprintf(line, sizeof line,
+                "held reservoir inflow over 1500-2000 s times n: %.5e m^2/s (%+.2f %% of "
+                "Dupuit-Charny; not asserted)",
+                n * held_rate, 100.0 * (n * held_rate - exact) / exact);
+  report(true, line);
+  const Polyline phreatic = phreaticSurface(sim.fields(), 1.0, 9.81);
+  int rank = 0;
+  MPI_Comm_rank(PETSC_COMM_WORLD, &rank);
+  if (rank == 0) {
+    std::printf("phreatic surface vs Dupuit parabola (x from the upstream face, m):\n");
+    for (std::size_t i = 0; i < phreatic.size(); i += 12) {
+      const double s = phreatic[i][0] + L;
+      const double parabola = std::sqrt(std::max(0.0, h1 * h1 * (1.0 - s / L)));
+      std::printf("  x = %.3f  h = %.4f  Dupuit %.4f\n", s, phreatic[i][1], parabola);
+    }
+  }
+}
+
+Polyline readProfile(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw std::runtime_error("cannot read " + path);
+  Polyline line;
+  double x = 0.0, z = 0.0;
+  while (in >> x >> z) line.push_back({x, z});
+  return line;
+}
+
+void lin(const std::string& source) {
+  const double times[] = {0.35, 0.75, 1.15, 1.55, 1.95};
+  Simulation sim(PETSC_COMM_WORLD, loadCase(source + "/cases/lin1998_crushed_rock.yaml"),
+                 quietRun("lin"));
+  sim.initialise();
+  std::size_t next = 0;
+  while (!sim.finished()) {
+    sim.step();
+    if (next < 5 && std::abs(sim.time() - times[next]) < 1e-9) {
+      const Polyline surface = freeSurface(sim.fields());
+      const Polyline measured =
+          readProfile(source + "/tests/data/reference/porous/lin1998_crushed_rock_dambreak_b" +
+                      std::to_string(next + 2) + ".dat");
+      double sum = 0.0, worst = 0.0;
+      for (const auto& [x, z] : measured) {
+        const double error = std::abs(interpolate(surface, x) - z);
+        sum += error;
+        worst = std::max(worst, error);
+      }
+      const double mean = sum / static_cast<double>(measured.size());
+      char line[240];
+      std::snprintf(line, sizeof line,
+                    "Lin (1998) crushed rock, t = %.2f s: free surface mean |dz| = %.4f m over %zu "
+                    "points (max %.4f) (<= 0.02)",
+                    sim.time(), mean, measured.size(), worst);
+      report(mean <= 0.02, line);
+      ++next;
+    }
+  }
+  sim.finish();
+  if (next != 5) report(false, "Lin (1998): not every profile time was reached exactly");
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  if (PetscInitialize(&argc, &argv, nullptr, nullptr) != 0) return 1;
+  usePetscExceptions();
+  int status = 0;
+  try {
+    const std::string scenario = argc > 1 ? argv[1] : "";
+    const std::string source = argc > 2 ? argv[2] : ".";
+    if (scenario == "dupuit")
+      dupuit();
+    else if (scenario == "lin")
+      lin(source);
+    else
+      throw std::invalid_argument("usage: porous_validation dupuit|lin SOURCE_DIR");
+    status = g_failed == 0 ? 0 : 1;
+    int rank = 0;
+    MPI_Comm_rank(PETSC_COMM_WORLD, &rank);
+    if (rank == 0 && !g_folder.empty()) std::filesystem::remove_all(g_folder);
+  } catch (const std::exception& error) {
+    std::fprintf(stderr, "porous_validation: %s\n", error.what());
+    status = 1;
+  }
+  PetscFinalize();
+  return status;
+}

@@ -352,15 +352,14 @@ void coulombSlip() {
   // Held, the layer ends each step with the velocity of that step's gravity kick g sin θ Δt
   // (gravity is added after the viscous step) plus the creep of the capped grains,
   // ρ g sin θ H² / η_max (physics/rheology.hpp), and no more: it does not accelerate.
-  const double kick = 9.81 * std::sin(theta) * 5.0e-4 +
-                      creepVelocityScale(1500.0, 9.81 * std::sin(theta), 0.05,
-                                         kDefaultViscosityMax);
+  const double kick =
+      9.81 * std::sin(theta) * 5.0e-4 +
+      creepVelocityScale(1500.0, 9.81 * std::sin(theta), 0.05, kDefaultViscosityMax);
   char line[300];
   std::snprintf(line, sizeof line,
                 "Coulomb slip: mu_bed 0.2 block speed %.5f m/s vs g (sin - mu cos) t = %.5f "
                 "(error %.2f %%, <= 1 %%); mu_bed 0.5 max |u| %.3e m/s (<= kick + creep %.3e)",
-                sliding, expected, 100.0 * std::abs(sliding - expected) / expected, stuck,
-                kick);
+                sliding, expected, 100.0 * std::abs(sliding - expected) / expected, stuck, kick);
   expect(std::abs(sliding - expected) <= 0.01 * expected && stuck <= kick, line);
   (void)sliding_max;
   (void)stuck_mean;

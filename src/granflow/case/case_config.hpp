@@ -111,6 +111,27 @@ struct GateConfig {
   int line = 0;           // line in the case file
 };
 
+// A porous medium (solver two_phase; docs/case-format.md, "porous"): where it is, its porosity n
+// and ONE of intrinsic permeability k (m²), hydraulic conductivity K (m/s, converted with the
+// heavy material: k = K μ / (ρ g)) or grain diameter D50 (m, Ergun: physics/darcy_forchheimer).
+struct PorousRegionConfig {
+  RegionConfig shape;  // box, polygon, disk or height; shape.material is unused
+  double porosity = 1.0;
+  enum class Permeability { Intrinsic, Conductivity, GrainDiameter };
+  Permeability given = Permeability::Intrinsic;
+  double value = 0.0;  // k, K or D50 as `given` says
+};
+// A reservoir held at a level (the steady drainage, §5.6): after every step γ in the box is reset
+// to 1 below `level` and 0 above (cut cells by their fill); the volume added is monitored.
+struct HeldLevelConfig {
+  Vec3 min{0, 0, 0}, max{0, 0, 0};
+  double level = 0.0;  // m, vertical coordinate
+};
+struct PorousConfig {
+  std::vector<PorousRegionConfig> regions;  // later regions win; none: no medium, no drag
+  std::optional<HeldLevelConfig> held_level;
+};
+
 struct CaseConfig {
   std::string source_path;  // file it was read from ("<string>" for in-memory text)
   std::string name;         // run folder name: [A-Za-z0-9_.-]+
@@ -126,6 +147,7 @@ struct CaseConfig {
   OutputConfig output;
   SolverConfig solver;
   std::optional<GateConfig> gate;
+  PorousConfig porous;
   // PETSc options per solver prefix, e.g. {"ns", "-ksp_type cg -pc_type hypre"}: each option is
   // applied as -ns_ksp_type cg ... unless the command line already sets it.
   std::map<std::string, std::string> solver_options;

@@ -20,8 +20,7 @@ namespace granflow {
 // stress `normal_stress` (Pa, negative values count as 0), slip speed |u_t − U_wall| (m/s) of the
 // face next to the wall at `distance` h/2 (m, > 0) from it, and shear-rate floor (1/s, > 0).
 inline double coulombWallViscosityCap(double friction_coefficient, double normal_stress,
-                                      double slip_speed, double distance,
-                                      double shear_rate_floor) {
+                                      double slip_speed, double distance, double shear_rate_floor) {
   const double sigma = normal_stress > 0.0 ? normal_stress : 0.0;
   const double shear_rate = std::max(std::abs(slip_speed) / distance, shear_rate_floor);
   return friction_coefficient * sigma / shear_rate;

@@ -1,6 +1,7 @@
 #include "granflow/sim/diagnostics.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <limits>
 
 namespace granflow {
@@ -88,6 +89,17 @@ double residualHeight(const Field& gamma) {
   MPI_Allreduce(column_sums.data(), total.data(), static_cast<int>(total.size()), MPI_DOUBLE,
                 MPI_SUM, grid.comm());
   return *std::max_element(total.begin(), total.end());
+}
+
+double maxFaceSpeed(const FieldSet& fields) {
+  const Grid& grid = fields.grid();
+  double worst = 0.0;
+  for (int a = 0; a < grid.dimension(); ++a) {
+    const Field& u = fields.get(velocityFieldName(a, grid.dimension()));
+    auto v = u.readOwned();
+    forEach(u.owned(), [&](int i, int j, int k) { worst = std::max(worst, std::abs(v(i, j, k))); });
+  }
+  return grid.max(worst);
 }
 
 std::vector<double> interfaceHeightProfile(const Field& gamma) {

@@ -10,6 +10,7 @@
 #include "granflow/numerics/viscous_stress.hpp"
 #include "granflow/physics/bed_friction.hpp"
 #include "granflow/physics/phase_properties.hpp"
+#include "granflow/solvers/porous_medium.hpp"
 #include "granflow/util/petsc_error.hpp"
 
 namespace granflow {
@@ -69,6 +70,8 @@ TwoPhaseSolver::TwoPhaseSolver(const CaseConfig& config, FieldSet& fields)
     }
     viscous_solver_->setWallViscosityCap(side, caps);
   }
+  if (!config.porous.regions.empty())
+    porous_ = std::make_unique<PorousMedium>(config, fields_, phases_);
 }
 
 TwoPhaseSolver::~TwoPhaseSolver() = default;
@@ -92,6 +95,7 @@ void TwoPhaseSolver::attach(StagePipeline& pipeline) {
   pipeline.add("momentum", "advection_gravity_viscous",
                [this](const StepContext& c) { advanceMomentum(c); });
   pipeline.add("projection", "pressure_poisson", [this](const StepContext& c) { project(c); });
+  if (porous_) porous_->attach(pipeline);
 }
 
 void TwoPhaseSolver::prepare(double time) {
@@ -166,6 +170,7 @@ void TwoPhaseSolver::updateProperties() {
     rho.updateGhosts();
     extrapolateBoundaryGhosts(rho);
   }
+  if (porous_) porous_->prepareStep(fields_.get("viscosity"));
 }
 
 void TwoPhaseSolver::updateCellProperties() {
@@ -498,6 +503,7 @@ void TwoPhaseSolver::project(const StepContext& context) {
     u[slot] = &velocity(a);
     u_read[slot] = &velocity(a);
   }
+  if (porous_) applyPorousDrag(context.dt);
   refreshVelocityGhosts();
   faceDivergence(grid_, u_read, *divergence_);
   pressure_solver_->assemble(beta);
@@ -505,6 +511,25 @@ void TwoPhaseSolver::project(const StepContext& context) {
   last_pressure_iterations_ = pressure_solver_->solve(*divergence_, pressure);
   projectVelocity(beta, pressure, u, boundaries_.sides, 0.0);
   refreshVelocityGhosts();
+}
+
+std::vector<std::string> TwoPhaseSolver::outputFields() const {
+  std::vector<std::string> names{"gamma", "velocity", "pressure", "density", "viscosity"};
+  if (porous_) names.insert(names.end(), {"porosity", "permeability", "porous_mask"});
+  return names;
+}
+
+// The implicit sink on u** and the projection's β (solvers/porous_medium.hpp).
+void TwoPhaseSolver::applyPorousDrag(double dt) {
+  std::array<const Field*, 3> rho{nullptr, nullptr, nullptr};
+  std::array<Field*, 3> u{nullptr, nullptr, nullptr}, beta{nullptr, nullptr, nullptr};
+  for (int a = 0; a < grid_.dimension(); ++a) {
+    const auto slot = static_cast<std::size_t>(a);
+    rho[slot] = face_density_[slot].get();
+    u[slot] = &velocity(a);
+    beta[slot] = beta_[slot].get();
+  }
+  porous_->applyImplicitDrag(dt, rho, u, beta);
 }
 
 std::optional<double> TwoPhaseSolver::monitor(const std::string& name) const {
@@ -515,6 +540,7 @@ std::optional<double> TwoPhaseSolver::monitor(const std::string& name) const {
   if (name == "gate_lip" && config_.gate)
     return std::min(gate_lip_, grid_.cells(grid_.dimension() - 1) *
                                    grid_.spacing(grid_.dimension() - 1));  // capped once clear
+  if (name == "held_volume") return porous_ ? porous_->heldVolume() : 0.0;
   if (name == "pressure_clipped_cells")
     return static_cast<double>(last_property_stats_.pressure_clipped);
   return std::nullopt;

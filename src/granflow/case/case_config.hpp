@@ -12,6 +12,8 @@
 #include <string>
 #include <vector>
 
+#include "granflow/case/richards_config.hpp"
+
 namespace granflow {
 
 using Vec3 = std::array<double, 3>;
@@ -110,6 +112,7 @@ struct CaseConfig {
   // PETSc options per solver prefix, e.g. {"ns", "-ksp_type cg -pc_type hypre"}: each option is
   // applied as -ns_ksp_type cg ... unless the command line already sets it.
   std::map<std::string, std::string> solver_options;
+  RichardsConfig richards;  // solver type richards only (richards_config.hpp)
 };
 
 // Side index helpers.

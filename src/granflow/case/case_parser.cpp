@@ -22,6 +22,7 @@
 #include <vector>
 
 #include "granflow/case/case_yaml.hpp"
+#include "granflow/case/richards_parser.hpp"
 #include "granflow/physics/rheology.hpp"
 
 namespace granflow {
@@ -440,11 +441,17 @@ std::array<BoundaryConfig, 6> parseBoundaries(const Value& v, int dimension) {
 constexpr std::string_view kOutputKeys[] = {
     "fields",        "field_interval",      "monitors",       "monitor_interval",
     "profile_times", "checkpoint_interval", "checkpoint_keep"};
-constexpr std::string_view kFieldNames[] = {"gamma", "velocity", "pressure", "density",
-                                            "viscosity"};
+constexpr std::string_view kFieldNames[] = {
+    "gamma", "velocity", "pressure", "density", "viscosity",
+    // solver richards (richards_parser.cpp checks which solver may list which)
+    "h", "total_head", "theta", "saturation", "conductivity", "darcy_flux"};
 constexpr std::string_view kMonitorNames[] = {
-    "volume",          "kinetic_energy",    "front",       "gamma_min", "gamma_max",
-    "residual_height", "linear_iterations", "light_volume"};
+    "volume", "kinetic_energy", "front", "gamma_min", "gamma_max", "residual_height",
+    "linear_iterations", "light_volume",
+    // solver richards (richards_parser.cpp checks which solver may list which)
+    "mass_balance", "mass_balance_step", "mass_balance_error", "water_volume", "net_inflow",
+    "seepage_outflow", "exit_point", "nonlinear_iterations", "substeps", "rejected_steps",
+    "mixed_form_cells"};
 
 std::vector<std::string> toNameList(const Value& v, Names allowed) {
   std::vector<std::string> names;
@@ -552,16 +559,19 @@ void readTwoPhaseSolver(const Map& map, int, SolverConfig& solver) {
 
 constexpr std::string_view kAdvectionKeys[] = {"type", "advection_scheme", "velocity"};
 constexpr std::string_view kTwoPhaseKeys[] = {"type", "momentum_advection"};
+constexpr std::string_view kRichardsSolverKeys[] = {"type"};  // the rest: richards section
+void readRichardsSolver(const Map&, int, SolverConfig&) {}
 // One line per solver type; its reader handles the keys beyond "type".
 constexpr SolverType kSolverTypes[] = {
     {"advection", kAdvectionKeys, readAdvectionSolver},
     {"two_phase", kTwoPhaseKeys, readTwoPhaseSolver},
+    {"richards", kRichardsSolverKeys, readRichardsSolver},
 };
 
 // A flow solver needs both phases' materials. The light phase must be Newtonian, and the
 // saturated-mixture models need the pore pressure of the coupled solver (issue 7).
 void checkSolverMaterials(const Value& solver, const CaseConfig& config) {
-  if (config.solver.type == "advection") return;
+  if (config.solver.type == "advection" || config.solver.type == "richards") return;
   for (const auto& [name, material] : config.materials) {
     if (material.model.rfind("saturated_mixture", 0) == 0)
       solver.fail("solver '" + config.solver.type + "' has no pore pressure for '" + name + "' (" +
@@ -617,9 +627,9 @@ std::map<std::string, std::string> parseSolverOptions(const Value& v) {
 // ---------------------------------------------------------------------------------------------
 // the whole case
 
-constexpr std::string_view kTopKeys[] = {"name",    "description", "grid",          "time",
-                                         "physics", "materials",   "initial",       "boundaries",
-                                         "output",  "solver",      "solver_options"};
+constexpr std::string_view kTopKeys[] = {"name",    "description", "grid",           "time",
+                                         "physics", "materials",   "initial",        "boundaries",
+                                         "output",  "solver",      "solver_options", "richards"};
 
 int markLine(const YAML::Mark& mark) {
   return mark.line >= 0 ? mark.line + 1 : 0;
@@ -649,6 +659,7 @@ CaseConfig parseDocument(const YAML::Node& root, const std::string& file) {
     checkSolverMaterials(*solver, config);
   }
   config.solver_options = parseSolverOptions(section(top, "solver_options"));
+  parseRichardsSection(top, config);
   return config;
 }
 

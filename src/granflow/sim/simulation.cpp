@@ -101,6 +101,23 @@ CellArray cellCentredVelocity(FieldSet& fields) {
   return array;
 }
 
+// A cell-centred vector kept as one cell field per component (e.g. darcy_flux_x, darcy_flux_z).
+CellArray cellVector(const FieldSet& fields, const std::string& name) {
+  const Grid& grid = fields.grid();
+  const int dim = grid.dimension();
+  std::vector<Field::Access<const double>> components;
+  for (int a = 0; a < dim; ++a)
+    components.push_back(
+        fields.get(name + (a == dim - 1 ? "_z" : (a == 0 ? "_x" : "_y"))).readOwned());
+  CellArray array{name, 3, {}};
+  array.values.reserve(3 * grid.ownedCells().count());
+  forEach(grid.ownedCells(), [&](int i, int j, int k) {
+    for (int a = 0; a < 3; ++a)
+      array.values.push_back(a < dim ? components[static_cast<std::size_t>(a)](i, j, k) : 0.0);
+  });
+  return array;
+}
+
 }  // namespace
 
 Simulation::Simulation(MPI_Comm comm, CaseConfig config, RunOptions options)
@@ -180,6 +197,7 @@ void Simulation::initialise() {
 }
 
 void Simulation::setInitialState() {
+  if (solver_->setInitialState(time_)) return;
   Field& gamma = fields_->get("gamma");
   const int dim = grid_->dimension();
   auto g = gamma.writeOwned();
@@ -324,7 +342,8 @@ void Simulation::writeDueOutputs() {
 }
 
 void Simulation::recordMonitors() {
-  Field& gamma = fields_->get("gamma");
+  // The gamma monitors exist only for solvers with a gamma field (the parser checks).
+  Field& gamma = fields_->get(fields_->has("gamma") ? "gamma" : solver_->stateFields().front());
   std::vector<double> values;
   bool ghosts_fresh = false;
   for (const std::string& name : config_.output.monitors) {
@@ -355,6 +374,7 @@ void Simulation::recordMonitors() {
 }
 
 void Simulation::writeProfile(double at_time) {
+  if (solver_->writeProfile(at_time, folder_)) return;
   const std::vector<double> h = interfaceHeightProfile(fields_->get("gamma"));
   if (grid_->rank() != 0) return;
   std::string text =
@@ -375,6 +395,8 @@ void Simulation::writeFrameNow() {
   for (const std::string& name : config_.output.fields) {
     if (name == "velocity")
       arrays.push_back(cellCentredVelocity(*fields_));
+    else if (!fields_->has(name))  // a vector stored as cell fields name_x, (name_y,) name_z
+      arrays.push_back(cellVector(*fields_, name));
     else
       arrays.push_back(cellValues(fields_->get(name), name));  // case names = field names
   }

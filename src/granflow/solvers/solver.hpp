@@ -4,6 +4,7 @@
 // questions. The driver owns time, outputs, checkpoints and the run folder.
 
 #include <array>
+#include <filesystem>
 #include <map>
 #include <memory>
 #include <optional>
@@ -71,6 +72,14 @@ class Solver {
   virtual std::vector<std::string> outputFields() const = 0;
   // A solver-specific monitor value (e.g. linear iterations); nullopt if unknown.
   virtual std::optional<double> monitor(const std::string&) const { return std::nullopt; }
+  // A solver whose state is not the heavy-phase fraction set from the initial regions sets its
+  // initial state here and returns true.
+  virtual bool setInitialState(double /*time*/) { return false; }
+  // A solver with its own profiles (instead of the interface height) writes them into
+  // `run_folder`/profiles at output.profile_times and returns true.
+  virtual bool writeProfile(double /*time*/, const std::filesystem::path& /*run_folder*/) {
+    return false;
+  }
 };
 
 }  // namespace granflow

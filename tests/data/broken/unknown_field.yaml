@@ -1,4 +1,4 @@
-# expect: output.fields[1]: unknown value 'temperature' (allowed: gamma, velocity, pressure, density, viscosity)
+# expect: output.fields[1]: unknown value 'temperature' (allowed: gamma, velocity, pressure, density, viscosity
 # expect-line: 12
 name: broken
 grid:

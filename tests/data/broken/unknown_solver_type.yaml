@@ -1,4 +1,4 @@
-# expect: unknown value 'navier_stokes' (allowed: advection, two_phase)
+# expect: unknown value 'navier_stokes' (allowed: advection, two_phase
 # expect-line: 12
 name: broken
 grid:

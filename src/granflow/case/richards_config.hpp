@@ -1,0 +1,81 @@
+#pragma once
+// The `richards:` section of a case (solver type richards; docs/case-format.md, "Richards
+// solver"). Validated completely by parseRichardsSection (richards_parser.hpp).
+
+#include <array>
+#include <limits>
+#include <map>
+#include <string>
+#include <vector>
+
+#include "granflow/physics/soil_water_retention.hpp"
+
+namespace granflow {
+
+// A piecewise-linear series (t, value), times strictly ascending, held constant outside.
+struct TimeSeriesConfig {
+  std::vector<double> times;
+  std::vector<double> values;
+  std::string file;  // where it was read from, for messages
+  bool empty() const { return times.empty(); }
+  double at(double t) const;
+};
+
+// One side of the box. Values are heads in m (total head h + z for TotalHead and the seepage
+// level) or, for Flux, a Darcy flux in m/s, positive into the domain.
+struct RichardsBoundaryConfig {
+  enum class Kind { NoFlow, Head, TotalHead, Flux, Seepage };
+  Kind kind = Kind::NoFlow;
+  double value = 0.0;
+  TimeSeriesConfig series;  // replaces `value` when not empty
+  // Seepage: faces below this total head are held at h = level − z (tail water or reservoir);
+  // the faces above are the dynamic seepage face. −inf: no water outside.
+  double level = -std::numeric_limits<double>::infinity();
+  double valueAt(double t) const { return series.empty() ? value : series.at(t); }
+};
+
+struct SoilRegionConfig {
+  std::string soil;
+  std::array<double, 3> min{0, 0, 0}, max{0, 0, 0};
+};
+
+// The cell containing `at` is held at the head (or total head) `value`.
+struct FixedPointConfig {
+  std::array<double, 3> at{0, 0, 0};
+  double value = 0.0;
+  bool total_head = false;
+};
+
+// Profile along the vertical line through (x) in 2-D or (x, y) in 3-D.
+struct ProfileLineConfig {
+  std::string name;
+  std::array<double, 2> at{0, 0};
+};
+
+struct RichardsNumericsConfig {
+  std::string form = "mixed";        // mixed (5.9) | pressure_head (5.7) | switching (Hao)
+  double switch_threshold = 0.03;    // h0 of the switching rule, m
+  std::string iteration = "newton";  // newton | picard (Celia et al. 1990)
+  std::string face_conductivity = "arithmetic";  // arithmetic | harmonic | upstream
+  double head_tolerance = 1e-7;                  // max |δh| of the last iteration, m
+  double residual_tolerance = 1e-10;             // max |residual| Δt / V (water content), -
+  int max_iterations = 25;
+  double min_dt = 1e-6;  // s; a step that fails below it stops the run
+  double dt_increase = 1.25, dt_decrease = 0.7;
+  int iterations_low = 4, iterations_high = 10;  // grow below, shrink above
+};
+
+struct RichardsConfig {
+  std::map<std::string, SoilHydraulics> soils;
+  std::string soil;                            // the background soil
+  std::vector<SoilRegionConfig> soil_regions;  // later regions win
+  bool initial_total_head = false;             // initial: head or total_head
+  double initial_value = 0.0;
+  std::array<RichardsBoundaryConfig, 6> boundaries;  // indexed like CaseConfig::boundaries
+  std::vector<FixedPointConfig> fixed_points;
+  std::vector<ProfileLineConfig> profiles;
+  bool phreatic_surface = true;  // write the h = 0 polyline at output.profile_times
+  RichardsNumericsConfig numerics;
+};
+
+}  // namespace granflow

@@ -1,0 +1,450 @@
+// Parser of the `richards:` section (richards_parser.hpp). Soil models and boundary types are
+// tables, as in case_parser.cpp; every check throws CaseError through case_yaml.hpp.
+
+#include "granflow/case/richards_parser.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <optional>
+#include <sstream>
+
+namespace granflow {
+
+double TimeSeriesConfig::at(double t) const {
+  if (t <= times.front()) return values.front();
+  if (t >= times.back()) return values.back();
+  const auto upper = std::upper_bound(times.begin(), times.end(), t);
+  const auto i = static_cast<std::size_t>(upper - times.begin());
+  const double w = (t - times[i - 1]) / (times[i] - times[i - 1]);
+  return (1.0 - w) * values[i - 1] + w * values[i];
+}
+
+namespace case_detail {
+
+namespace {
+
+using Kind = RichardsBoundaryConfig::Kind;
+
+// Output names only the Richards solver produces.
+constexpr std::string_view kRichardsFields[] = {"h",          "total_head",   "theta",
+                                                "saturation", "conductivity", "darcy_flux"};
+constexpr std::string_view kRichardsMonitors[] = {
+    "mass_balance",      "mass_balance_step", "mass_balance_error", "water_volume",
+    "net_inflow",        "seepage_outflow",   "exit_point",         "nonlinear_iterations",
+    "linear_iterations", "substeps",          "rejected_steps",     "mixed_form_cells"};
+// Flow-solver sections that the richards section replaces, and where their content goes.
+constexpr std::pair<std::string_view, std::string_view> kReplacedSections[] = {
+    {"materials", "richards.soils"},
+    {"initial", "richards.initial"},
+    {"boundaries", "richards.boundaries"},
+    {"physics", "nothing (gravity is along -z, in head units)"}};
+
+bool contains(Names names, std::string_view name) {
+  return std::find(names.begin(), names.end(), name) != names.end();
+}
+
+Value sectionOf(const Map& map, std::string_view key) {
+  if (auto value = map.find(key)) return *value;
+  return map.value().child(std::string(key), map.value().line);
+}
+
+double numberOr(const Map& map, std::string_view key, double fallback,
+                const Range& range = kAnyNumber) {
+  const auto value = map.find(key);
+  return value ? toNumber(*value, range) : fallback;
+}
+
+std::string axisLabel(int axis, int dimension) {
+  if (axis == dimension - 1) return "z";
+  return axis == 0 ? "x" : "y";
+}
+
+void checkInDomain(const Value& v, const GridConfig& grid, int axis, double x) {
+  const double lo = grid.origin[axis], hi = lo + grid.extent[axis];
+  const double slack = 1e-12 * grid.extent[axis];
+  if (x < lo - slack || x > hi + slack)
+    v.fail(axisLabel(axis, grid.dimension) + " = " + formatNumber(x) +
+           " lies outside the domain [" + formatNumber(lo) + ", " + formatNumber(hi) + "]");
+}
+
+std::array<double, 3> pointIn(const Value& v, const GridConfig& grid, std::size_t count) {
+  const std::vector<double> values = toNumbers(v, count);
+  std::array<double, 3> point{0, 0, 0};
+  for (std::size_t a = 0; a < count; ++a) {
+    point[a] = values[a];
+    checkInDomain(v, grid, static_cast<int>(a), values[a]);
+  }
+  return point;
+}
+
+// ---- soils -----------------------------------------------------------------------------------
+
+using SoilReader = void (*)(const Map&, SoilHydraulics&);
+struct SoilModelType {
+  std::string_view name;
+  RetentionModel model;
+  Names keys;
+  SoilReader read;
+};
+
+void readVanGenuchten(const Map& map, SoilHydraulics& soil) {
+  soil.alpha = toNumber(map.require("alpha"));
+  soil.n = toNumber(map.require("n"));
+}
+void readBrooksCorey(const Map& map, SoilHydraulics& soil) {
+  soil.air_entry = toNumber(map.require("air_entry"));
+  soil.lambda = toNumber(map.require("lambda"));
+}
+void readHaverkamp(const Map& map, SoilHydraulics& soil) {
+  soil.alpha = toNumber(map.require("alpha"));
+  soil.beta = toNumber(map.require("beta"));
+  soil.a = toNumber(map.require("A"));
+  soil.gamma = toNumber(map.require("gamma"));
+  soil.head_scale = numberOr(map, "head_scale", 1.0);
+}
+
+constexpr std::string_view kVanGenuchtenKeys[] = {
+    "model", "theta_r", "theta_s", "saturated_conductivity", "specific_storage", "alpha", "n"};
+constexpr std::string_view kBrooksCoreyKeys[] = {
+    "model",     "theta_r", "theta_s", "saturated_conductivity", "specific_storage",
+    "air_entry", "lambda"};
+constexpr std::string_view kHaverkampKeys[] = {
+    "model", "theta_r", "theta_s",   "saturated_conductivity", "specific_storage", "alpha", "beta",
+    "A",     "gamma",   "head_scale"};
+constexpr SoilModelType kSoilModels[] = {
+    {"van_genuchten", RetentionModel::VanGenuchten, kVanGenuchtenKeys, readVanGenuchten},
+    {"brooks_corey", RetentionModel::BrooksCorey, kBrooksCoreyKeys, readBrooksCorey},
+    {"haverkamp", RetentionModel::Haverkamp, kHaverkampKeys, readHaverkamp},
+};
+
+SoilHydraulics parseSoil(const Value& v) {
+  const Map map(v);
+  const SoilModelType& type = toEntry(map.require("model"), kSoilModels);
+  map.allowOnly(type.keys);
+  SoilHydraulics soil;
+  soil.model = type.model;
+  soil.theta_r = toNumber(map.require("theta_r"));
+  soil.theta_s = toNumber(map.require("theta_s"));
+  soil.saturated_conductivity = toNumber(map.require("saturated_conductivity"));
+  soil.specific_storage = numberOr(map, "specific_storage", 0.0);
+  type.read(map, soil);
+  const std::string error = validationError(soil);
+  if (!error.empty()) v.fail(error);
+  return soil;
+}
+
+// ---- time series -----------------------------------------------------------------------------
+
+// A CSV of (time, value) rows; '#' lines and one header line are skipped. The path is relative
+// to the case file's folder.
+TimeSeriesConfig readSeries(const Value& v, const std::string& case_file) {
+  const std::string name = toString(v);
+  std::filesystem::path path(name);
+  if (path.is_relative() && case_file != "<string>")
+    path = std::filesystem::path(case_file).parent_path() / path;
+  std::ifstream in(path);
+  if (!in) v.fail("cannot open time series '" + path.string() + "'");
+  TimeSeriesConfig series;
+  series.file = path.string();
+  std::string line;
+  int number = 0;
+  bool header_allowed = true;
+  while (std::getline(in, line)) {
+    ++number;
+    if (line.find_first_not_of(" \t\r") == std::string::npos || line[0] == '#') continue;
+    std::replace(line.begin(), line.end(), ',', ' ');
+    std::istringstream fields(line);
+    double t = 0, value = 0;
+    std::string rest;
+    const bool ok = static_cast<bool>(fields >> t >> value) && !(fields >> rest) &&
+                    std::isfinite(t) && std::isfinite(value);
+    const std::string where = "time series '" + path.string() + "' line " + std::to_string(number);
+    if (!ok) {
+      if (header_allowed && series.times.empty()) {
+        header_allowed = false;
+        continue;
+      }
+      v.fail(where + ": expected two numbers 'time, value'");
+    }
+    if (!series.times.empty() && t <= series.times.back())
+      v.fail(where + ": times must be strictly ascending (" + formatNumber(t) + " follows " +
+             formatNumber(series.times.back()) + ")");
+    series.times.push_back(t);
+    series.values.push_back(value);
+  }
+  if (series.times.empty()) v.fail("time series '" + path.string() + "' has no data rows");
+  return series;
+}
+
+// ---- boundaries ------------------------------------------------------------------------------
+
+struct BoundaryType {
+  std::string_view name;
+  Kind kind;
+  Names keys;
+};
+constexpr std::string_view kTypeKeys[] = {"type"};
+constexpr std::string_view kValueKeys[] = {"type", "value", "file"};
+constexpr std::string_view kFluxKeys[] = {"type", "value"};
+constexpr std::string_view kSeepageKeys[] = {"type", "level", "level_file"};
+constexpr BoundaryType kBoundaryTypes[] = {{"no_flow", Kind::NoFlow, kTypeKeys},
+                                           {"head", Kind::Head, kValueKeys},
+                                           {"total_head", Kind::TotalHead, kValueKeys},
+                                           {"flux", Kind::Flux, kFluxKeys},
+                                           {"seepage", Kind::Seepage, kSeepageKeys}};
+
+RichardsBoundaryConfig parseBoundary(const Value& v, const std::string& case_file) {
+  RichardsBoundaryConfig boundary;
+  if (v.node.IsScalar()) {  // shorthand: "no_flow", "seepage"
+    const BoundaryType& type = toEntry(v, kBoundaryTypes);
+    if (type.kind != Kind::NoFlow && type.kind != Kind::Seepage)
+      v.fail("boundary type '" + std::string(type.name) + "' needs a map with its value");
+    boundary.kind = type.kind;
+    return boundary;
+  }
+  const Map map(v);
+  const BoundaryType& type = toEntry(map.require("type"), kBoundaryTypes);
+  map.allowOnly(type.keys);
+  boundary.kind = type.kind;
+  if (type.kind == Kind::Head || type.kind == Kind::TotalHead) {
+    const auto value = map.find("value"), file = map.find("file");
+    if (value && file) file->fail("give either value or file, not both");
+    if (!value && !file) v.fail("missing required key: value (or file)");
+    if (value) boundary.value = toNumber(*value);
+    if (file) boundary.series = readSeries(*file, case_file);
+  } else if (type.kind == Kind::Flux) {
+    boundary.value = toNumber(map.require("value"));
+  } else if (type.kind == Kind::Seepage) {
+    const auto level = map.find("level"), file = map.find("level_file");
+    if (level && file) file->fail("give either level or level_file, not both");
+    if (level) boundary.level = toNumber(*level);
+    if (file) boundary.series = readSeries(*file, case_file);
+  }
+  return boundary;
+}
+
+constexpr std::string_view kSides2d[] = {"x_min", "x_max", "z_min", "z_max"};
+constexpr std::string_view kSides3d[] = {"x_min", "x_max", "y_min", "y_max", "z_min", "z_max"};
+
+std::array<RichardsBoundaryConfig, 6> parseBoundaries(const Value& v, const CaseConfig& config) {
+  const Map map(v);
+  const int dim = config.grid.dimension;
+  map.allowOnly(dim == 2 ? Names(kSides2d) : Names(kSides3d), "side");
+  std::array<RichardsBoundaryConfig, 6> boundaries;
+  for (int axis = 0; axis < dim; ++axis)
+    for (bool high : {false, true}) {
+      const int side = sideOf(axis, high, dim);
+      const std::string name = axisLabel(axis, dim) + (high ? "_max" : "_min");
+      if (auto value = map.find(name))
+        boundaries[static_cast<std::size_t>(side)] = parseBoundary(*value, config.source_path);
+    }
+  return boundaries;
+}
+
+// ---- the rest ------------------------------------------------------------------------------
+
+void checkFileName(const Value& v, const std::string& name) {
+  const bool ok = !name.empty() && std::all_of(name.begin(), name.end(), [](char c) {
+    return std::isalnum(static_cast<unsigned char>(c)) || c == '_' || c == '-' || c == '.';
+  });
+  if (!ok) v.fail("name '" + name + "' must be non-empty and use only [A-Za-z0-9_.-]");
+}
+
+std::string soilName(const Value& v, const RichardsConfig& richards) {
+  std::string name = toString(v);
+  if (richards.soils.count(name)) return name;
+  std::vector<std::string_view> defined;
+  for (const auto& [defined_name, soil] : richards.soils) defined.push_back(defined_name);
+  v.fail("soil '" + name + "' is not defined" + allowedSuffix(defined));
+}
+
+constexpr std::string_view kRegionKeys[] = {"soil", "min", "max"};
+
+SoilRegionConfig parseSoilRegion(const Value& v, const CaseConfig& config,
+                                 const RichardsConfig& richards) {
+  const Map map(v);
+  map.allowOnly(kRegionKeys);
+  SoilRegionConfig region;
+  region.soil = soilName(map.require("soil"), richards);
+  const auto n = static_cast<std::size_t>(config.grid.dimension);
+  region.min = pointIn(map.require("min"), config.grid, n);
+  const Value max = map.require("max");
+  region.max = pointIn(max, config.grid, n);
+  for (std::size_t a = 0; a < n; ++a)
+    if (region.max[a] <= region.min[a])
+      max.fail("max must be greater than min along " +
+               axisLabel(static_cast<int>(a), config.grid.dimension));
+  return region;
+}
+
+constexpr std::string_view kInitialKeys[] = {"head", "total_head"};
+
+void parseInitial(const Value& v, RichardsConfig& richards) {
+  const Map map(v);
+  map.allowOnly(kInitialKeys);
+  const auto head = map.find("head"), total = map.find("total_head");
+  if (head && total) total->fail("give either head or total_head, not both");
+  if (!head && !total) v.fail("missing required key: head (or total_head)");
+  richards.initial_total_head = total.has_value();
+  richards.initial_value = toNumber(head ? *head : *total);
+}
+
+constexpr std::string_view kFixedPointKeys[] = {"at", "head", "total_head"};
+
+FixedPointConfig parseFixedPoint(const Value& v, const GridConfig& grid) {
+  const Map map(v);
+  map.allowOnly(kFixedPointKeys);
+  FixedPointConfig point;
+  point.at = pointIn(map.require("at"), grid, static_cast<std::size_t>(grid.dimension));
+  const auto head = map.find("head"), total = map.find("total_head");
+  if (head && total) total->fail("give either head or total_head, not both");
+  if (!head && !total) v.fail("missing required key: head (or total_head)");
+  point.total_head = total.has_value();
+  point.value = toNumber(head ? *head : *total);
+  return point;
+}
+
+constexpr std::string_view kProfileKeys2d[] = {"name", "x"};
+constexpr std::string_view kProfileKeys3d[] = {"name", "x", "y"};
+
+ProfileLineConfig parseProfile(const Value& v, const GridConfig& grid) {
+  const Map map(v);
+  map.allowOnly(grid.dimension == 2 ? Names(kProfileKeys2d) : Names(kProfileKeys3d));
+  ProfileLineConfig profile;
+  const Value name = map.require("name");
+  profile.name = toString(name);
+  checkFileName(name, profile.name);
+  for (int a = 0; a + 1 < grid.dimension; ++a) {
+    const Value coordinate = map.require(a == 0 ? "x" : "y");
+    profile.at[static_cast<std::size_t>(a)] = toNumber(coordinate);
+    checkInDomain(coordinate, grid, a, profile.at[static_cast<std::size_t>(a)]);
+  }
+  return profile;
+}
+
+constexpr std::string_view kForms[] = {"mixed", "pressure_head", "switching"};
+constexpr std::string_view kIterations[] = {"newton", "picard"};
+constexpr std::string_view kFaceConductivities[] = {"arithmetic", "harmonic", "upstream"};
+constexpr std::string_view kNumericsKeys[] = {
+    "form",           "switch_threshold",   "iteration",      "face_conductivity",
+    "head_tolerance", "residual_tolerance", "max_iterations", "min_dt",
+    "dt_increase",    "dt_decrease",        "iterations_low", "iterations_high"};
+constexpr Range kAboveOne{1.0, kMaxMagnitude, true, false};
+constexpr Range kOpenUnit{0.0, 1.0, true, true};
+
+RichardsNumericsConfig parseNumerics(const Value& v) {
+  const Map map(v);
+  map.allowOnly(kNumericsKeys);
+  RichardsNumericsConfig n;
+  if (auto form = map.find("form")) n.form = toChoice(*form, kForms);
+  if (auto it = map.find("iteration")) n.iteration = toChoice(*it, kIterations);
+  if (auto fc = map.find("face_conductivity"))
+    n.face_conductivity = toChoice(*fc, kFaceConductivities);
+  n.switch_threshold = numberOr(map, "switch_threshold", n.switch_threshold, kPositive);
+  n.head_tolerance = numberOr(map, "head_tolerance", n.head_tolerance, kPositive);
+  n.residual_tolerance = numberOr(map, "residual_tolerance", n.residual_tolerance, kPositive);
+  if (auto max_it = map.find("max_iterations")) n.max_iterations = toInt(*max_it, 1, 1000);
+  n.min_dt = numberOr(map, "min_dt", n.min_dt, kPositive);
+  n.dt_increase = numberOr(map, "dt_increase", n.dt_increase, kAboveOne);
+  n.dt_decrease = numberOr(map, "dt_decrease", n.dt_decrease, kOpenUnit);
+  if (auto low = map.find("iterations_low")) n.iterations_low = toInt(*low, 1, 1000);
+  if (auto high = map.find("iterations_high")) {
+    n.iterations_high = toInt(*high, 1, 1000);
+    if (n.iterations_high <= n.iterations_low)
+      high->fail("must be greater than iterations_low (" + std::to_string(n.iterations_low) + ")");
+  }
+  return n;
+}
+
+constexpr std::string_view kRichardsKeys[] = {
+    "soils",        "soil",     "soil_regions",     "initial", "boundaries",
+    "fixed_points", "profiles", "phreatic_surface", "numerics"};
+
+RichardsConfig parseRichards(const Value& v, const CaseConfig& config) {
+  const Map map(v);
+  map.allowOnly(kRichardsKeys);
+  RichardsConfig richards;
+  const Value soils = map.require("soils");
+  const Map soil_map(soils);
+  for (const auto& [name, entry] : soil_map.entries())
+    richards.soils.emplace(name, parseSoil(entry));
+  if (richards.soils.empty()) soils.fail("at least one soil is required");
+  if (auto soil = map.find("soil")) {
+    richards.soil = soilName(*soil, richards);
+  } else if (richards.soils.size() == 1) {
+    richards.soil = richards.soils.begin()->first;
+  } else {
+    v.fail("missing required key: soil (the background soil; several soils are defined)");
+  }
+  if (auto regions = map.find("soil_regions"))
+    for (const Value& item : toList(*regions))
+      richards.soil_regions.push_back(parseSoilRegion(item, config, richards));
+  parseInitial(map.require("initial"), richards);
+  richards.boundaries = parseBoundaries(sectionOf(map, "boundaries"), config);
+  if (auto points = map.find("fixed_points"))
+    for (const Value& item : toList(*points))
+      richards.fixed_points.push_back(parseFixedPoint(item, config.grid));
+  if (auto profiles = map.find("profiles"))
+    for (const Value& item : toList(*profiles)) {
+      richards.profiles.push_back(parseProfile(item, config.grid));
+      for (std::size_t i = 0; i + 1 < richards.profiles.size(); ++i)
+        if (richards.profiles[i].name == richards.profiles.back().name)
+          item.fail("profile name '" + richards.profiles.back().name + "' is used twice");
+    }
+  if (auto phreatic = map.find("phreatic_surface")) {
+    const std::string text = toString(*phreatic);
+    if (text != "true" && text != "false")
+      phreatic->fail("expected true or false, got '" + text + "'");
+    richards.phreatic_surface = text == "true";
+  }
+  richards.numerics = parseNumerics(sectionOf(map, "numerics"));
+  return richards;
+}
+
+// output.fields / output.monitors: Richards names only with the Richards solver, and the
+// Richards defaults where the case lists none.
+void checkOutputNames(const Map& top, CaseConfig& config, bool richards) {
+  std::optional<Map> output;
+  if (auto value = top.find("output")) output.emplace(*value);
+  const auto fields = output ? output->find("fields") : std::nullopt;
+  const auto monitors = output ? output->find("monitors") : std::nullopt;
+  if (richards && !fields) config.output.fields = {"h", "theta", "saturation"};
+  if (richards && !monitors)
+    config.output.monitors = {"mass_balance", "water_volume", "net_inflow", "nonlinear_iterations"};
+  const auto check = [&](const std::optional<Value>& list, const std::vector<std::string>& names,
+                         Names richards_names, const char* what) {
+    for (std::size_t i = 0; i < names.size(); ++i) {
+      const bool richards_name = contains(richards_names, names[i]);
+      // linear_iterations is shared with the flow solvers.
+      if (richards_name == richards || names[i] == "linear_iterations") continue;
+      list->element(i).fail(
+          std::string(what) + " '" + names[i] +
+          (richards ? "' is not produced by solver 'richards'" : "' needs solver type 'richards'") +
+          (richards ? allowedSuffix(richards_names) : std::string()));
+    }
+  };
+  if (fields) check(fields, config.output.fields, kRichardsFields, "field");
+  if (monitors) check(monitors, config.output.monitors, kRichardsMonitors, "monitor");
+}
+
+}  // namespace
+
+void parseRichardsSection(const Map& top, CaseConfig& config) {
+  const bool richards = config.solver.type == "richards";
+  checkOutputNames(top, config, richards);
+  if (!richards) {
+    if (auto section = top.find("richards"))
+      section->fail("the richards section needs solver type 'richards' (solver.type is '" +
+                    config.solver.type + "')");
+    return;
+  }
+  for (const auto& [key, replacement] : kReplacedSections)
+    if (auto section = top.find(key))
+      section->fail("not used by solver 'richards': use " + std::string(replacement));
+  config.richards = parseRichards(top.require("richards"), config);
+}
+
+}  // namespace case_detail
+}  // namespace granflow

@@ -1,0 +1,714 @@
+#include "granflow/solvers/richards.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <limits>
+
+#include "granflow/io/atomic_file.hpp"
+#include "granflow/util/divergence_error.hpp"
+#include "granflow/util/petsc_error.hpp"
+
+namespace granflow {
+
+namespace {
+
+using Kind = RichardsBoundaryConfig::Kind;
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+
+// K on a face from the two cells' K (and its derivatives with respect to each), for the
+// arithmetic, harmonic and upstream (by total head) means.
+struct FaceK {
+  double k, dk_a, dk_b;
+};
+FaceK faceConductivity(const std::string& rule, double ka, double kb, double ha, double hb) {
+  if (rule == "harmonic") {
+    const double sum = ka + kb;
+    if (sum <= 0.0) return {0.0, 0.0, 0.0};
+    return {2.0 * ka * kb / sum, 2.0 * kb * kb / (sum * sum), 2.0 * ka * ka / (sum * sum)};
+  }
+  if (rule == "upstream") return ha >= hb ? FaceK{ka, 1.0, 0.0} : FaceK{kb, 0.0, 1.0};
+  return {0.5 * (ka + kb), 0.5, 0.5};
+}
+
+bool inBox(const SoilRegionConfig& region, const std::array<double, 3>& x, int dim) {
+  for (int a = 0; a < dim; ++a)
+    if (x[a] < region.min[a] || x[a] > region.max[a]) return false;
+  return true;
+}
+
+std::string formatSeconds(double t) {
+  char buffer[32];
+  std::snprintf(buffer, sizeof buffer, "%.6g", t);
+  return buffer;
+}
+
+}  // namespace
+
+RichardsSolver::RichardsSolver(const CaseConfig& config, FieldSet& fields)
+    : config_(config),
+      richards_(config.richards),
+      fields_(fields),
+      grid_(fields.grid()),
+      dim_(fields.grid().dimension()),
+      vertical_(fields.grid().verticalAxis()),
+      newton_(config.richards.numerics.iteration == "newton") {
+  h_ = &fields_.add("h", Location::cell());
+  h_old_ = &fields_.add("h_old", Location::cell());
+  iterate_ = &fields_.add("h_iterate", Location::cell());
+  for (const char* name : {"total_head", "theta", "saturation", "conductivity"})
+    fields_.add(name, Location::cell());
+  for (int a = 0; a < dim_; ++a)
+    fields_.add(std::string("darcy_flux_") + (a == vertical_ ? "z" : (a == 0 ? "x" : "y")),
+                Location::cell());
+
+  // Soils by index (map order), each ghosted cell's soil from the regions at its centre.
+  std::map<std::string, int> index_of;
+  for (const auto& [name, soil] : richards_.soils) {
+    index_of[name] = static_cast<int>(soils_.size());
+    soils_.push_back(soil);
+  }
+  const IndexBox& ghosted = grid_.ghosted(Location::cell());
+  soil_of_.assign(ghosted.count(), index_of.at(richards_.soil));
+  point_.assign(ghosted.count(), SoilPoint{});
+  forEach(ghosted, [&](int i, int j, int k) {
+    const GridIndex p{i, j, k};
+    std::array<double, 3> x{0, 0, 0};
+    for (int a = 0; a < dim_; ++a) x[a] = grid_.cellCentre(a, p[a]);
+    int soil = index_of.at(richards_.soil);
+    for (const SoilRegionConfig& region : richards_.soil_regions)
+      if (inBox(region, x, dim_)) soil = index_of.at(region.soil);
+    soil_of_[ghostedIndex(p)] = soil;
+  });
+
+  // Fixed points: the owned cell containing each point.
+  const IndexBox& owned = grid_.ownedCells();
+  fixed_value_.assign(owned.count(), kNaN);
+  mixed_.assign(owned.count(), 1);
+  for (const FixedPointConfig& point : richards_.fixed_points) {
+    GridIndex p{0, 0, 0};
+    for (int a = 0; a < dim_; ++a)
+      p[a] = std::clamp(
+          static_cast<int>(std::floor((point.at[a] - grid_.origin(a)) / grid_.spacing(a))), 0,
+          grid_.cells(a) - 1);
+    if (!owned.contains(p[0], p[1], p[2])) continue;
+    fixed_value_[ownedIndex(p)] = point.total_head ? point.value - zOf(p) : point.value;
+  }
+  buildSolver();
+}
+
+RichardsSolver::~RichardsSolver() {
+  if (snes_) SNESDestroy(&snes_);
+  if (jacobian_) MatDestroy(&jacobian_);
+  if (residual_vec_) VecDestroy(&residual_vec_);
+  if (matrix_dm_) DMDestroy(&matrix_dm_);
+}
+
+std::size_t RichardsSolver::ghostedIndex(const GridIndex& p) const {
+  const IndexBox& box = grid_.ghosted(Location::cell());
+  return (static_cast<std::size_t>(p[2] - box.lo[2]) * static_cast<std::size_t>(box.size[1]) +
+          static_cast<std::size_t>(p[1] - box.lo[1])) *
+             static_cast<std::size_t>(box.size[0]) +
+         static_cast<std::size_t>(p[0] - box.lo[0]);
+}
+
+std::size_t RichardsSolver::ownedIndex(const GridIndex& p) const {
+  const IndexBox& box = grid_.ownedCells();
+  return (static_cast<std::size_t>(p[2] - box.lo[2]) * static_cast<std::size_t>(box.size[1]) +
+          static_cast<std::size_t>(p[1] - box.lo[1])) *
+             static_cast<std::size_t>(box.size[0]) +
+         static_cast<std::size_t>(p[0] - box.lo[0]);
+}
+
+bool RichardsSolver::inside(const GridIndex& p) const {
+  for (int a = 0; a < dim_; ++a)
+    if (p[a] < 0 || p[a] >= grid_.cells(a)) return false;
+  return true;
+}
+
+// A star-stencil DMDA with the cell DMDA's decomposition gives a 5-/7-point matrix (the grid's
+// DMDAs have the box stencil of width 2 the flow solvers need) with the same vector layout.
+void RichardsSolver::buildSolver() {
+  DM cells = grid_.dm(Location::cell());
+  PetscInt m = 1, n = 1, p = 1;
+  GF_PETSC(DMDAGetInfo(cells, nullptr, nullptr, nullptr, nullptr, &m, &n, &p, nullptr, nullptr,
+                       nullptr, nullptr, nullptr, nullptr));
+  const PetscInt *lx = nullptr, *ly = nullptr, *lz = nullptr;
+  GF_PETSC(DMDAGetOwnershipRanges(cells, &lx, &ly, &lz));
+  const MPI_Comm comm = grid_.comm();
+  if (dim_ == 2) {
+    GF_PETSC(DMDACreate2d(comm, DM_BOUNDARY_NONE, DM_BOUNDARY_NONE, DMDA_STENCIL_STAR,
+                          grid_.cells(0), grid_.cells(1), m, n, 1, 1, lx, ly, &matrix_dm_));
+  } else {
+    GF_PETSC(DMDACreate3d(comm, DM_BOUNDARY_NONE, DM_BOUNDARY_NONE, DM_BOUNDARY_NONE,
+                          DMDA_STENCIL_STAR, grid_.cells(0), grid_.cells(1), grid_.cells(2), m, n,
+                          p, 1, 1, lx, ly, lz, &matrix_dm_));
+  }
+  GF_PETSC(DMSetUp(matrix_dm_));
+  GF_PETSC(DMCreateMatrix(matrix_dm_, &jacobian_));
+  GF_PETSC(DMCreateGlobalVector(matrix_dm_, &residual_vec_));
+
+  GF_PETSC(SNESCreate(comm, &snes_));
+  GF_PETSC(SNESSetOptionsPrefix(snes_, "richards_"));
+  GF_PETSC(SNESSetType(snes_, SNESNEWTONLS));
+  GF_PETSC(SNESSetFunction(snes_, residual_vec_, residualCallback, this));
+  GF_PETSC(SNESSetJacobian(snes_, jacobian_, jacobian_, jacobianCallback, this));
+  GF_PETSC(SNESSetConvergenceTest(snes_, convergenceCallback, this, nullptr));
+  const RichardsNumericsConfig& numerics = richards_.numerics;
+  GF_PETSC(SNESSetTolerances(snes_, 0.0, 0.0, 0.0, numerics.max_iterations, -1));
+  SNESLineSearch line_search = nullptr;
+  GF_PETSC(SNESGetLineSearch(snes_, &line_search));
+  GF_PETSC(SNESLineSearchSetType(line_search, newton_ ? SNESLINESEARCHBT : SNESLINESEARCHBASIC));
+  KSP ksp = nullptr;
+  GF_PETSC(SNESGetKSP(snes_, &ksp));
+  GF_PETSC(KSPSetType(ksp, KSPGMRES));
+  GF_PETSC(KSPSetTolerances(ksp, 1e-10, 1e-300, PETSC_DEFAULT, 500));
+  GF_PETSC(SNESSetFromOptions(snes_));
+}
+
+bool RichardsSolver::setInitialState(double) {
+  auto h = h_->writeOwned();
+  forEach(h_->owned(), [&](int i, int j, int k) {
+    const GridIndex p{i, j, k};
+    double value =
+        richards_.initial_total_head ? richards_.initial_value - zOf(p) : richards_.initial_value;
+    const double fixed = fixed_value_[ownedIndex(p)];
+    if (!std::isnan(fixed)) value = fixed;
+    h(i, j, k) = value;
+  });
+  return true;
+}
+
+void RichardsSolver::prepare(double time) {
+  h_old_->copyFrom(*h_);
+  if (dt_next_ <= 0.0 || time == 0.0)
+    dt_next_ = std::min(config_.time.max_dt, config_.time.initial_dt.value_or(config_.time.max_dt));
+  updateDiagnostics();
+}
+
+void RichardsSolver::attach(StagePipeline& pipeline) {
+  // The flow equations of a step are solved in the "momentum" stage; the diagnostics follow.
+  pipeline.add("momentum", "richards_" + richards_.numerics.iteration,
+               [this](const StepContext& c) { advance(c); });
+  pipeline.add("post_step", "richards_diagnostics",
+               [this](const StepContext&) { updateDiagnostics(); });
+}
+
+// ---- residual --------------------------------------------------------------------------------
+
+void RichardsSolver::loadIterate(Vec x) {
+  GF_PETSC(VecCopy(x, iterate_->global()));
+  iterate_->updateGhosts();
+  auto h = iterate_->readGhosted();
+  forEach(grid_.ghosted(Location::cell()), [&](int i, int j, int k) {
+    const GridIndex p{i, j, k};
+    if (!inside(p)) return;
+    const std::size_t g = ghostedIndex(p);
+    point_[g] = evaluateSoil(soils_[static_cast<std::size_t>(soil_of_[g])], h(i, j, k));
+  });
+}
+
+// Flux into owned cell c through its face on `axis` (`high` side), at the iterate loaded by
+// loadIterate, boundary values at time t.
+RichardsSolver::FaceFlux RichardsSolver::faceFlux(const ConstFieldView& h, const GridIndex& c,
+                                                  int axis, bool high, double t) const {
+  const std::string& rule = richards_.numerics.face_conductivity;
+  const double area = grid_.cellVolume() / grid_.spacing(axis);
+  const double hc = at(h, c), zc = zOf(c), head_c = hc + zc;
+  const SoilPoint& pc = point_[ghostedIndex(c)];
+  FaceFlux f;
+  const GridIndex nb = shifted(c, axis, high ? 1 : -1);
+  if (inside(nb)) {
+    const double t_over_d = area / grid_.spacing(axis);
+    const double head_n = at(h, nb) + zOf(nb);
+    const SoilPoint& pn = point_[ghostedIndex(nb)];
+    const FaceK k = faceConductivity(rule, pc.conductivity, pn.conductivity, head_c, head_n);
+    f.q = k.k * t_over_d * (head_n - head_c);
+    f.k_cell = -k.k * t_over_d;
+    f.k_other = k.k * t_over_d;
+    f.dq_cell = f.k_cell + k.dk_a * pc.dconductivity * t_over_d * (head_n - head_c);
+    f.dq_other = f.k_other + k.dk_b * pn.dconductivity * t_over_d * (head_n - head_c);
+    return f;
+  }
+  f.boundary = true;
+  const RichardsBoundaryConfig& bc =
+      richards_.boundaries[static_cast<std::size_t>(sideOf(axis, high, dim_))];
+  const double zf = axis == vertical_ ? grid_.faceCoordinate(axis, c[axis] + (high ? 1 : 0)) : zc;
+  const double t_over_d = 2.0 * area / grid_.spacing(axis);  // half a cell to the face
+  // A face held at head hb: the same flux law with the boundary value in place of a neighbour.
+  const auto dirichlet = [&](double hb) {
+    const SoilHydraulics& soil = soils_[static_cast<std::size_t>(soil_of_[ghostedIndex(c)])];
+    const double kb = conductivity(soil, hb);
+    const FaceK k = faceConductivity(rule, pc.conductivity, kb, head_c, hb + zf);
+    f.q = k.k * t_over_d * (hb + zf - head_c);
+    f.k_cell = -k.k * t_over_d;
+    f.dq_cell = f.k_cell + k.dk_a * pc.dconductivity * t_over_d * (hb + zf - head_c);
+  };
+  switch (bc.kind) {
+    case Kind::NoFlow:
+      break;
+    case Kind::Head:
+      dirichlet(bc.valueAt(t));
+      break;
+    case Kind::TotalHead:
+      dirichlet(bc.valueAt(t) - zf);
+      break;
+    case Kind::Flux:
+      f.q = bc.value * area;
+      break;
+    case Kind::Seepage: {
+      const double level = bc.series.empty() ? bc.level : bc.series.at(t);
+      if (zf < level) {
+        dirichlet(level - zf);
+        break;
+      }
+      // Outflow at h = 0 where the cell is saturated and the flux leaves; else no flow.
+      dirichlet(0.0);
+      if (hc >= 0.0 && f.q < 0.0) {
+        f.seepage_active = true;
+      } else {
+        f = FaceFlux{};
+        f.boundary = true;
+      }
+      break;
+    }
+  }
+  return f;
+}
+
+void RichardsSolver::residual(Vec x, Vec f) {
+  loadIterate(x);
+  const auto h = iterate_->readGhosted();
+  const auto h_old = h_old_->readOwned();
+  Field::Access<double> out(f, grid_.ownedCells(), false);
+  const double volume = grid_.cellVolume();
+  const std::string& form = richards_.numerics.form;
+  forEach(grid_.ownedCells(), [&](int i, int j, int k) {
+    const GridIndex c{i, j, k};
+    const std::size_t o = ownedIndex(c);
+    const double hc = h(i, j, k), hn = h_old(i, j, k);
+    if (!std::isnan(fixed_value_[o])) {
+      out(i, j, k) = volume / dt_ * (hc - fixed_value_[o]);
+      return;
+    }
+    const SoilHydraulics& soil = soils_[static_cast<std::size_t>(soil_of_[ghostedIndex(c)])];
+    const SoilPoint& p = point_[ghostedIndex(c)];
+    if (form == "switching" && std::fabs(hc - hn) >= richards_.numerics.switch_threshold)
+      mixed_[o] = 1;  // latched for the rest of the substep
+    const bool mixed = form == "mixed" || (form == "switching" && mixed_[o]);
+    const double ss = soil.specific_storage * p.theta / soil.theta_s;
+    double rate = 0.0;
+    if (mixed)
+      rate = (p.theta - waterContent(soil, hn) + ss * (hc - hn)) / dt_;
+    else
+      rate = (p.capacity + ss) * (hc - hn) / dt_;
+    double r = volume * rate;
+    for (int a = 0; a < dim_; ++a)
+      for (bool high : {false, true}) r -= faceFlux(h.view(), c, a, high, t_new_).q;
+    out(i, j, k) = r;
+  });
+}
+
+void RichardsSolver::jacobian(Vec x, Mat j_mat) {
+  loadIterate(x);
+  const auto h = iterate_->readGhosted();
+  const auto h_old = h_old_->readOwned();
+  const double volume = grid_.cellVolume();
+  const std::string& form = richards_.numerics.form;
+  GF_PETSC(MatZeroEntries(j_mat));
+  forEach(grid_.ownedCells(), [&](int i, int j, int k) {
+    const GridIndex c{i, j, k};
+    const std::size_t o = ownedIndex(c);
+    MatStencil row{};
+    row.i = i;
+    row.j = j;
+    row.k = k;
+    if (!std::isnan(fixed_value_[o])) {
+      const double diagonal = volume / dt_;
+      GF_PETSC(MatSetValuesStencil(j_mat, 1, &row, 1, &row, &diagonal, ADD_VALUES));
+      return;
+    }
+    const SoilHydraulics& soil = soils_[static_cast<std::size_t>(soil_of_[ghostedIndex(c)])];
+    const SoilPoint& p = point_[ghostedIndex(c)];
+    const double hc = h(i, j, k), hn = h_old(i, j, k);
+    const bool mixed = form == "mixed" || (form == "switching" && mixed_[o]);
+    const double ss_sw = soil.specific_storage * p.theta / soil.theta_s;
+    const double dss_sw = soil.specific_storage * p.capacity / soil.theta_s;
+    double diagonal = 0.0;
+    if (mixed) {
+      diagonal = p.capacity + ss_sw + (newton_ ? dss_sw * (hc - hn) : 0.0);
+    } else {
+      diagonal = p.capacity + ss_sw;
+      if (newton_) {  // d/dh of C(h) by a central difference (C' is not needed elsewhere)
+        const double dh = 1e-7 * std::max(1.0, std::fabs(hc));
+        const double dc =
+            (moistureCapacity(soil, hc + dh) - moistureCapacity(soil, hc - dh)) / (2.0 * dh);
+        diagonal += (dc + dss_sw) * (hc - hn);
+      }
+    }
+    diagonal *= volume / dt_;
+    std::array<MatStencil, 7> cols{};
+    std::array<double, 7> values{};
+    int count = 1;
+    cols[0] = row;
+    for (int a = 0; a < dim_; ++a)
+      for (bool high : {false, true}) {
+        const FaceFlux f = faceFlux(h.view(), c, a, high, t_new_);
+        diagonal -= newton_ ? f.dq_cell : f.k_cell;
+        if (f.boundary) continue;
+        const GridIndex nb = shifted(c, a, high ? 1 : -1);
+        MatStencil col{};
+        col.i = nb[0];
+        col.j = nb[1];
+        col.k = nb[2];
+        cols[static_cast<std::size_t>(count)] = col;
+        values[static_cast<std::size_t>(count)] = -(newton_ ? f.dq_other : f.k_other);
+        ++count;
+      }
+    values[0] = diagonal;
+    GF_PETSC(MatSetValuesStencil(j_mat, 1, &row, count, cols.data(), values.data(), ADD_VALUES));
+  });
+  GF_PETSC(MatAssemblyBegin(j_mat, MAT_FINAL_ASSEMBLY));
+  GF_PETSC(MatAssemblyEnd(j_mat, MAT_FINAL_ASSEMBLY));
+}
+
+PetscErrorCode RichardsSolver::residualCallback(SNES, Vec x, Vec f, void* context) {
+  try {
+    static_cast<RichardsSolver*>(context)->residual(x, f);
+  } catch (const std::exception& e) {
+    SETERRQ(PETSC_COMM_SELF, PETSC_ERR_LIB, "richards residual: %s", e.what());
+  }
+  return 0;
+}
+
+PetscErrorCode RichardsSolver::jacobianCallback(SNES, Vec x, Mat a, Mat, void* context) {
+  try {
+    static_cast<RichardsSolver*>(context)->jacobian(x, a);
+  } catch (const std::exception& e) {
+    SETERRQ(PETSC_COMM_SELF, PETSC_ERR_LIB, "richards jacobian: %s", e.what());
+  }
+  return 0;
+}
+
+// Converged when the last update and the residual (as a water-content error over the step) are
+// both below their tolerances; non-finite residuals and the iteration limit are failures.
+PetscErrorCode RichardsSolver::convergenceCallback(SNES snes, PetscInt it, PetscReal, PetscReal,
+                                                   PetscReal fnorm, SNESConvergedReason* reason,
+                                                   void* ctx) {
+  auto* self = static_cast<RichardsSolver*>(ctx);
+  const RichardsNumericsConfig& numerics = self->richards_.numerics;
+  *reason = SNES_CONVERGED_ITERATING;
+  if (!std::isfinite(fnorm)) {
+    *reason = SNES_DIVERGED_FNORM_NAN;
+    return 0;
+  }
+  Vec f = nullptr, dx = nullptr;
+  PetscReal r_max = 0.0, dh_max = 0.0;
+  PetscCall(SNESGetFunction(snes, &f, nullptr, nullptr));
+  PetscCall(VecNorm(f, NORM_INFINITY, &r_max));
+  r_max *= self->dt_ / self->grid_.cellVolume();
+  if (it > 0) {
+    PetscCall(SNESGetSolutionUpdate(snes, &dx));
+    PetscCall(VecNorm(dx, NORM_INFINITY, &dh_max));
+  }
+  if (r_max < numerics.residual_tolerance && (it == 0 || dh_max < numerics.head_tolerance))
+    *reason = SNES_CONVERGED_FNORM_ABS;
+  else if (it >= numerics.max_iterations)
+    *reason = SNES_DIVERGED_MAX_IT;
+  return 0;
+}
+
+// ---- time stepping ---------------------------------------------------------------------------
+
+bool RichardsSolver::solveStep(double t_new, double dt) {
+  t_new_ = t_new;
+  dt_ = dt;
+  std::fill(mixed_.begin(), mixed_.end(), richards_.numerics.form == "switching" ? 0 : 1);
+  h_->copyFrom(*h_old_);
+  GF_PETSC(SNESSolve(snes_, nullptr, h_->global()));
+  SNESConvergedReason reason = SNES_CONVERGED_ITERATING;
+  PetscInt iterations = 0, linear = 0;
+  GF_PETSC(SNESGetConvergedReason(snes_, &reason));
+  GF_PETSC(SNESGetIterationNumber(snes_, &iterations));
+  GF_PETSC(SNESGetLinearSolveIterations(snes_, &linear));
+  step_nonlinear_ += iterations;
+  nonlinear_total_ += iterations;
+  step_linear_ += linear;
+  return reason > 0 && !h_->hasNonFinite();
+}
+
+void RichardsSolver::advance(const StepContext& context) {
+  const RichardsNumericsConfig& numerics = richards_.numerics;
+  const double end = context.time + context.dt;
+  double t = context.time;
+  double dt_try = std::min(dt_next_, context.dt);
+  step_nonlinear_ = step_linear_ = step_substeps_ = 0;
+  last_step_ = Balance{};
+  while (t < end - 1e-12 * std::max(1.0, std::fabs(end))) {
+    double sub = std::min(dt_try, end - t);
+    if (end - t - sub < 0.25 * sub) sub = end - t;  // no sliver at the end of the step
+    const long long before = step_nonlinear_;
+    if (!solveStep(t + sub, sub)) {
+      ++rejected_total_;
+      h_->copyFrom(*h_old_);
+      dt_try = sub * 0.5;
+      if (dt_try < numerics.min_dt)
+        throw DivergenceError("richards: the nonlinear solve did not converge at t = " +
+                              formatSeconds(t) + " s even with dt = " + formatSeconds(sub) +
+                              " s (numerics.min_dt = " + formatSeconds(numerics.min_dt) + " s)");
+      continue;
+    }
+    const long long iterations = step_nonlinear_ - before;
+    accumulateBalance(sub, last_step_);
+    h_old_->copyFrom(*h_);
+    t += sub;
+    ++step_substeps_;
+    ++substeps_total_;
+    if (iterations <= numerics.iterations_low)
+      dt_try = std::min(std::max(dt_try, sub) * numerics.dt_increase, config_.time.max_dt);
+    else if (iterations >= numerics.iterations_high)
+      dt_try = sub * numerics.dt_decrease;
+  }
+  total_.storage_change += last_step_.storage_change;
+  total_.net_inflow += last_step_.net_inflow;
+  total_.gross_exchange += last_step_.gross_exchange;
+  dt_next_ = dt_try;
+}
+
+// Storage change of the substep with the true θ (so the pressure-head form shows its error) and
+// the inflow through the same face fluxes the residual uses; fixed cells count as sources.
+void RichardsSolver::accumulateBalance(double dt, Balance& step) const {
+  const_cast<RichardsSolver*>(this)->loadIterate(h_->global());
+  const auto h = iterate_->readGhosted();
+  const auto h_old = h_old_->readOwned();
+  const double volume = grid_.cellVolume();
+  double storage = 0.0, inflow = 0.0, gross = 0.0, seepage = 0.0;
+  long long mixed_cells = 0;
+  forEach(grid_.ownedCells(), [&](int i, int j, int k) {
+    const GridIndex c{i, j, k};
+    const std::size_t o = ownedIndex(c);
+    const SoilHydraulics& soil = soils_[static_cast<std::size_t>(soil_of_[ghostedIndex(c)])];
+    const SoilPoint& p = point_[ghostedIndex(c)];
+    const double hc = h(i, j, k), hn = h_old(i, j, k);
+    const double change = volume * (p.theta - waterContent(soil, hn) +
+                                    soil.specific_storage * p.theta / soil.theta_s * (hc - hn));
+    storage += change;
+    mixed_cells += mixed_[o] ? 1 : 0;
+    const bool fixed = !std::isnan(fixed_value_[o]);
+    double faces = 0.0;
+    for (int a = 0; a < dim_; ++a)
+      for (bool high : {false, true}) {
+        const FaceFlux f = faceFlux(h.view(), c, a, high, t_new_);
+        faces += f.q;
+        if (!f.boundary) continue;
+        inflow += f.q * dt;
+        gross += std::fabs(f.q) * dt;
+        if (f.seepage_active) seepage -= f.q;
+      }
+    if (fixed) {
+      const double source = change / dt - faces;
+      inflow += source * dt;
+      gross += std::fabs(source) * dt;
+    }
+  });
+  step.storage_change += grid_.sum(storage);
+  step.net_inflow += grid_.sum(inflow);
+  step.gross_exchange += grid_.sum(gross);
+  auto* self = const_cast<RichardsSolver*>(this);
+  self->seepage_outflow_ = grid_.sum(seepage);
+  self->mixed_cells_ = grid_.sum(mixed_cells);
+}
+
+// ---- diagnostics and outputs -----------------------------------------------------------------
+
+void RichardsSolver::updateDiagnostics() {
+  loadIterate(h_->global());
+  const auto h = iterate_->readGhosted();
+  auto theta = fields_.get("theta").writeOwned();
+  auto sat = fields_.get("saturation").writeOwned();
+  auto kfield = fields_.get("conductivity").writeOwned();
+  auto total = fields_.get("total_head").writeOwned();
+  std::vector<Field::Access<double>> flux;
+  for (int a = 0; a < dim_; ++a)
+    flux.push_back(
+        fields_.get(std::string("darcy_flux_") + (a == vertical_ ? "z" : (a == 0 ? "x" : "y")))
+            .writeOwned());
+  const double t = t_new_;
+  forEach(grid_.ownedCells(), [&](int i, int j, int k) {
+    const GridIndex c{i, j, k};
+    const std::size_t g = ghostedIndex(c);
+    const SoilHydraulics& soil = soils_[static_cast<std::size_t>(soil_of_[g])];
+    theta(i, j, k) = point_[g].theta;
+    sat(i, j, k) = point_[g].theta / soil.theta_s;
+    kfield(i, j, k) = point_[g].conductivity;
+    total(i, j, k) = h(i, j, k) + zOf(c);
+    for (int a = 0; a < dim_; ++a) {
+      const double area = grid_.cellVolume() / grid_.spacing(a);
+      // Flux along +axis: inflow through the low face, outflow through the high face.
+      const double low = faceFlux(h.view(), c, a, false, t).q,
+                   high = -faceFlux(h.view(), c, a, true, t).q;
+      flux[static_cast<std::size_t>(a)](i, j, k) = 0.5 * (low + high) / area;
+    }
+  });
+}
+
+double RichardsSolver::massBalanceRatio() const {
+  if (total_.net_inflow == 0.0) return total_.storage_change == 0.0 ? 1.0 : kNaN;
+  return total_.storage_change / total_.net_inflow;
+}
+
+double RichardsSolver::waterVolume() const {
+  const auto theta = fields_.get("theta").readOwned();
+  double sum = 0.0;
+  forEach(grid_.ownedCells(), [&](int i, int j, int k) { sum += theta(i, j, k); });
+  return grid_.sum(sum) * grid_.cellVolume();
+}
+
+double RichardsSolver::exitPoint() const {
+  const_cast<RichardsSolver*>(this)->loadIterate(h_->global());
+  const auto h = iterate_->readGhosted();
+  double top = -std::numeric_limits<double>::infinity();
+  forEach(grid_.ownedCells(), [&](int i, int j, int k) {
+    const GridIndex c{i, j, k};
+    for (int a = 0; a < dim_; ++a) {
+      if (a == vertical_) continue;
+      for (bool high : {false, true})
+        if (faceFlux(h.view(), c, a, high, t_new_).seepage_active)
+          top = std::max(top, grid_.faceCoordinate(vertical_, c[vertical_] + 1));
+    }
+  });
+  top = grid_.max(top);
+  return std::isfinite(top) ? top : kNaN;
+}
+
+std::optional<double> RichardsSolver::monitor(const std::string& name) const {
+  if (name == "mass_balance") return massBalanceRatio();
+  if (name == "mass_balance_step")
+    return last_step_.net_inflow != 0.0 ? last_step_.storage_change / last_step_.net_inflow : 1.0;
+  if (name == "mass_balance_error")
+    return total_.gross_exchange > 0.0
+               ? std::fabs(total_.storage_change - total_.net_inflow) / total_.gross_exchange
+               : 0.0;
+  if (name == "water_volume") return waterVolume();
+  if (name == "net_inflow") return total_.net_inflow;
+  if (name == "seepage_outflow") return seepage_outflow_;
+  if (name == "exit_point") return exitPoint();
+  if (name == "nonlinear_iterations") return static_cast<double>(step_nonlinear_);
+  if (name == "linear_iterations") return static_cast<double>(step_linear_);
+  if (name == "substeps") return static_cast<double>(step_substeps_);
+  if (name == "rejected_steps") return static_cast<double>(rejected_total_);
+  if (name == "mixed_form_cells") return static_cast<double>(mixed_cells_);
+  return std::nullopt;
+}
+
+// Every cell's value on rank 0, in natural order (x fastest); small problems only.
+std::vector<double> RichardsSolver::gatherCells(const Field& field) const {
+  const auto n0 = static_cast<std::size_t>(grid_.cells(0));
+  const auto n1 = static_cast<std::size_t>(grid_.cells(1));
+  std::vector<double> local(static_cast<std::size_t>(grid_.totalCells()), 0.0), all;
+  const auto values = field.readOwned();
+  forEach(field.owned(), [&](int i, int j, int k) {
+    local[(static_cast<std::size_t>(k) * n1 + static_cast<std::size_t>(j)) * n0 +
+          static_cast<std::size_t>(i)] = values(i, j, k);
+  });
+  all.resize(local.size());
+  MPI_Allreduce(local.data(), all.data(), static_cast<int>(local.size()), MPI_DOUBLE, MPI_SUM,
+                grid_.comm());
+  return all;
+}
+
+std::vector<double> RichardsSolver::columnHeads(const std::array<double, 2>& at) const {
+  const std::vector<double> h = gatherCells(*h_);
+  std::array<int, 2> column{0, 0};
+  for (int a = 0; a + 1 < dim_; ++a)
+    column[static_cast<std::size_t>(a)] =
+        std::clamp(static_cast<int>(std::floor((at[static_cast<std::size_t>(a)] - grid_.origin(a)) /
+                                               grid_.spacing(a))),
+                   0, grid_.cells(a) - 1);
+  std::vector<double> result;
+  for (int v = 0; v < grid_.cells(vertical_); ++v) {
+    GridIndex p{column[0], column[1], 0};
+    if (dim_ == 2)
+      p = {column[0], v, 0};
+    else
+      p[2] = v;
+    result.push_back(h[(static_cast<std::size_t>(p[2]) * static_cast<std::size_t>(grid_.cells(1)) +
+                        static_cast<std::size_t>(p[1])) *
+                           static_cast<std::size_t>(grid_.cells(0)) +
+                       static_cast<std::size_t>(p[0])]);
+  }
+  return result;
+}
+
+bool RichardsSolver::writeProfile(double time, const std::filesystem::path& folder) {
+  const std::vector<double> h = gatherCells(*h_);
+  const std::vector<double> theta = gatherCells(fields_.get("theta"));
+  const std::vector<double> sat = gatherCells(fields_.get("saturation"));
+  const std::vector<double> k = gatherCells(fields_.get("conductivity"));
+  if (grid_.rank() != 0) return true;
+  const int n0 = grid_.cells(0), n1 = grid_.cells(1);
+  const int nv = grid_.cells(vertical_);
+  const int ny = dim_ == 3 ? grid_.cells(1) : 1;
+  const auto index = [&](int i, int y, int v) {
+    const int j = dim_ == 2 ? v : y, kk = dim_ == 2 ? 0 : v;
+    return (static_cast<std::size_t>(kk) * static_cast<std::size_t>(n1) +
+            static_cast<std::size_t>(j)) *
+               static_cast<std::size_t>(n0) +
+           static_cast<std::size_t>(i);
+  };
+  char name[96], line[160];
+  for (const ProfileLineConfig& profile : richards_.profiles) {
+    const int i = std::clamp(
+        static_cast<int>(std::floor((profile.at[0] - grid_.origin(0)) / grid_.spacing(0))), 0,
+        n0 - 1);
+    const int y = dim_ == 3 ? std::clamp(static_cast<int>(std::floor(
+                                             (profile.at[1] - grid_.origin(1)) / grid_.spacing(1))),
+                                         0, ny - 1)
+                            : 0;
+    std::string text = "# " + profile.name + " at t = " + formatSeconds(time) +
+                       " s (cell column through x = " + formatSeconds(grid_.cellCentre(0, i)) +
+                       ")\nz,h,theta,saturation,conductivity\n";
+    for (int v = 0; v < nv; ++v) {
+      const std::size_t c = index(i, y, v);
+      std::snprintf(line, sizeof line, "%.10g,%.10g,%.10g,%.10g,%.10g\n",
+                    grid_.cellCentre(vertical_, v), h[c], theta[c], sat[c], k[c]);
+      text += line;
+    }
+    std::snprintf(name, sizeof name, "_t%.6f.csv", time);
+    writeFileAtomically(folder / "profiles" / (profile.name + name), text);
+  }
+  if (!richards_.phreatic_surface) return true;
+  // The h = 0 surface: in each column, the highest crossing from h >= 0 below to h < 0 above,
+  // linear between cell centres (hydrostatic extrapolation above a saturated top cell).
+  std::string text = "# phreatic surface (h = 0) at t = " + formatSeconds(time) + " s\n" +
+                     std::string(dim_ == 3 ? "x,y,z\n" : "x,z\n");
+  const double top = grid_.origin(vertical_) + grid_.cells(vertical_) * grid_.spacing(vertical_);
+  for (int y = 0; y < ny; ++y)
+    for (int i = 0; i < n0; ++i) {
+      double z = kNaN;
+      for (int v = nv - 1; v >= 0; --v) {
+        const double hv = h[index(i, y, v)];
+        if (hv < 0.0) continue;
+        const double zc = grid_.cellCentre(vertical_, v);
+        if (v == nv - 1) {
+          z = std::min(zc + hv, top);
+        } else {
+          const double above = h[index(i, y, v + 1)];
+          z = zc + hv / (hv - above) * grid_.spacing(vertical_);
+        }
+        break;
+      }
+      if (std::isnan(z)) continue;
+      if (dim_ == 3)
+        std::snprintf(line, sizeof line, "%.10g,%.10g,%.10g\n", grid_.cellCentre(0, i),
+                      grid_.cellCentre(1, y), z);
+      else
+        std::snprintf(line, sizeof line, "%.10g,%.10g\n", grid_.cellCentre(0, i), z);
+      text += line;
+    }
+  std::snprintf(name, sizeof name, "phreatic_t%.6f.csv", time);
+  writeFileAtomically(folder / "profiles" / name, text);
+  return true;
+}
+
+}  // namespace granflow

@@ -1,0 +1,140 @@
+#pragma once
+// Richards solver (solver type "richards"): variably saturated flow in a rigid porous medium,
+// pressure head h (m) at cell centres, gravity along −z (the last axis). Dissertation §5.2:
+//
+//   pressure-head form   [C(h) + Ss S_w] ∂h/∂t = ∇·[K(h) ∇(h + z)]                       (5.7)
+//   mixed form           ∂θ/∂t + Ss S_w ∂h/∂t  = ∇·[K(h) ∇(h + z)]                       (5.9)
+//   switching            per cell, the pressure-head form while |h − h^n| < h0 in the step,
+//                        the mixed form once it exceeds it (Hao et al. 2005, h0 = 0.03 m)
+//
+// Cell-centred finite volumes, backward Euler. The flux into a cell through a face is
+// K_f A (H_nb − H_c) / d with H = h + z and K_f the arithmetic (default), harmonic or upstream
+// mean of the two cells' K; a boundary face is half a cell away. One residual R(h) (water volume
+// per second, per cell) is solved either by the modified Picard iteration of Celia, Bouloutas &
+// Zarba (1990) — Jacobian with K lagged — or by Newton with the full Jacobian; both through
+// PETSc SNES (newtonls; basic line search for Picard, backtracking for Newton) and KSP, options
+// prefix "richards_". Convergence: max |δh| < head_tolerance and max |R| Δt / V <
+// residual_tolerance.
+//
+// Boundaries per side (case richards.boundaries): no flow, fixed h, fixed h + z, flux, h or h + z
+// from a time series, and the dynamic seepage face (§5.2.3, Scudeler et al. 2017): a face below
+// the outside water level is held at h = level − z; above it a face is an outflow face at h = 0
+// when its cell is saturated (h_c >= 0) and water leaves, no-flow otherwise. The choice is made
+// face by face at every residual evaluation, i.e. within every nonlinear iteration, so the
+// converged state is consistent with it. Cells containing richards.fixed_points hold their head.
+//
+// Time: the driver's step is covered by substeps of an adaptive Δt that grows after steps that
+// converge in few iterations and shrinks after many; a failed substep is rejected and retried at
+// half the Δt; below numerics.min_dt the solver throws DivergenceError (the driver keeps the last
+// good checkpoint). Mass balance uses the same face fluxes as the residual: the ratio of the
+// change in stored water (true θ) to the net inflow, per step and cumulative.
+
+#include <petscsnes.h>
+#include <filesystem>
+
+#include <vector>
+
+#include "granflow/physics/soil_water_retention.hpp"
+#include "granflow/solvers/solver.hpp"
+
+namespace granflow {
+
+class RichardsSolver : public Solver {
+ public:
+  RichardsSolver(const CaseConfig& config, FieldSet& fields);
+  ~RichardsSolver() override;
+  RichardsSolver(const RichardsSolver&) = delete;
+  RichardsSolver& operator=(const RichardsSolver&) = delete;
+
+  std::string type() const override { return "richards"; }
+  void attach(StagePipeline& pipeline) override;
+  void prepare(double time) override;
+  double stableDt(double) const override { return dt_next_; }
+  std::vector<std::string> stateFields() const override { return {"h"}; }
+  std::vector<std::string> outputFields() const override {
+    return {"h", "total_head", "theta", "saturation", "conductivity", "darcy_flux"};
+  }
+  std::optional<double> monitor(const std::string& name) const override;
+  bool setInitialState(double time) override;
+  bool writeProfile(double time, const std::filesystem::path& folder) override;
+
+  // Advances h over [context.time, context.time + context.dt] in adaptive substeps.
+  void advance(const StepContext& context);
+  // θ, S_w, K, h + z and the cell-centred Darcy flux from the current h.
+  void updateDiagnostics();
+
+  struct Balance {
+    double storage_change = 0.0;  // m³ (m² per unit width in 2-D)
+    double net_inflow = 0.0;      // through boundary faces and fixed cells
+    double gross_exchange = 0.0;  // Σ |face flux| Δt, the scale of mass-balance errors
+  };
+  const Balance& cumulativeBalance() const { return total_; }
+  double massBalanceRatio() const;
+  long long nonlinearIterationsTotal() const { return nonlinear_total_; }
+  long long substepsTotal() const { return substeps_total_; }
+  long long rejectedTotal() const { return rejected_total_; }
+  // Total water volume Σ θ V (collective).
+  double waterVolume() const;
+  // h along the vertical line nearest to `at` (x, or x and y), bottom to top, on every rank.
+  std::vector<double> columnHeads(const std::array<double, 2>& at) const;
+  // Top of the highest seepage face that currently discharges (collective); NaN if none.
+  double exitPoint() const;
+
+ private:
+  struct FaceFlux {
+    double q = 0.0;         // inflow into the cell, m³/s
+    double dq_cell = 0.0;   // dq / dh_cell (full derivative)
+    double dq_other = 0.0;  // dq / dh_neighbour (interior faces)
+    double k_cell = 0.0;    // the K_f A / d part of dq_cell (Picard)
+    double k_other = 0.0;
+    bool boundary = false;
+    bool seepage_active = false;
+  };
+
+  void buildSolver();
+  bool solveStep(double t_new, double dt);
+  void loadIterate(Vec x);
+  FaceFlux faceFlux(const ConstFieldView& h, const GridIndex& c, int axis, bool high,
+                    double t) const;
+  void residual(Vec x, Vec f);
+  void jacobian(Vec x, Mat j);
+  void accumulateBalance(double dt, Balance& step) const;
+  std::vector<double> gatherCells(const Field& field) const;
+  std::size_t ghostedIndex(const GridIndex& p) const;
+  std::size_t ownedIndex(const GridIndex& p) const;
+  bool inside(const GridIndex& p) const;
+  double zOf(const GridIndex& p) const { return grid_.cellCentre(vertical_, p[vertical_]); }
+
+  static PetscErrorCode residualCallback(SNES, Vec x, Vec f, void* context);
+  static PetscErrorCode jacobianCallback(SNES, Vec x, Mat a, Mat p, void* context);
+  static PetscErrorCode convergenceCallback(SNES snes, PetscInt it, PetscReal, PetscReal, PetscReal,
+                                            SNESConvergedReason* reason, void* ctx);
+
+  const CaseConfig& config_;
+  const RichardsConfig& richards_;
+  FieldSet& fields_;
+  const Grid& grid_;
+  int dim_, vertical_;
+  bool newton_;
+  std::vector<SoilHydraulics> soils_;  // by index
+  std::vector<int> soil_of_;           // per ghosted cell (geometry, so ghosts too)
+  std::vector<SoilPoint> point_;       // per ghosted cell, at the current iterate
+  std::vector<double> fixed_value_;    // per owned cell: head to hold, NaN if free
+  std::vector<char> mixed_;            // per owned cell: mixed form this substep (switching)
+  Field* h_ = nullptr;
+  Field* h_old_ = nullptr;
+  Field* iterate_ = nullptr;
+  DM matrix_dm_ = nullptr;  // star stencil, same layout as the grid's cell DMDA
+  Mat jacobian_ = nullptr;
+  Vec residual_vec_ = nullptr;
+  SNES snes_ = nullptr;
+  double t_new_ = 0.0, dt_ = 0.0;  // of the substep being solved
+  double dt_next_ = 0.0;
+  Balance total_, last_step_;
+  long long nonlinear_total_ = 0, substeps_total_ = 0, rejected_total_ = 0;
+  long long step_nonlinear_ = 0, step_linear_ = 0, step_substeps_ = 0;
+  double seepage_outflow_ = 0.0;
+  long long mixed_cells_ = 0;
+};
+
+}  // namespace granflow

@@ -1,0 +1,139 @@
+// Constitutive relations of the Richards solver (physics/soil_water_retention.hpp): values at
+// known heads and the analytic derivatives C = dθ/dh and dK/dh against central differences.
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <vector>
+
+#include "granflow/physics/soil_water_retention.hpp"
+
+using namespace granflow;
+
+namespace {
+
+// Celia et al. (1990) problem 2 sand (SI), n = 2.
+SoilHydraulics celiaVanGenuchten() {
+  SoilHydraulics s;
+  s.model = RetentionModel::VanGenuchten;
+  s.theta_r = 0.102;
+  s.theta_s = 0.368;
+  s.alpha = 3.35;
+  s.n = 2.0;
+  s.saturated_conductivity = 9.22e-5;
+  return s;
+}
+
+// Urea, dissertation Table 5.2 (steep curve, n = 10).
+SoilHydraulics urea() {
+  SoilHydraulics s = celiaVanGenuchten();
+  s.theta_r = 0.01;
+  s.theta_s = 0.42;
+  s.alpha = 30.0;
+  s.n = 10.0;
+  s.saturated_conductivity = 0.00851;
+  return s;
+}
+
+// Celia et al. (1990) problem 1 (Haverkamp sand, h in cm).
+SoilHydraulics celiaHaverkamp() {
+  SoilHydraulics s;
+  s.model = RetentionModel::Haverkamp;
+  s.theta_r = 0.075;
+  s.theta_s = 0.287;
+  s.alpha = 1.611e6;
+  s.beta = 3.96;
+  s.a = 1.175e6;
+  s.gamma = 4.74;
+  s.head_scale = 0.01;
+  s.saturated_conductivity = 9.44e-5;
+  return s;
+}
+
+SoilHydraulics brooksCorey() {
+  SoilHydraulics s;
+  s.model = RetentionModel::BrooksCorey;
+  s.theta_r = 0.05;
+  s.theta_s = 0.4;
+  s.air_entry = 0.2;
+  s.lambda = 0.7;
+  s.saturated_conductivity = 1e-4;
+  return s;
+}
+
+// Central-difference check of C and dK/dh at heads well inside the unsaturated branch.
+void expectDerivatives(const SoilHydraulics& soil, const std::vector<double>& heads) {
+  for (double h : heads) {
+    const double dh = 1e-6 * std::max(1.0, std::fabs(h));
+    const SoilPoint p = evaluateSoil(soil, h);
+    const SoilPoint lo = evaluateSoil(soil, h - dh), hi = evaluateSoil(soil, h + dh);
+    const double c_fd = (hi.theta - lo.theta) / (2 * dh);
+    const double k_fd = (hi.conductivity - lo.conductivity) / (2 * dh);
+    EXPECT_NEAR(p.capacity, c_fd, 1e-6 * std::fabs(c_fd) + 1e-12) << "h = " << h;
+    EXPECT_NEAR(p.dconductivity, k_fd, 1e-5 * std::fabs(k_fd) + 1e-16) << "h = " << h;
+    EXPECT_GT(p.capacity, 0.0) << "h = " << h;
+    EXPECT_GT(p.dconductivity, 0.0) << "h = " << h;
+  }
+}
+
+}  // namespace
+
+TEST(SoilWaterRetention, SaturatedAtNonNegativeHead) {
+  for (const SoilHydraulics& s : {celiaVanGenuchten(), celiaHaverkamp(), brooksCorey()})
+    for (double h : {0.0, 0.5}) {
+      const SoilPoint p = evaluateSoil(s, h);
+      EXPECT_DOUBLE_EQ(p.theta, s.theta_s);
+      EXPECT_DOUBLE_EQ(p.conductivity, s.saturated_conductivity);
+      EXPECT_DOUBLE_EQ(p.capacity, 0.0);
+      EXPECT_DOUBLE_EQ(saturation(s, h), 1.0);
+    }
+}
+
+TEST(SoilWaterRetention, VanGenuchtenValues) {
+  const SoilHydraulics s = celiaVanGenuchten();
+  // h = −1/α: (α|h|)^n = 1, Se = 2^−1/2.
+  const double se = 1.0 / std::sqrt(2.0);
+  const SoilPoint p = evaluateSoil(s, -1.0 / 3.35);
+  EXPECT_NEAR(p.theta, 0.102 + 0.266 * se, 1e-14);
+  const double f = 1.0 - std::pow(1.0 - std::pow(se, 2.0), 0.5);
+  EXPECT_NEAR(p.conductivity, 9.22e-5 * std::sqrt(se) * f * f, 1e-18);
+  // Dry end: θ → θr, K → 0.
+  EXPECT_NEAR(waterContent(s, -1e4), 0.102, 1e-4);
+  EXPECT_LT(conductivity(s, -10.0), 1e-9);
+}
+
+TEST(SoilWaterRetention, VanGenuchtenDerivativesMatchFiniteDifferences) {
+  expectDerivatives(celiaVanGenuchten(), {-10.0, -2.0, -0.75, -0.3, -0.05, -0.01});
+  expectDerivatives(urea(), {-0.2, -0.05, -0.033, -0.02, -0.005});
+}
+
+TEST(SoilWaterRetention, HaverkampValuesAndDerivatives) {
+  const SoilHydraulics s = celiaHaverkamp();
+  // Celia problem 1 initial and boundary heads: −61.5 cm and −20.7 cm.
+  const double s1 = std::pow(61.5, 3.96);
+  EXPECT_NEAR(waterContent(s, -0.615), 0.075 + 1.611e6 * 0.212 / (1.611e6 + s1), 1e-14);
+  EXPECT_NEAR(conductivity(s, -0.207), 9.44e-5 * 1.175e6 / (1.175e6 + std::pow(20.7, 4.74)), 1e-18);
+  expectDerivatives(s, {-0.9, -0.615, -0.4, -0.207, -0.05});
+}
+
+TEST(SoilWaterRetention, BrooksCoreyValuesAndDerivatives) {
+  const SoilHydraulics s = brooksCorey();
+  EXPECT_DOUBLE_EQ(waterContent(s, -0.1), 0.4);  // above the air-entry head
+  const double se = std::pow(0.2 / 0.8, 0.7);
+  EXPECT_NEAR(waterContent(s, -0.8), 0.05 + 0.35 * se, 1e-14);
+  EXPECT_NEAR(conductivity(s, -0.8), 1e-4 * std::pow(se, 3.0 + 2.0 / 0.7), 1e-18);
+  expectDerivatives(s, {-5.0, -0.8, -0.25});
+}
+
+TEST(SoilWaterRetention, ValidationNamesTheParameter) {
+  EXPECT_EQ(validationError(celiaVanGenuchten()), "");
+  SoilHydraulics s = celiaVanGenuchten();
+  s.n = 1.0;
+  EXPECT_NE(validationError(s).find("n must be > 1"), std::string::npos);
+  s = celiaHaverkamp();
+  s.theta_s = 0.05;
+  EXPECT_NE(validationError(s).find("theta_s"), std::string::npos);
+  s = brooksCorey();
+  s.air_entry = 0.0;
+  EXPECT_NE(validationError(s).find("air_entry"), std::string::npos);
+}

@@ -161,8 +161,23 @@ void RichardsSolver::buildSolver() {
   GF_PETSC(SNESLineSearchSetType(line_search, newton_ ? SNESLINESEARCHBT : SNESLINESEARCHBASIC));
   KSP ksp = nullptr;
   GF_PETSC(SNESGetKSP(snes_, &ksp));
+  // Saturated zones with Ss = 0 make the Jacobian an elliptic operator that ILU-GMRES cannot
+  // solve in reasonable time: a direct solve in serial, BoomerAMG-preconditioned GMRES in
+  // parallel (options -richards_ksp_type / -richards_pc_type override both).
   GF_PETSC(KSPSetType(ksp, KSPGMRES));
   GF_PETSC(KSPSetTolerances(ksp, 1e-10, 1e-300, PETSC_DEFAULT, 500));
+  PC pc = nullptr;
+  GF_PETSC(KSPGetPC(ksp, &pc));
+  if (grid_.ranks() == 1) {
+    GF_PETSC(KSPSetType(ksp, KSPPREONLY));
+    GF_PETSC(PCSetType(pc, PCLU));
+  } else {
+#if defined(PETSC_HAVE_HYPRE)
+    GF_PETSC(PCSetType(pc, PCHYPRE));
+#else
+    GF_PETSC(PCSetType(pc, PCGAMG));
+#endif
+  }
   GF_PETSC(SNESSetFromOptions(snes_));
 }
 
@@ -483,6 +498,7 @@ void RichardsSolver::accumulateBalance(double dt, Balance& step) const {
   const auto h_old = h_old_->readOwned();
   const double volume = grid_.cellVolume();
   double storage = 0.0, inflow = 0.0, gross = 0.0, seepage = 0.0;
+  std::array<double, 6> side_q{};
   long long mixed_cells = 0;
   forEach(grid_.ownedCells(), [&](int i, int j, int k) {
     const GridIndex c{i, j, k};
@@ -502,6 +518,7 @@ void RichardsSolver::accumulateBalance(double dt, Balance& step) const {
         faces += f.q;
         if (!f.boundary) continue;
         inflow += f.q * dt;
+        side_q[static_cast<std::size_t>(sideOf(a, high, dim_))] += f.q;
         gross += std::fabs(f.q) * dt;
         if (f.seepage_active) seepage -= f.q;
       }
@@ -516,6 +533,7 @@ void RichardsSolver::accumulateBalance(double dt, Balance& step) const {
   step.gross_exchange += grid_.sum(gross);
   auto* self = const_cast<RichardsSolver*>(this);
   self->seepage_outflow_ = grid_.sum(seepage);
+  for (std::size_t side = 0; side < 6; ++side) self->side_inflow_[side] = grid_.sum(side_q[side]);
   self->mixed_cells_ = grid_.sum(mixed_cells);
 }
 

@@ -32,6 +32,7 @@
 #include <petscsnes.h>
 #include <filesystem>
 
+#include <array>
 #include <vector>
 
 #include "granflow/physics/soil_water_retention.hpp"
@@ -77,6 +78,11 @@ class RichardsSolver : public Solver {
   double waterVolume() const;
   // h along the vertical line nearest to `at` (x, or x and y), bottom to top, on every rank.
   std::vector<double> columnHeads(const std::array<double, 2>& at) const;
+  // Inflow rate through the faces of one side (index as CaseConfig::boundaries) at the end of
+  // the last substep, m³/s (m²/s per unit width in 2-D).
+  double sideInflow(int side) const { return side_inflow_[static_cast<std::size_t>(side)]; }
+  // Every cell's h on every rank, x fastest (small grids: one value per cell per rank).
+  std::vector<double> allHeads() const { return gatherCells(*h_); }
   // Top of the highest seepage face that currently discharges (collective); NaN if none.
   double exitPoint() const;
 
@@ -134,6 +140,7 @@ class RichardsSolver : public Solver {
   long long nonlinear_total_ = 0, substeps_total_ = 0, rejected_total_ = 0;
   long long step_nonlinear_ = 0, step_linear_ = 0, step_substeps_ = 0;
   double seepage_outflow_ = 0.0;
+  std::array<double, 6> side_inflow_{};
   long long mixed_cells_ = 0;
 };
 

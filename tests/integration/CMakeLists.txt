@@ -43,3 +43,18 @@ add_test(NAME validation_dam_break
                  ${CMAKE_SOURCE_DIR})
 set_tests_properties(validation_dam_break PROPERTIES LABELS "validation" ENVIRONMENT
                      "${GRANFLOW_MPI_ENV}" TIMEOUT 900)
+
+# Richards solver verification (issue 6): one CTest test per check, seconds each.
+add_executable(richards_checks richards_checks.cpp)
+target_link_libraries(richards_checks PRIVATE granflow granflow_warnings)
+target_compile_definitions(richards_checks PRIVATE GRANFLOW_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
+                           GRANFLOW_TEST_DATA_DIR="${CMAKE_SOURCE_DIR}/tests/data")
+foreach(check celia2 celia1 picard_newton seepage urea)
+  add_test(NAME richards_${check} COMMAND $<TARGET_FILE:richards_checks> ${check})
+  set_tests_properties(richards_${check} PROPERTIES LABELS "richards" ENVIRONMENT
+                       "${GRANFLOW_MPI_ENV}" TIMEOUT 300)
+endforeach()
+add_test(NAME richards_ranks
+         COMMAND ${MPIEXEC_EXECUTABLE} --oversubscribe -np 2 $<TARGET_FILE:richards_checks> ranks)
+set_tests_properties(richards_ranks PROPERTIES LABELS "mpi;richards" ENVIRONMENT
+                     "${GRANFLOW_MPI_ENV}" TIMEOUT 300)

@@ -1,0 +1,350 @@
+// Verification of the Richards solver through the library (issue 6). Usage:
+//   richards_checks CHECK        CHECK: celia2 | celia1 | picard_newton | seepage | ranks | urea
+// (ranks needs 2 MPI ranks). Each check prints its numbers and "ok"/"FAILED" lines and exits
+// non-zero on any failure.
+//   celia2         Celia et al. (1990) problem 2: front depth at h = -2, -5, -8 m within 5 mm of
+//                  the reference profiles at 17, 50, 95 ks (tests/data/reference/richards)
+//   celia1         problem 1 at 360 s: θ-midpoint front at 14.87 ± 0.3 cm; mixed-form mass
+//                  balance ratio within 1e-6 of 1; the pressure-head form's error is larger
+//   picard_newton  the same steps with Picard and Newton give the same h (problems 1 and 2)
+//   seepage        steady flow through a rectangular block, tail water h2, seepage face:
+//                  discharge within 2 % of Dupuit-Charny K (h1² − h2²) / (2L), exit point > h2
+//   ranks          the seepage block on 2 ranks equals the serial run on rank 0
+//   urea           urea drainage on a 2 cm grid for 10 min: the exit point never rises, mass
+//                  balance ratio within 1e-6 of 1
+
+#include <petscsys.h>
+#include <unistd.h>
+
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "granflow/case/case_parser.hpp"
+#include "granflow/sim/simulation.hpp"
+#include "granflow/solvers/richards.hpp"
+#include "granflow/util/petsc_error.hpp"
+
+using namespace granflow;
+
+namespace {
+
+int g_failed = 0, g_passed = 0;
+std::vector<std::filesystem::path> g_scratch;
+
+int rank() {
+  int r = 0;
+  MPI_Comm_rank(PETSC_COMM_WORLD, &r);
+  return r;
+}
+
+void report(const char* format, double a = 0, double b = 0, double c = 0, double d = 0) {
+  if (rank() == 0) {
+    std::printf(format, a, b, c, d);
+    std::printf("\n");
+  }
+}
+
+void expect(bool ok, const std::string& what) {
+  ok ? ++g_passed : ++g_failed;
+  if (rank() == 0) std::printf("%s: %s\n", ok ? "ok" : "FAILED", what.c_str());
+}
+
+RunOptions scratchRun(const std::string& name, MPI_Comm comm = PETSC_COMM_WORLD) {
+  int size = 1;
+  long id = static_cast<long>(getpid());
+  MPI_Comm_size(comm, &size);
+  MPI_Bcast(&id, 1, MPI_LONG, 0, comm);
+  RunOptions options;
+  options.output_folder =
+      std::filesystem::temp_directory_path() /
+      ("richards_" + name + "_np" + std::to_string(size) + "_" + std::to_string(id));
+  g_scratch.push_back(options.output_folder);
+  options.force = true;
+  options.echo_log = false;
+  options.progress = false;
+  return options;
+}
+
+CaseConfig shippedCase(const std::string& name) {
+  return loadCase(std::string(GRANFLOW_SOURCE_DIR) + "/cases/" + name + ".yaml");
+}
+
+RichardsSolver& richardsOf(Simulation& sim) {
+  return dynamic_cast<RichardsSolver&>(sim.solver());
+}
+
+// Runs to each of `times` (which the schedule lands on: they are profile times) and returns the
+// column of h at each.
+std::vector<std::vector<double>> columnsAt(Simulation& sim, const std::vector<double>& times) {
+  std::vector<std::vector<double>> columns;
+  sim.initialise();
+  for (double t : times) {
+    while (sim.time() < t - 1e-9 * t) sim.step();
+    columns.push_back(richardsOf(sim).columnHeads({sim.grid().cellCentre(0, 0), 0.0}));
+  }
+  sim.finish();
+  return columns;
+}
+
+// Depth where a profile (depth, value) ascending in depth first drops below `level`.
+double crossing(const std::vector<std::pair<double, double>>& profile, double level) {
+  for (std::size_t i = 1; i < profile.size(); ++i) {
+    const auto [d0, v0] = profile[i - 1];
+    const auto [d1, v1] = profile[i];
+    if (v1 < level && level <= v0) return d0 + (level - v0) / (v1 - v0) * (d1 - d0);
+  }
+  return NAN;
+}
+
+// Simulated column (cell centres, bottom to top) as (depth, h), with the boundary values.
+std::vector<std::pair<double, double>> depthProfile(const Grid& grid, const std::vector<double>& h,
+                                                    double top_value, double bottom_value) {
+  const double top = grid.origin(1) + grid.cells(1) * grid.spacing(1);
+  std::vector<std::pair<double, double>> profile{{0.0, top_value}};
+  for (int j = grid.cells(1) - 1; j >= 0; --j)
+    profile.push_back({top - grid.cellCentre(1, j), h[static_cast<std::size_t>(j)]});
+  profile.push_back({top - grid.origin(1), bottom_value});
+  return profile;
+}
+
+std::vector<std::pair<double, double>> readReference(const std::string& file) {
+  std::ifstream in(std::string(GRANFLOW_TEST_DATA_DIR) + "/reference/richards/" + file);
+  std::vector<std::pair<double, double>> rows;
+  double depth = 0, h = 0;
+  while (in >> depth >> h) rows.push_back({depth, h});
+  std::sort(rows.begin(), rows.end());
+  if (rows.empty()) throw std::runtime_error("cannot read reference " + file);
+  return rows;
+}
+
+void celia2() {
+  Simulation sim(PETSC_COMM_WORLD, shippedCase("celia_problem2"), scratchRun("celia2"));
+  const std::vector<double> times{17000, 50000, 95000};
+  const auto columns = columnsAt(sim, times);
+  for (std::size_t n = 0; n < times.size(); ++n) {
+    const auto reference = readReference(
+        "celia1990_p2_si_" + std::to_string(static_cast<int>(times[n] / 1000)) + "ks.csv");
+    const auto simulated = depthProfile(sim.grid(), columns[n], -0.75, -10.0);
+    for (double level : {-2.0, -5.0, -8.0}) {
+      const double ref = crossing(reference, level), got = crossing(simulated, level);
+      report("celia2 t = %.0f s, h = %.0f m: front %.4f m (reference %.4f m)", times[n], level, got,
+             ref);
+      expect(std::fabs(got - ref) < 0.005, "celia2 front within 5 mm");
+    }
+  }
+  report("celia2 mass balance ratio %.12f", richardsOf(sim).massBalanceRatio());
+  expect(std::fabs(richardsOf(sim).massBalanceRatio() - 1.0) < 1e-6, "celia2 mass balance");
+}
+
+// Celia problem 1 at 360 s: front depth (θ midway between initial and top) and mass balance.
+struct Celia1Result {
+  double front_cm, ratio;
+  std::vector<double> h;
+  long long iterations, rejected;
+};
+
+Celia1Result celia1Run(const std::string& form, const std::string& iteration, double fixed_dt) {
+  CaseConfig config = shippedCase("celia_problem1");
+  config.richards.numerics.form = form;
+  config.richards.numerics.iteration = iteration;
+  if (fixed_dt > 0) {  // the same steps for both iterations: no step may be rejected
+    config.time.max_dt = config.time.initial_dt.emplace(fixed_dt);
+    config.richards.numerics.max_iterations = 1000;
+    config.richards.numerics.iterations_high = 1000;  // Δt must not shrink either
+  }
+  Simulation sim(PETSC_COMM_WORLD, config, scratchRun("celia1_" + form + "_" + iteration));
+  const auto column = columnsAt(sim, {360.0}).front();
+  const SoilHydraulics& sand = config.richards.soils.at("sand");
+  const double mid = 0.5 * (waterContent(sand, -0.207) + waterContent(sand, -0.615));
+  std::vector<double> theta;
+  for (double h : column) theta.push_back(waterContent(sand, h));
+  const auto profile =
+      depthProfile(sim.grid(), theta, waterContent(sand, -0.207), waterContent(sand, -0.615));
+  const RichardsSolver& solver = richardsOf(sim);
+  return {100.0 * crossing(profile, mid), solver.massBalanceRatio(), column,
+          solver.nonlinearIterationsTotal(), solver.rejectedTotal()};
+}
+
+void celia1() {
+  const Celia1Result mixed = celia1Run("mixed", "newton", 0.0);
+  const Celia1Result head = celia1Run("pressure_head", "newton", 0.0);
+  report("celia1 mixed form: front %.3f cm, mass balance ratio %.12f", mixed.front_cm, mixed.ratio);
+  report("celia1 pressure-head form: front %.3f cm, mass balance ratio %.6f", head.front_cm,
+         head.ratio);
+  expect(std::fabs(mixed.front_cm - 14.87) <= 0.3, "celia1 front at 14.87 +- 0.3 cm");
+  expect(std::fabs(mixed.ratio - 1.0) < 1e-6, "celia1 mixed-form mass balance within 1e-6");
+  expect(std::fabs(head.ratio - 1.0) > 100.0 * std::fabs(mixed.ratio - 1.0) &&
+             std::fabs(head.ratio - 1.0) > 1e-3,
+         "celia1 pressure-head form has the larger mass-balance error");
+}
+
+double maxDifference(const std::vector<double>& a, const std::vector<double>& b) {
+  double d = 0.0;
+  for (std::size_t i = 0; i < a.size(); ++i) d = std::max(d, std::fabs(a[i] - b[i]));
+  return d;
+}
+
+void picardNewton() {
+  const Celia1Result newton = celia1Run("mixed", "newton", 2.0);
+  const Celia1Result picard = celia1Run("mixed", "picard", 2.0);
+  const double d1 = maxDifference(newton.h, picard.h);
+  report("picard vs newton, celia1 (dt = 2 s): max |dh| = %.3g m; iterations %.0f vs %.0f", d1,
+         static_cast<double>(newton.iterations), static_cast<double>(picard.iterations));
+  expect(newton.rejected == 0 && picard.rejected == 0, "celia1 no rejected steps");
+  expect(d1 < 1e-6, "celia1 Picard and Newton agree within 1e-6 m");
+
+  std::vector<std::vector<double>> result;
+  for (const char* iteration : {"newton", "picard"}) {
+    CaseConfig config = shippedCase("celia_problem2");
+    config.richards.numerics.iteration = iteration;
+    config.time.max_dt = config.time.initial_dt.emplace(100.0);
+    config.richards.numerics.max_iterations = 1000;
+    config.richards.numerics.iterations_high = 1000;
+    config.time.end = 17000;
+    config.output.profile_times = {17000};
+    Simulation sim(PETSC_COMM_WORLD, config, scratchRun(std::string("celia2_") + iteration));
+    result.push_back(columnsAt(sim, {17000.0}).front());
+    report("celia2 (newton, then picard): %.0f iterations, %.0f rejected steps",
+           static_cast<double>(richardsOf(sim).nonlinearIterationsTotal()),
+           static_cast<double>(richardsOf(sim).rejectedTotal()));
+    expect(richardsOf(sim).rejectedTotal() == 0, "celia2 no rejected steps");
+  }
+  const double d2 = maxDifference(result[0], result[1]);
+  report("picard vs newton, celia2 to 17 ks (dt = 100 s): max |dh| = %.3g m", d2);
+  expect(d2 < 1e-6, "celia2 Picard and Newton agree within 1e-6 m");
+}
+
+// A 10 m long, 6 m high block between water at h1 = 5 m (upstream) and h2 = 1 m, run to steady
+// state. The capillary fringe (~1/α = 3 cm) carries flow that Dupuit-Charny (a sharp free
+// surface) ignores, so the block is large against it; steeper curves converge poorly from the
+// dry initial state above the water table.
+const char* kSeepageBlock = R"(
+name: seepage_block
+grid: {extent: [10.0, 6.0], cells: [25, 15]}
+time: {end: 200000, max_dt: 20000, initial_dt: 1.0}
+solver: {type: richards}
+richards:
+  soils:
+    sand: {model: van_genuchten, theta_r: 0.05, theta_s: 0.4, alpha: 30.0, n: 3.0,
+           saturated_conductivity: 1.0e-3}
+  initial: {total_head: 3.0}
+  boundaries:
+    x_min: {type: seepage, level: 5.0}
+    x_max: {type: seepage, level: 1.0}
+  phreatic_surface: false
+output: {monitors: [mass_balance]}
+)";
+
+struct SeepageResult {
+  double discharge, exit_point;
+  std::vector<double> h;
+};
+
+SeepageResult seepageRun(MPI_Comm comm, const std::string& name, double end = 0.0) {
+  CaseConfig config = parseCase(kSeepageBlock, "seepage_block");
+  if (end > 0.0) config.time.end = end;
+  Simulation sim(comm, config, scratchRun(name, comm));
+  sim.initialise();
+  while (!sim.finished()) sim.step();
+  RichardsSolver& solver = richardsOf(sim);
+  SeepageResult result{-solver.sideInflow(kSideXMax), solver.exitPoint(), solver.allHeads()};
+  report("seepage: inflow %.6e, outflow %.6e m2/s", solver.sideInflow(kSideXMin),
+         -solver.sideInflow(kSideXMax));
+  sim.finish();
+  return result;
+}
+
+void seepage() {
+  const SeepageResult r = seepageRun(PETSC_COMM_WORLD, "seepage");
+  const double k = 1e-3, h1 = 5.0, h2 = 1.0, length = 10.0;
+  const double exact = k * (h1 * h1 - h2 * h2) / (2.0 * length);
+  report("seepage discharge %.6e m2/s, Dupuit-Charny %.6e, error %.3f %%; exit point %.3f m",
+         r.discharge, exact, 100.0 * (r.discharge - exact) / exact, r.exit_point);
+  expect(std::fabs(r.discharge - exact) <= 0.02 * exact, "seepage discharge within 2 %");
+  expect(r.exit_point > h2 + 0.1, "seepage face above the tail water");
+}
+
+void ranks() {
+  int size = 1;
+  MPI_Comm_size(PETSC_COMM_WORLD, &size);
+  if (size < 2) throw std::runtime_error("the ranks check needs 2 MPI ranks");
+  // The transient part (2000 s) is enough to compare, and keeps the test short.
+  const SeepageResult parallel = seepageRun(PETSC_COMM_WORLD, "ranks_parallel", 2000.0);
+  double difference = 0.0, discharge_difference = 0.0;
+  if (rank() == 0) {
+    const SeepageResult serial = seepageRun(PETSC_COMM_SELF, "ranks_serial", 2000.0);
+    difference = maxDifference(serial.h, parallel.h);
+    discharge_difference = std::fabs(serial.discharge - parallel.discharge) / serial.discharge;
+  }
+  MPI_Bcast(&difference, 1, MPI_DOUBLE, 0, PETSC_COMM_WORLD);
+  MPI_Bcast(&discharge_difference, 1, MPI_DOUBLE, 0, PETSC_COMM_WORLD);
+  report("1 vs %.0f ranks: max |dh| = %.3g m, relative discharge difference %.3g", size, difference,
+         discharge_difference);
+  expect(difference < 1e-6, "2 ranks equal 1 rank within 1e-6 m");
+  expect(discharge_difference < 1e-6, "2-rank discharge equals 1-rank within 1e-6");
+}
+
+void urea() {
+  CaseConfig config = shippedCase("urea_drainage_richards");
+  config.grid.cells = {122, 20, 1};
+  config.time.end = 600;
+  config.output.profile_times = {60, 600};
+  config.output.field_interval = 0;
+  Simulation sim(PETSC_COMM_WORLD, config, scratchRun("urea"));
+  sim.initialise();
+  double highest = INFINITY, rise = 0.0;
+  while (!sim.finished()) {
+    sim.step();
+    const double exit = richardsOf(sim).exitPoint();
+    if (std::isfinite(exit)) {
+      rise = std::max(rise, exit - highest);
+      highest = std::min(highest, exit);
+    }
+  }
+  const double ratio = richardsOf(sim).massBalanceRatio();
+  report("urea (2 cm, 600 s): exit point %.3f m, largest rise %.3g m, mass balance %.12f",
+         richardsOf(sim).exitPoint(), rise, ratio);
+  sim.finish();
+  expect(rise <= 0.0, "urea exit point never rises");
+  expect(std::fabs(ratio - 1.0) < 1e-6, "urea mass balance within 1e-6");
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  if (PetscInitialize(&argc, &argv, nullptr, nullptr) != 0) return 1;
+  usePetscExceptions();
+  int status = 0;
+  try {
+    const std::string check = argc > 1 ? argv[1] : "";
+    if (check == "celia2")
+      celia2();
+    else if (check == "celia1")
+      celia1();
+    else if (check == "picard_newton")
+      picardNewton();
+    else if (check == "seepage")
+      seepage();
+    else if (check == "ranks")
+      ranks();
+    else if (check == "urea")
+      urea();
+    else
+      throw std::invalid_argument("unknown check '" + check + "'");
+    if (rank() == 0) {
+      std::printf("richards_checks %s: %d passed, %d failed\n", check.c_str(), g_passed, g_failed);
+      for (const auto& folder : g_scratch) std::filesystem::remove_all(folder);
+    }
+    status = g_failed == 0 ? 0 : 1;
+  } catch (const std::exception& error) {
+    std::fprintf(stderr, "richards_checks: %s\n", error.what());
+    status = 1;
+  }
+  PetscFinalize();
+  return status;
+}

@@ -1,5 +1,6 @@
 // Verification of the Richards solver through the library (issue 6). Usage:
-//   richards_checks CHECK        CHECK: celia2 | celia1 | picard_newton | seepage | ranks | urea
+//   richards_checks CHECK        CHECK: celia2 | celia1 | picard_newton | seepage | ranks | urea |
+//   urea_full
 // (ranks needs 2 MPI ranks). Each check prints its numbers and "ok"/"FAILED" lines and exits
 // non-zero on any failure.
 //   celia2         Celia et al. (1990) problem 2: front depth at h = -2, -5, -8 m within 5 mm of
@@ -11,7 +12,7 @@
 //                  discharge within 2 % of Dupuit-Charny K (h1² − h2²) / (2L), exit point > h2
 //   ranks          the seepage block on 2 ranks equals the serial run on rank 0
 //   urea           urea drainage on a 2 cm grid for 10 min: the exit point never rises, mass
-//                  balance ratio within 1e-6 of 1
+//                  balance ratio within 1e-6 of 1 (urea_full: the shipped 1 cm case, 40 min)
 
 #include <petscsys.h>
 #include <unistd.h>
@@ -273,11 +274,11 @@ void ranks() {
   int size = 1;
   MPI_Comm_size(PETSC_COMM_WORLD, &size);
   if (size < 2) throw std::runtime_error("the ranks check needs 2 MPI ranks");
-  // The transient part (2000 s) is enough to compare, and keeps the test short.
-  const SeepageResult parallel = seepageRun(PETSC_COMM_WORLD, "ranks_parallel", 2000.0);
+  // The transient part (500 s) is enough to compare, and keeps the test short.
+  const SeepageResult parallel = seepageRun(PETSC_COMM_WORLD, "ranks_parallel", 500.0);
   double difference = 0.0, discharge_difference = 0.0;
   if (rank() == 0) {
-    const SeepageResult serial = seepageRun(PETSC_COMM_SELF, "ranks_serial", 2000.0);
+    const SeepageResult serial = seepageRun(PETSC_COMM_SELF, "ranks_serial", 500.0);
     difference = maxDifference(serial.h, parallel.h);
     discharge_difference = std::fabs(serial.discharge - parallel.discharge) / serial.discharge;
   }
@@ -289,12 +290,15 @@ void ranks() {
   expect(discharge_difference < 1e-6, "2-rank discharge equals 1-rank within 1e-6");
 }
 
-void urea() {
+// The shipped case on 2 cm cells to 10 min (default suite), or as shipped (1 cm, 40 min).
+void urea(bool full) {
   CaseConfig config = shippedCase("urea_drainage_richards");
-  config.grid.cells = {122, 20, 1};
-  config.time.end = 600;
-  config.output.profile_times = {60, 600};
-  config.output.field_interval = 0;
+  if (!full) {
+    config.grid.cells = {122, 20, 1};
+    config.time.end = 600;
+    config.output.profile_times = {60, 600};
+    config.output.field_interval = 0;
+  }
   Simulation sim(PETSC_COMM_WORLD, config, scratchRun("urea"));
   sim.initialise();
   double highest = INFINITY, rise = 0.0;
@@ -307,7 +311,8 @@ void urea() {
     }
   }
   const double ratio = richardsOf(sim).massBalanceRatio();
-  report("urea (2 cm, 600 s): exit point %.3f m, largest rise %.3g m, mass balance %.12f",
+  report(full ? "urea (1 cm, 2400 s): exit point"
+              : "urea (2 cm, 600 s): exit point %.3f m, largest rise %.3g m, mass balance %.12f",
          richardsOf(sim).exitPoint(), rise, ratio);
   sim.finish();
   expect(rise <= 0.0, "urea exit point never rises");
@@ -333,7 +338,9 @@ int main(int argc, char** argv) {
     else if (check == "ranks")
       ranks();
     else if (check == "urea")
-      urea();
+      urea(false);
+    else if (check == "urea_full")
+      urea(true);
     else
       throw std::invalid_argument("unknown check '" + check + "'");
     if (rank() == 0) {

@@ -21,13 +21,19 @@ constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 struct FaceK {
   double k, dk_a, dk_b;
 };
-FaceK faceConductivity(const std::string& rule, double ka, double kb, double ha, double hb) {
-  if (rule == "harmonic") {
+enum class FaceRule { Arithmetic, Harmonic, Upstream };
+FaceRule faceRuleOf(const std::string& name) {
+  if (name == "harmonic") return FaceRule::Harmonic;
+  return name == "upstream" ? FaceRule::Upstream : FaceRule::Arithmetic;
+}
+
+FaceK faceConductivity(FaceRule rule, double ka, double kb, double ha, double hb) {
+  if (rule == FaceRule::Harmonic) {
     const double sum = ka + kb;
     if (sum <= 0.0) return {0.0, 0.0, 0.0};
     return {2.0 * ka * kb / sum, 2.0 * kb * kb / (sum * sum), 2.0 * ka * ka / (sum * sum)};
   }
-  if (rule == "upstream") return ha >= hb ? FaceK{ka, 1.0, 0.0} : FaceK{kb, 0.0, 1.0};
+  if (rule == FaceRule::Upstream) return ha >= hb ? FaceK{ka, 1.0, 0.0} : FaceK{kb, 0.0, 1.0};
   return {0.5 * (ka + kb), 0.5, 0.5};
 }
 
@@ -52,7 +58,8 @@ RichardsSolver::RichardsSolver(const CaseConfig& config, FieldSet& fields)
       grid_(fields.grid()),
       dim_(fields.grid().dimension()),
       vertical_(fields.grid().verticalAxis()),
-      newton_(config.richards.numerics.iteration == "newton") {
+      newton_(config.richards.numerics.iteration == "newton"),
+      face_rule_(static_cast<int>(faceRuleOf(config.richards.numerics.face_conductivity))) {
   h_ = &fields_.add("h", Location::cell());
   h_old_ = &fields_.add("h_old", Location::cell());
   iterate_ = &fields_.add("h_iterate", Location::cell());
@@ -227,7 +234,7 @@ void RichardsSolver::loadIterate(Vec x) {
 // loadIterate, boundary values at time t.
 RichardsSolver::FaceFlux RichardsSolver::faceFlux(const ConstFieldView& h, const GridIndex& c,
                                                   int axis, bool high, double t) const {
-  const std::string& rule = richards_.numerics.face_conductivity;
+  const auto rule = static_cast<FaceRule>(face_rule_);
   const double area = grid_.cellVolume() / grid_.spacing(axis);
   const double hc = at(h, c), zc = zOf(c), head_c = hc + zc;
   const SoilPoint& pc = point_[ghostedIndex(c)];

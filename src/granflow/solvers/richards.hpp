@@ -122,6 +122,7 @@ class RichardsSolver : public Solver {
   const Grid& grid_;
   int dim_, vertical_;
   bool newton_;
+  int face_rule_;  // FaceRule (richards.cpp), decided once: faceFlux runs per face per residual
   std::vector<SoilHydraulics> soils_;  // by index
   std::vector<int> soil_of_;           // per ghosted cell (geometry, so ghosts too)
   std::vector<SoilPoint> point_;       // per ghosted cell, at the current iterate

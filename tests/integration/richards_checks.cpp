@@ -311,7 +311,7 @@ void urea(bool full) {
     }
   }
   const double ratio = richardsOf(sim).massBalanceRatio();
-  report(full ? "urea (1 cm, 2400 s): exit point"
+  report(full ? "urea (1 cm, 2400 s): exit point %.3f m, largest rise %.3g m, mass balance %.12f"
               : "urea (2 cm, 600 s): exit point %.3f m, largest rise %.3g m, mass balance %.12f",
          richardsOf(sim).exitPoint(), rise, ratio);
   sim.finish();

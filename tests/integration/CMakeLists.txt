@@ -63,3 +63,22 @@ foreach(scenario dupuit lin)
   set_tests_properties(validation_porous_${scenario} PROPERTIES LABELS "validation"
                        ENVIRONMENT "${GRANFLOW_MPI_ENV}" TIMEOUT 1200)
 endforeach()
+
+# Richards solver verification (issue 6): one CTest test per check, seconds each.
+add_executable(richards_checks richards_checks.cpp)
+target_link_libraries(richards_checks PRIVATE granflow granflow_warnings)
+target_compile_definitions(richards_checks PRIVATE GRANFLOW_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
+                           GRANFLOW_TEST_DATA_DIR="${CMAKE_SOURCE_DIR}/tests/data")
+foreach(check celia2 celia1 picard_newton seepage urea)
+  add_test(NAME richards_${check} COMMAND $<TARGET_FILE:richards_checks> ${check})
+  set_tests_properties(richards_${check} PROPERTIES LABELS "richards" ENVIRONMENT
+                       "${GRANFLOW_MPI_ENV}" TIMEOUT 300)
+endforeach()
+add_test(NAME richards_ranks
+         COMMAND ${MPIEXEC_EXECUTABLE} --oversubscribe -np 2 $<TARGET_FILE:richards_checks> ranks)
+set_tests_properties(richards_ranks PROPERTIES LABELS "mpi;richards" ENVIRONMENT
+                     "${GRANFLOW_MPI_ENV}" TIMEOUT 300)
+# The urea transient as shipped (1 cm cells, 40 min; about 10-20 s serial).
+add_test(NAME validation_richards_urea COMMAND $<TARGET_FILE:richards_checks> urea_full)
+set_tests_properties(validation_richards_urea PROPERTIES LABELS "validation;richards" ENVIRONMENT
+                     "${GRANFLOW_MPI_ENV}" TIMEOUT 900)

@@ -33,6 +33,28 @@ void expectNoFlags(const RheologyResult& r) {
 const double kNaN = std::numeric_limits<double>::quiet_NaN();
 const double kInf = std::numeric_limits<double>::infinity();
 
+TEST(RheologyDiagnostics, InertialNumberFrictionAndYieldFunction) {
+  const MuOfI beads{0.48, 0.73, 0.279, 0.7e-3, 2500.0};
+  const RheologyState state{10.0, 500.0, 0.0, 1.0};
+  const double eta = effectiveViscosity(beads, state).eta;
+  const RheologyDiagnostics d = rheologyDiagnostics(beads, state, eta);
+  const double expected_i = 10.0 * 0.7e-3 / std::sqrt(500.0 / 2500.0);
+  EXPECT_NEAR(d.inertial_number, expected_i, 1e-14);
+  EXPECT_NEAR(d.friction_coefficient, muOfI(expected_i, 0.48, 0.73, 0.279), 1e-14);
+  // Flowing (η = μ p/‖D‖, uncapped): on the yield surface, F = 0 up to the δ regularisation.
+  EXPECT_NEAR(d.yield_function, 0.0, 1e-4 * 500.0);
+  // A capped (rigid) cell is inside the yield surface: F < 0.
+  const RheologyState rest{1e-9, 500.0, 0.0, 1.0};
+  const double eta_rest = effectiveViscosity(beads, rest).eta;
+  EXPECT_LT(rheologyDiagnostics(beads, rest, eta_rest).yield_function, 0.0);
+  // Constant friction: I is 0, μ = tan φ; Newtonian: F = ‖τ‖.
+  const ConstantFriction sand = ConstantFriction::fromFrictionAngleDegrees(30.0);
+  EXPECT_EQ(rheologyDiagnostics(sand, state, 1.0).inertial_number, 0.0);
+  EXPECT_NEAR(rheologyDiagnostics(sand, state, 1.0).yield_function,
+              10.0 - std::tan(30.0 * std::numbers::pi / 180.0) * 500.0, 1e-9);
+  EXPECT_DOUBLE_EQ(rheologyDiagnostics(Newtonian{2.0}, state, 2.0).yield_function, 20.0);
+}
+
 }  // namespace
 
 // ---- values in known states ------------------------------------------------------------------

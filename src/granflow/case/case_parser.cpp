@@ -488,6 +488,8 @@ constexpr std::string_view kOutputKeys[] = {
     "profile_times", "checkpoint_interval", "checkpoint_keep"};
 constexpr std::string_view kFieldNames[] = {
     "gamma", "velocity", "pressure", "density", "viscosity",
+    // a non-Newtonian heavy phase (two_phase): ‖D‖, I (4.20), F (4.22)
+    "strain_rate", "inertial_number", "yield_function",
     // porous media (two_phase)
     "porosity", "permeability", "porous_mask",
     // solver richards (richards_parser.cpp checks which solver may list which)

@@ -5,6 +5,7 @@
 #include <numbers>
 #include <sstream>
 #include <stdexcept>
+#include <type_traits>
 
 namespace granflow {
 
@@ -245,6 +246,43 @@ RheologyResult effectiveViscosity(const RheologyModel& model, const RheologyStat
           },
       },
       model);
+}
+
+RheologyDiagnostics rheologyDiagnostics(const RheologyModel& model, const RheologyState& state,
+                                        double eta) {
+  const double stress = stressNorm(eta, state.strain_rate_norm);
+  RheologyDiagnostics out;
+  auto friction = [&](const auto& f, double pressure) {
+    using F = std::decay_t<decltype(f)>;
+    if constexpr (std::is_same_v<F, MuOfI>) {
+      out.inertial_number =
+          inertialNumber(state.strain_rate_norm, pressure, f.grain_diameter, f.grain_density);
+      out.friction_coefficient = muOfI(out.inertial_number, f.mu_s, f.mu_2, f.i0);
+    } else {
+      out.friction_coefficient = f.friction_coefficient;
+    }
+  };
+  std::visit(
+      Overloaded{
+          [&](const Newtonian&) { out.yield_function = stress; },
+          [&](const HerschelBulkley& m) { out.yield_function = stress - m.yield_stress; },
+          [&](const ConstantFriction& m) {
+            friction(m, state.pressure);
+            out.yield_function = yieldFunction(stress, out.friction_coefficient, state.pressure);
+          },
+          [&](const MuOfI& m) {
+            friction(m, state.pressure);
+            out.yield_function = yieldFunction(stress, out.friction_coefficient, state.pressure);
+          },
+          [&](const SaturatedMixture& m) {
+            const double effective = state.pressure - state.pore_pressure;
+            std::visit([&](const auto& f) { friction(f, effective); }, m.friction);
+            out.yield_function =
+                yieldFunction(stress, out.friction_coefficient, effective) - m.cohesion;
+          },
+      },
+      model);
+  return out;
 }
 
 double inertialNumber(double strain_rate_norm, double pressure, double grain_diameter,

@@ -155,6 +155,19 @@ struct RheologyResult {
 RheologyResult effectiveViscosity(const RheologyModel& model, const RheologyState& state,
                                   const Regularisation& regularisation = {});
 
+// Output diagnostics of a heavy phase of viscosity η in the local state (ghost-free, pure):
+// the inertial number I (4.20; 0 for models without grains), the friction coefficient μ in use
+// (tan φ, μ(I), or 0 for models without friction) and the yield function F = ‖τ‖ − (c + μ p⁺)
+// (4.22, with the cohesion or yield stress c of the model and p → p − p_w for the saturated
+// mixture), ‖τ‖ = η ‖D‖. NaN inputs give NaN outputs (they are diagnostics, not state).
+struct RheologyDiagnostics {
+  double inertial_number = 0.0;       // −
+  double friction_coefficient = 0.0;  // −
+  double yield_function = 0.0;        // Pa
+};
+RheologyDiagnostics rheologyDiagnostics(const RheologyModel& model, const RheologyState& state,
+                                        double eta);
+
 // ---- building blocks -----------------------------------------------------------------------
 
 // Largest inertial number returned, −: the stand-in for I = ∞ at p⁺ = 0 (μ(I) = μ2 to relative

@@ -40,7 +40,9 @@ TwoPhaseSolver::TwoPhaseSolver(const CaseConfig& config, FieldSet& fields)
   fields_.add("density", Location::cell());
   fields_.add("viscosity", Location::cell());
   fields_.add("pressure", Location::cell());
-  if (phases_.heavy_rheology) fields_.add("strain_rate", Location::cell());
+  if (phases_.heavy_rheology)
+    for (const char* name : {"strain_rate", "inertial_number", "yield_function"})
+      fields_.add(name, Location::cell());
   for (int a = 0; a < dim; ++a) {
     const Location face = Location::faceNormalTo(a);
     fields_.add(velocityFieldName(a, dim), face);
@@ -206,6 +208,20 @@ void TwoPhaseSolver::updateCellProperties() {
   last_property_stats_ =
       updatePhaseProperties(fields_.get("gamma"), phases_, fields_.get("density"),
                             fields_.get("viscosity"), &strain_rate, &fields_.get("pressure"));
+  // Output diagnostics of the heavy phase (eqs 4.20, 4.22): I and F = ‖τ‖ − μ p⁺.
+  auto shear = strain_rate.readOwned();
+  auto p = fields_.get("pressure").readOwned();
+  auto g = fields_.get("gamma").readOwned();
+  auto inertial = fields_.get("inertial_number").writeOwned();
+  auto yield = fields_.get("yield_function").writeOwned();
+  forEach(grid_.ownedCells(), [&](int i, int j, int k) {
+    const RheologyState state{shear(i, j, k), p(i, j, k), 0.0, g(i, j, k)};
+    const double eta =
+        effectiveViscosity(*phases_.heavy_rheology, state, phases_.regularisation).eta;
+    const RheologyDiagnostics d = rheologyDiagnostics(*phases_.heavy_rheology, state, eta);
+    inertial(i, j, k) = d.inertial_number;
+    yield(i, j, k) = d.yield_function;
+  });
 }
 
 void TwoPhaseSolver::advectInterface(const StepContext& context) {
@@ -515,6 +531,8 @@ void TwoPhaseSolver::project(const StepContext& context) {
 
 std::vector<std::string> TwoPhaseSolver::outputFields() const {
   std::vector<std::string> names{"gamma", "velocity", "pressure", "density", "viscosity"};
+  if (phases_.heavy_rheology)
+    names.insert(names.end(), {"strain_rate", "inertial_number", "yield_function"});
   if (porous_) names.insert(names.end(), {"porosity", "permeability", "porous_mask"});
   return names;
 }

@@ -43,6 +43,11 @@ add_test(NAME validation_dam_break
                  ${CMAKE_SOURCE_DIR})
 set_tests_properties(validation_dam_break PROPERTIES LABELS "validation" ENVIRONMENT
                      "${GRANFLOW_MPI_ENV}" TIMEOUT 900)
+add_test(NAME validation_granular_column
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_test.sh granular_column ${CMAKE_BINARY_DIR}
+                 ${CMAKE_SOURCE_DIR})
+set_tests_properties(validation_granular_column PROPERTIES LABELS "validation" ENVIRONMENT
+                     "${GRANFLOW_MPI_ENV}" TIMEOUT 900)
 
 # Porous-medium verification (issue 5): Darcy column, still block, volume (seconds).
 add_executable(porous_checks porous_checks.cpp)

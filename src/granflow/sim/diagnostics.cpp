@@ -50,25 +50,28 @@ double kineticEnergy(const FieldSet& fields) {
 double frontPosition(const Field& gamma) {
   const Grid& grid = gamma.grid();
   const IndexBox& owned = grid.ownedCells();
-  const double dx = grid.spacing(0);
-  double front = -std::numeric_limits<double>::infinity();
+  const int nx = grid.cells(0);
+  // γ of the bed row along x (max over y in 3-D), gathered on every rank.
+  std::vector<double> bed(static_cast<std::size_t>(nx), 0.0);
   if (grid.touchesLow(grid.verticalAxis())) {
-    auto g = gamma.readGhosted();
-    const int last = grid.cells(0) - 1;
-    const int j_bed = 0;
+    auto g = gamma.readOwned();
     const int y_lo = grid.dimension() == 3 ? owned.lo[1] : 0;
     const int y_hi = grid.dimension() == 3 ? owned.hi(1) : 1;
     for (int y = y_lo; y < y_hi; ++y)
       for (int i = owned.lo[0]; i < owned.hi(0); ++i) {
-        const double value = grid.dimension() == 3 ? g(i, y, j_bed) : g(i, j_bed, 0);
-        if (value <= 0.5) continue;
-        double next = 0.0;
-        if (i < last) next = grid.dimension() == 3 ? g(i + 1, y, j_bed) : g(i + 1, j_bed, 0);
-        front = std::max(front, grid.faceCoordinate(0, i + 1) + next * dx);
+        const double value = grid.dimension() == 3 ? g(i, y, 0) : g(i, 0, 0);
+        bed[static_cast<std::size_t>(i)] = std::max(bed[static_cast<std::size_t>(i)], value);
       }
   }
-  front = grid.max(front);
-  return front == -std::numeric_limits<double>::infinity() ? grid.origin(0) : front;
+  MPI_Allreduce(MPI_IN_PLACE, bed.data(), nx, MPI_DOUBLE, MPI_MAX, grid.comm());
+  // The end of the first contiguous run of bed cells with γ > 0.5 (a detached blob or grain
+  // further on is not the front), plus the fill of the cell after it.
+  int i = 0;
+  while (i < nx && bed[static_cast<std::size_t>(i)] <= 0.5) ++i;
+  if (i == nx) return grid.origin(0);
+  while (i + 1 < nx && bed[static_cast<std::size_t>(i + 1)] > 0.5) ++i;
+  const double next = i + 1 < nx ? bed[static_cast<std::size_t>(i + 1)] : 0.0;
+  return grid.faceCoordinate(0, i + 1) + next * grid.spacing(0);
 }
 
 double residualHeight(const Field& gamma) {

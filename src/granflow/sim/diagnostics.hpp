@@ -3,9 +3,10 @@
 //   volume           Σ γ V_cell                       (m³; per unit width in 2-D: m²)
 //   gamma_min/max    extremes of γ
 //   kinetic_energy   Σ ½ ρ |u|² V_cell, u averaged from faces to the cell centre
-//   front            furthest x of the heavy phase on the bed: in the bottom cell row, the last
-//                    cell i with γ > 0.5, plus the fraction of the next cell: x_{i+1/2} + γ_{i+1}
-//                    Δx
+//   front            furthest x of the heavy phase on the bed: in the bottom cell row (max over y),
+//                    the last cell i of the first contiguous run with γ > 0.5, plus the
+//                    fraction of the next cell: x_{i+1/2} + γ_{i+1} Δx (detached blobs and
+//                    stray grains further downstream are not the front)
 //   residual_height  heavy-phase height at the upstream wall: Σ_j γ(0, j) Δz (largest over y)
 // and the interface-height profile h(x) = z_0 + Σ_j γ Δz (mean over y in 3-D).
 
@@ -20,7 +21,7 @@ double fieldMin(const Field& field);
 double fieldMax(const Field& field);
 double kineticEnergy(const FieldSet& fields);
 double maxFaceSpeed(const FieldSet& fields);  // max |u_a| over all owned faces and axes, m/s
-double frontPosition(const Field& gamma);     // needs gamma's ghosts up to date
+double frontPosition(const Field& gamma);     // collective; owned values only
 double residualHeight(const Field& gamma);
 
 // Collective; the full profile (all nx columns) is returned on every rank.

@@ -1,0 +1,116 @@
+#!/usr/bin/python3
+"""Plots granflow run folders to PNG: the gamma = 0.5 interface profiles h(x) at every profile
+time (one chart, runs distinguished by line style, times by colour) and the front position
+against time (the `front` monitor).
+
+  scripts/plot_run.py RUN [RUN ...] [--out FILE.png] [--title TEXT] [--labels A,B,...]
+                      [--xlim X0,X1] [--reference-front CSV:TCOL:XCOL[:TSCALE:XSCALE]]
+
+Default output: RUN/profiles.png for one run, ./runs.png for several. Needs python3-matplotlib
+(Debian), installed by scripts/install-deps.sh. Reads profiles/profile_t*.csv and monitors.csv;
+a run without them is an error naming the folder.
+"""
+import argparse
+import csv
+import glob
+import os
+import re
+import sys
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+
+
+def fail(message):
+    print(f"plot_run.py: error: {message}", file=sys.stderr)
+    sys.exit(2)
+
+
+def read_profiles(run):
+    files = glob.glob(os.path.join(run, "profiles", "profile_t*.csv"))
+    profiles = []
+    for path in files:
+        match = re.search(r"profile_t([0-9.eE+-]+)\.csv$", path)
+        if not match:
+            continue
+        xs, hs = [], []
+        with open(path) as f:
+            for line in f:
+                if line.startswith("#") or line.startswith("x"):
+                    continue
+                x, h = line.strip().split(",")[:2]
+                xs.append(float(x))
+                hs.append(float(h))
+        profiles.append((float(match.group(1)), xs, hs))
+    return sorted(profiles)
+
+
+def read_monitor(run, column):
+    path = os.path.join(run, "monitors.csv")
+    if not os.path.exists(path):
+        return [], []
+    with open(path) as f:
+        rows = list(csv.DictReader(f))
+    if not rows or column not in rows[0]:
+        return [], []
+    return [float(r["time"]) for r in rows], [float(r[column]) for r in rows]
+
+
+def main():
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("runs", nargs="+")
+    parser.add_argument("--out")
+    parser.add_argument("--title", default="")
+    parser.add_argument("--labels")
+    parser.add_argument("--xlim")
+    parser.add_argument("--reference-front")
+    args = parser.parse_args()
+    labels = args.labels.split(",") if args.labels else [os.path.basename(os.path.normpath(r)) for r in args.runs]
+    if len(labels) != len(args.runs):
+        fail(f"--labels has {len(labels)} names for {len(args.runs)} runs")
+    out = args.out or (os.path.join(args.runs[0], "profiles.png") if len(args.runs) == 1 else "runs.png")
+
+    fig, (ax_profiles, ax_front) = plt.subplots(2, 1, figsize=(10, 8), gridspec_kw={"height_ratios": [3, 2]})
+    styles = ["-", "--", ":", "-."]
+    for index, (run, label) in enumerate(zip(args.runs, labels)):
+        if not os.path.isdir(run):
+            fail(f"{run}: no such run folder")
+        profiles = read_profiles(run)
+        times, fronts = read_monitor(run, "front")
+        if not profiles and not times:
+            fail(f"{run}: no profiles/profile_t*.csv and no front monitor to plot")
+        colours = plt.cm.viridis([i / max(1, len(profiles) - 1) for i in range(len(profiles))])
+        for (t, xs, hs), colour in zip(profiles, colours):
+            ax_profiles.plot(xs, hs, styles[index % len(styles)], color=colour, lw=1.2,
+                             label=f"{label} t = {t:g} s")
+        if times:
+            ax_front.plot(times, fronts, styles[index % len(styles)], label=label)
+    if args.reference_front:
+        parts = args.reference_front.split(":")
+        path, tcol, xcol = parts[0], parts[1], parts[2]
+        tscale = float(parts[3]) if len(parts) > 3 else 1.0
+        xscale = float(parts[4]) if len(parts) > 4 else 1.0
+        with open(path) as f:
+            rows = list(csv.DictReader(line for line in f if not line.startswith("#")))
+        ax_front.plot([float(r[tcol]) * tscale for r in rows], [float(r[xcol]) * xscale for r in rows],
+                      "ko", label="reference")
+    ax_profiles.set_xlabel("x (m)")
+    ax_profiles.set_ylabel("interface height h (m), γ = 0.5")
+    ax_profiles.set_title(args.title)
+    if args.xlim:
+        ax_profiles.set_xlim(*[float(v) for v in args.xlim.split(",")])
+    ax_profiles.legend(fontsize=7, ncol=2)
+    ax_profiles.grid(alpha=0.3)
+    ax_front.set_xlabel("t (s)")
+    ax_front.set_ylabel("front x (m)")
+    ax_front.legend(fontsize=8)
+    ax_front.grid(alpha=0.3)
+    fig.tight_layout()
+    fig.savefig(out, dpi=110)
+    print(f"plot_run.py: wrote {out}")
+
+
+if __name__ == "__main__":
+    main()

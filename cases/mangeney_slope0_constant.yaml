@@ -1,7 +1,8 @@
 # Dry granular collapse of Mangeney et al. (dissertation §4.10, Tables 4.1-4.2): glass beads
 # (d = 0.7 mm, grain density 2500 kg/m3, solid fraction 0.62, bulk density 1550 kg/m3), column
 # H0 = 0.14 m, L = 0.2 m behind a gate at x = 0 lifted at 2.3 m/s (uniform), channel slope
-# 0 deg (gravity rotated), 2.5 mm cells, no-slip bed, to t = 1.2 s.
+# 0 deg (gravity rotated), 2.5 mm cells, no-slip bed, to t = 1.2 s. Viscosity floor
+# rho sqrt(g) d^1.5 = 0.0899 Pa s (the grain-scale floor of Lagree et al. 2011).
 # Rheology: constant friction mu = 0.48 (atan 0.48 = 25.641 deg).
 # Sensitivity sweeps of §4.10.1: edit mu_s (0.38-0.48), mu_2 (0.68-0.78), I0 (0.279-0.4).
 name: mangeney_slope0_constant
@@ -16,7 +17,8 @@ time:
 physics:
   slope_deg: 0.0
 materials:
-  beads: {model: constant_friction, density: 1550.0, friction_angle_deg: 25.641}
+  beads: {model: constant_friction, density: 1550.0, friction_angle_deg: 25.641,
+           viscosity_min: 0.0899}
   air: {density: 1.2, viscosity: 1.8e-5}
 initial:
   regions:

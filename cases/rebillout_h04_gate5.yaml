@@ -3,7 +3,8 @@
 # friction mu = 0.56 (friction angle atan 0.56 = 29.249 deg), column H0 = 0.4 m filling the full
 # 3.24 m reservoir (x < 0); gate lifted with eq 4.21 (t0 = 0.013 s, v0 = 5 m/s).
 # 7.5 mm cells, no-slip bed (as the dissertation), to t = 1.5 s (the deposit). Profiles at the
-# times of Fig 4.5. Plot: scripts/plot_run.py runs/rebillout_h04_gate5 --xlim=-1,1.3
+# times of Fig 4.5. Viscosity floor rho sqrt(g) d^1.5 = 0.451 Pa s, the grain-scale floor of
+# Lagree et al. (2011) and the Gerris mu(I) example (keeps the thin front from acting as water). Plot: scripts/plot_run.py runs/rebillout_h04_gate5 --xlim=-1,1.3
 name: rebillout_h04_gate5
 grid:
   origin: [-3.24, 0.0]
@@ -16,7 +17,8 @@ time:
 physics:
   slope_deg: 0.0
 materials:
-  pet: {model: constant_friction, density: 938.0, friction_angle_deg: 29.249}
+  pet: {model: constant_friction, density: 938.0, friction_angle_deg: 29.249,
+        viscosity_min: 0.451}
   air: {density: 1.2, viscosity: 1.8e-5}
 initial:
   regions:

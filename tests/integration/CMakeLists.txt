@@ -48,6 +48,12 @@ add_test(NAME validation_granular_column
                  ${CMAKE_SOURCE_DIR})
 set_tests_properties(validation_granular_column PROPERTIES LABELS "validation" ENVIRONMENT
                      "${GRANFLOW_MPI_ENV}" TIMEOUT 900)
+# Three full-reservoir Rebillout runs (minutes): label "long" (CI sets GRANFLOW_LONG_TESTS=1).
+add_test(NAME validation_rebillout_slopes
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_test.sh rebillout_slopes ${CMAKE_BINARY_DIR}
+                 ${CMAKE_SOURCE_DIR})
+set_tests_properties(validation_rebillout_slopes PROPERTIES LABELS "validation;long" ENVIRONMENT
+                     "${GRANFLOW_MPI_ENV}" TIMEOUT 1800)
 
 # Porous-medium verification (issue 5): Darcy column, still block, volume (seconds).
 add_executable(porous_checks porous_checks.cpp)

@@ -185,6 +185,25 @@ granular_column)
       exit bad || dv > 1e-10
     }' column/monitors.csv || fail "column front or volume off target"
   ;;
+rebillout_slopes)
+  # Rebillout et al. deposits (issue 4): PET, constant friction mu = 0.56, gate at 9 m/s, full
+  # reservoir, H0 = 0.2, 0.3, 0.4 m. Asserted: the upstream deposit slope (least-squares line
+  # through the final gamma = 0.5 profile where 0.2 H0 < h < 0.8 H0) within 4 deg of atan(0.56) =
+  # 29.25 deg, and the volume to 1e-10. The end kinetic energy relative to its peak is printed.
+  for h0 in 2 3 4; do
+    expect_code 0 "$granflow" run "$source_dir/cases/rebillout_h0${h0}_gate9.yaml" --output "h0$h0"
+    awk -F, -v h0="0.$h0" 'NR > 2 && $2 > 0.2 * h0 && $2 < 0.8 * h0 {
+        n++; sx += $1; sy += $2; sxx += $1 * $1; sxy += $1 * $2 }
+      END { slope = -(n * sxy - sx * sy) / (n * sxx - sx * sx); angle = atan2(slope, 1) * 45 / atan2(1, 1)
+        printf "H0 = %s m: deposit slope %.2f deg vs atan(0.56) = 29.25 deg (|diff| <= 4)\n", h0, angle
+        d = angle - 29.249; exit !(n > 5 && d <= 4 && d >= -4) }' "h0$h0/profiles/profile_t1.500000.csv" \
+      || fail "H0 = 0.$h0 m: deposit slope off"
+    awk -F, 'NR == 1 { for (c = 1; c <= NF; c++) { if ($c == "volume") vc = c; if ($c == "kinetic_energy") kc = c }; next }
+      NR == 2 { v0 = $vc } { d = ($vc - v0) / v0; if (d < 0) d = -d; if (d > dv) dv = d; if ($kc > peak) peak = $kc; last = $kc }
+      END { printf "volume change %.2g (<= 1e-10), end/peak kinetic energy %.2g\n", dv, last / peak; exit !(dv <= 1e-10) }' \
+      "h0$h0/monitors.csv" || fail "H0 = 0.$h0 m: volume not conserved"
+  done
+  ;;
 *)
   fail "unknown scenario"
   ;;

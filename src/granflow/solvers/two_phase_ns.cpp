@@ -381,12 +381,16 @@ void TwoPhaseSolver::applyGateDrag(double dt) {
     // phase then carries at most its yield stress μ p along the gate (it slides against the
     // gate rather than being lifted as a block), a Newtonian one its η.
     const double wall_shear = std::abs(gate_lip_velocity_ - w(i, j, k)) / (0.5 * hx);
+    // No viscosity floor here: η_min keeps the free surface from acting as water, but at the
+    // gate's shear rate it would be a drag well above the yield stress and fling the surface
+    // grains up with the gate.
+    Regularisation unfloored = phases_.regularisation;
+    unfloored.viscosity_min = 0.0;
     double eta_heavy = phases_.eta_heavy;
     if (phases_.heavy_rheology)
-      eta_heavy =
-          effectiveViscosity(*phases_.heavy_rheology, {wall_shear, face_mean(p), 0.0, face_mean(g)},
-                             phases_.regularisation)
-              .eta;
+      eta_heavy = effectiveViscosity(*phases_.heavy_rheology,
+                                     {wall_shear, face_mean(p), 0.0, face_mean(g)}, unfloored)
+                      .eta;
     const double eta_face = mixtureViscosity(face_mean(g), eta_heavy, phases_.eta_light);
     const double coupling = cover * dt * 2.0 * eta_face / (rho(i, j, k) * hx * hx);
     w(i, j, k) = (w(i, j, k) + coupling * gate_lip_velocity_) / (1.0 + coupling);

@@ -48,6 +48,11 @@ add_test(NAME validation_granular_column
                  ${CMAKE_SOURCE_DIR})
 set_tests_properties(validation_granular_column PROPERTIES LABELS "validation" ENVIRONMENT
                      "${GRANFLOW_MPI_ENV}" TIMEOUT 900)
+add_test(NAME validation_granular_sensitivity
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_test.sh granular_sensitivity ${CMAKE_BINARY_DIR}
+                 ${CMAKE_SOURCE_DIR})
+set_tests_properties(validation_granular_sensitivity PROPERTIES LABELS "validation" ENVIRONMENT
+                     "${GRANFLOW_MPI_ENV}" TIMEOUT 1200)
 # Three full-reservoir Rebillout runs (minutes): label "long" (CI sets GRANFLOW_LONG_TESTS=1).
 add_test(NAME validation_rebillout_slopes
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_test.sh rebillout_slopes ${CMAKE_BINARY_DIR}

@@ -62,8 +62,8 @@ for ((rep = 1; rep <= reps; rep++)); do
   fi
 done
 echo "== medians over $reps repetitions (load average: $(cut -d' ' -f1-3 /proc/loadavg)) =="
+median() { sort -g | awk '{ w[++n] = $1 } END { m = (n % 2) ? w[(n + 1) / 2] : (w[n / 2] + w[n / 2 + 1]) / 2
+  printf "median wall %.1f s (min %.1f, max %.1f, %d runs)", m, w[1], w[n], n }'; }
 for code in $(awk '{print $1 "_" $2}' "$results" | sort -u); do
-  awk -v key="$code" '$1 "_" $2 == key { for (i = 1; i <= NF; i++) if ($i == "wall") w[++n] = $(i + 1) }
-    END { asort(w); m = (n % 2) ? w[(n + 1) / 2] : (w[n / 2] + w[n / 2 + 1]) / 2
-          printf "%-24s median wall %.1f s (min %.1f, max %.1f, %d runs)\n", key, m, w[1], w[n], n }' "$results"
+  printf "%-24s %s\n" "$code" "$(awk -v key="$code" '$1 "_" $2 == key { for (i = 1; i <= NF; i++) if ($i == "wall") print $(i + 1) }' "$results" | median)"
 done

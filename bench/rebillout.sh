@@ -27,7 +27,8 @@ for ((rep = 1; rep <= reps; rep++)); do
       "$(awk -v w="$wall" -v s="$steps" 'BEGIN {print 40200 * s / w}')" "$shares" | tee -a "$work/results.txt"
   done
 done
+median() { sort -g | awk '{ w[++n] = $1 } END { m = (n % 2) ? w[(n + 1) / 2] : (w[n / 2] + w[n / 2 + 1]) / 2
+  printf "median wall %.1f s (min %.1f, max %.1f, %d runs)", m, w[1], w[n], n }'; }
 for ranks in 1 2; do
-  awk -v r="$ranks" '$2 == r { w[++n] = $4 } END { asort(w); m = (n % 2) ? w[(n + 1) / 2] : (w[n / 2] + w[n / 2 + 1]) / 2
-    printf "ranks %d: median wall %.1f s over %d runs\n", r, m, n }' "$work/results.txt"
+  echo "ranks $ranks: $(awk -v r="$ranks" '$2 == r { print $4 }' "$work/results.txt" | median)"
 done

@@ -309,7 +309,8 @@ void granularGate() {
 
 // Mean x velocity of the heavy phase, Σ γ u / Σ γ, after sliding for `end` s on a slope of
 // 20° with bed friction `bed_friction`; also its max |u| anywhere in the heavy phase.
-std::pair<double, double> slidingLayer(double bed_friction, double end) {
+std::pair<double, double> slidingLayer(double bed_friction, double end,
+                                       const std::string& splitting = "standard") {
   const RunOptions options = scratchRun("gf_slide");
   const double theta = 20.0 * M_PI / 180.0;
   char text[900];
@@ -322,8 +323,10 @@ std::pair<double, double> slidingLayer(double bed_friction, double end) {
                 "initial: {regions: [{type: box, material: sand, min: [0, 0], max: [0.1, 0.05]}]}\n"
                 "boundaries: {x_min: periodic, x_max: periodic, z_max: open, z_min: {type: "
                 "coulomb_slip, friction_coefficient: %.17g}}\n"
-                "output: {fields: [gamma], monitors: [volume]}\nsolver: {type: two_phase}\n",
-                end, 9.81 * std::sin(theta), -9.81 * std::cos(theta), bed_friction);
+                "output: {fields: [gamma], monitors: [volume]}\n"
+                "solver: {type: two_phase, pressure_splitting: %s}\n",
+                end, 9.81 * std::sin(theta), -9.81 * std::cos(theta), bed_friction,
+                splitting.c_str());
   Simulation sim(PETSC_COMM_WORLD, parseCase(text, "slide.yaml"), options);
   sim.initialise();
   while (!sim.finished()) sim.step();
@@ -363,6 +366,19 @@ void coulombSlip() {
   expect(std::abs(sliding - expected) <= 0.01 * expected && stuck <= kick, line);
   (void)sliding_max;
   (void)stuck_mean;
+  // Incremental splitting: no kick, the held layer only creeps.
+  const double creep =
+      creepVelocityScale(1500.0, 9.81 * std::sin(theta), 0.05, kDefaultViscosityMax);
+  const double sliding_incremental = slidingLayer(0.2, end, "incremental").first;
+  const double stuck_incremental = slidingLayer(0.5, end, "incremental").second;
+  std::snprintf(
+      line, sizeof line,
+      "Coulomb slip, incremental splitting: block speed %.5f m/s (error %.2f %%, <= 1 %%); "
+      "held max |u| %.2e m/s (<= creep %.2e)",
+      sliding_incremental, 100.0 * std::abs(sliding_incremental - expected) / expected,
+      stuck_incremental, creep);
+  expect(std::abs(sliding_incremental - expected) <= 0.01 * expected && stuck_incremental <= creep,
+         line);
 }
 
 }  // namespace

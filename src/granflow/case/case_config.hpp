@@ -95,6 +95,11 @@ struct SolverConfig {
   // two_phase: "consistent" carries the face density with the momentum fluxes (large density
   // ratios); "velocity" advects u alone.
   std::string momentum_advection = "consistent";
+  // two_phase: "standard" adds gravity after the viscous step and solves for pⁿ⁺¹; "incremental"
+  // puts Δt (g − ∇pⁿ/ρ) into the predictor and solves for the increment, so a deposit below its
+  // yield stress (or held by a Coulomb bed) is held exactly, at the price of the explicit
+  // transposed viscous stress, which that predictor cannot feed (solvers/two_phase_ns.hpp).
+  std::string pressure_splitting = "standard";
 };
 
 struct PhysicsConfig {

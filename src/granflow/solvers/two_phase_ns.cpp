@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include "granflow/grid/boundary_ghosts.hpp"
 #include "granflow/numerics/momentum_advection.hpp"
@@ -55,6 +56,8 @@ TwoPhaseSolver::TwoPhaseSolver(const CaseConfig& config, FieldSet& fields)
     blocked_[slot] = std::make_unique<Field>(grid_, face, "blocked");
   }
   divergence_ = std::make_unique<Field>(grid_, Location::cell(), "divergence");
+  incremental_ = config.solver.pressure_splitting == "incremental";
+  pressure_increment_ = std::make_unique<Field>(grid_, Location::cell(), "pressure_increment");
   if (config.gate)
     gate_face_ =
         static_cast<int>(std::lround((config.gate->position - grid_.origin(0)) / grid_.spacing(0)));
@@ -297,9 +300,30 @@ void TwoPhaseSolver::advanceMomentum(const StepContext& context) {
   }
   for (int a = 0; a < dim; ++a) enforceWallNormalVelocity(velocity(a), a, boundaries_);
   computeFaceDensities(face_density_);
+  if (incremental_) {
+    // Incremental pressure correction: the predictor carries Δt (g − ∇pⁿ/ρ_f) and the projection
+    // solves for pⁿ⁺¹ − pⁿ. The weight that no pressure balances (along a slope, on a heap's
+    // face) then meets the implicit viscous stresses in the same step, so a deposit below its
+    // yield stress is held exactly instead of receiving g Δt each step.
+    for (int a = 0; a < dim; ++a) {
+      const double g = gravity_[static_cast<std::size_t>(a)];
+      auto u = velocity(a).writeOwned();
+      forEach(velocity(a).owned(), [&](int i, int j, int k) { u(i, j, k) += context.dt * g; });
+    }
+    updateProjectionCoefficients(context.dt);
+    std::array<const Field*, 3> beta{beta_[0].get(), beta_[1].get(), beta_[2].get()};
+    std::array<Field*, 3> u{nullptr, nullptr, nullptr};
+    for (int a = 0; a < dim; ++a) u[static_cast<std::size_t>(a)] = &velocity(a);
+    projectVelocity(beta, fields_.get("pressure"), u, boundaries_.sides, 0.0);
+    for (int a = 0; a < dim; ++a) enforceWallNormalVelocity(velocity(a), a, boundaries_);
+  }
   if (phases_.heavy_rheology || phases_.eta_heavy > 0.0 || phases_.eta_light > 0.0)
     applyViscosity(context.dt);
   if (config_.gate) applyGateDrag(context.dt);
+  if (incremental_) {
+    applyBlockedFaces();
+    return;
+  }
   // Gravity last, right before the projection that balances it: a fluid at rest then stays
   // exactly at rest. (Before the viscous step, g Δt would shear against the side walls, and its
   // non-solenoidal part would feed the explicit transposed stress, which is unstable at the
@@ -447,7 +471,8 @@ void TwoPhaseSolver::applyViscosity(double dt) {
     rho[slot] = face_density_[slot].get();
     blocked[slot] = blocked_[slot].get();
   }
-  last_viscous_iterations_ = viscous_solver_->solve(dt, eta, rho, u, blocked, true);
+  // The explicit transposed stress needs a solenoidal u*; the incremental predictor is not.
+  last_viscous_iterations_ = viscous_solver_->solve(dt, eta, rho, u, blocked, !incremental_);
 }
 
 bool TwoPhaseSolver::hasWallFriction() const {
@@ -463,6 +488,9 @@ void TwoPhaseSolver::updateWallFriction(double dt) {
   pressure.updateGhosts();
   extrapolateBoundaryGhosts(pressure);
   auto p = pressure.readGhosted();
+  Field& viscosity = fields_.get("viscosity");
+  viscosity.updateGhosts();
+  auto eta = viscosity.readGhosted();
   for (int side = 0; side < 6; ++side) {
     const auto s = static_cast<std::size_t>(side);
     if (!config_.boundaries[s].friction_coefficient) continue;
@@ -498,14 +526,32 @@ void TwoPhaseSolver::updateWallFriction(double dt) {
           return 1.5 * first - 0.5 * p(cell[0], cell[1], cell[2]);
         };
         const double sigma = 0.5 * (wallPressure(left) + wallPressure(right));
-        // Gravity is added after the viscous step, so a block that the wall holds ends every
-        // step with uⁿ = g_a Δt exactly: that kick is not slip (the wall must see 0 and stay
-        // no-slip). A sliding block (uⁿ well away from the kick) uses uⁿ itself.
-        const double kick = dt * gravity_[sa];
-        const bool held = std::abs(u(i, j, k) - kick) < 0.5 * std::abs(kick);
-        const double slip = held ? u(i, j, k) - kick : u(i, j, k);
-        cap(i, j, k) = coulombWallViscosityCap(friction, sigma, slip, distance,
-                                               phases_.regularisation.strain_rate_floor);
+        const double floor = phases_.regularisation.strain_rate_floor;
+        if (!incremental_) {
+          // Gravity is added after the viscous step, so a block that the wall holds ends every
+          // step with uⁿ = g_a Δt exactly: that kick is not slip (the wall must see 0 and stay
+          // no-slip). A sliding block (uⁿ well away from the kick) uses uⁿ itself.
+          const double kick = dt * gravity_[sa];
+          const bool held = std::abs(u(i, j, k) - kick) < 0.5 * std::abs(kick);
+          const double slip = held ? u(i, j, k) - kick : u(i, j, k);
+          cap(i, j, k) = coulombWallViscosityCap(friction, sigma, slip, distance, floor);
+          return;
+        }
+        // Stick or slip from the stress the wall carried in the last step, η_w |uⁿ|/(h/2) (η_w
+        // the harmonic mean of the two wall cells, as the viscous operator's wall edge): below
+        // μ_w σ the wall holds (no slip); above it the material slides with the friction
+        // stress, the cap taken at the slip speed expected by the end of the step, |uⁿ| + |g_a| Δt.
+        const double eta_wall = harmonicFaceViscosity(eta(left[0], left[1], left[2]),
+                                                      eta(right[0], right[1], right[2]));
+        const double carried = eta_wall * std::abs(u(i, j, k)) / distance;
+        if (carried <= coulombWallViscosityCap(friction, sigma, distance, distance, floor)) {
+          cap(i, j, k) = std::numeric_limits<double>::max();
+          return;
+        }
+        // Sliding: the friction stress μ_w σ through the cap at the slip speed of mid-step,
+        // |uⁿ| + ½ |g_a| Δt (the slip changes by at most the along-wall g Δt in a step).
+        const double slip = std::abs(u(i, j, k)) + 0.5 * std::abs(gravity_[sa]) * dt;
+        cap(i, j, k) = coulombWallViscosityCap(friction, sigma, slip, distance, floor);
       });
     }
   }
@@ -528,8 +574,15 @@ void TwoPhaseSolver::project(const StepContext& context) {
   faceDivergence(grid_, u_read, *divergence_);
   pressure_solver_->assemble(beta);
   Field& pressure = fields_.get("pressure");
-  last_pressure_iterations_ = pressure_solver_->solve(*divergence_, pressure);
-  projectVelocity(beta, pressure, u, boundaries_.sides, 0.0);
+  if (incremental_) {
+    GF_PETSC(VecSet(pressure_increment_->global(), 0.0));
+    last_pressure_iterations_ = pressure_solver_->solve(*divergence_, *pressure_increment_);
+    projectVelocity(beta, *pressure_increment_, u, boundaries_.sides, 0.0);
+    GF_PETSC(VecAXPY(pressure.global(), 1.0, pressure_increment_->global()));
+  } else {
+    last_pressure_iterations_ = pressure_solver_->solve(*divergence_, pressure);
+    projectVelocity(beta, pressure, u, boundaries_.sides, 0.0);
+  }
   refreshVelocityGhosts();
 }
 

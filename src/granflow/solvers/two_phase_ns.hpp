@@ -21,6 +21,10 @@
 //                        or all explicit when Δt η/(ρ h²) is tiny (water, air: no solve)
 //   projection           ∇·(Δt/ρ_f ∇pⁿ⁺¹) = ∇·u**,  uⁿ⁺¹ = u** − Δt/ρ_f ∇pⁿ⁺¹
 //                        (in a porous medium with the implicit sink: solvers/porous_medium.hpp)
+// solver.pressure_splitting: incremental instead puts Δt (g − ∇pⁿ/ρ_f) into u* before the viscous
+// step (implicit part only: the explicit transposed stress would need a solenoidal u*) and solves
+// the projection for δp = pⁿ⁺¹ − pⁿ: weight that no pressure balances meets the wall and yield
+// stresses in the same step (a heap or a Coulomb-held layer at rest stays exactly at rest).
 // Δt: Σ_d |u_d| Δt / h_d ≤ CFL (the split-VOF bound) and Δt ≤ CFL √(h / |g|) while the flow
 // is at rest. Boundaries: no-slip, free-slip, open atmosphere (p = 0; air may enter or leave).
 
@@ -100,7 +104,8 @@ class TwoPhaseSolver : public Solver {
   std::array<double, 3> gravity_{0, 0, 0};
   // ρ_f of γⁿ⁺¹ (viscous step, projection) and of γⁿ (mass-consistent momentum advection).
   FaceFields face_density_, old_face_density_, mass_divergence_, beta_, advection_, blocked_;
-  std::unique_ptr<Field> divergence_;
+  std::unique_ptr<Field> divergence_, pressure_increment_;
+  bool incremental_ = false;  // solver.pressure_splitting: incremental
   std::unique_ptr<PressurePoisson> pressure_solver_;
   std::unique_ptr<ViscousDiffusion> viscous_solver_;
   int last_pressure_iterations_ = 0, last_viscous_iterations_ = 0;

@@ -92,16 +92,6 @@ std::vector<std::vector<double>> columnsAt(Simulation& sim, const std::vector<do
   return columns;
 }
 
-// Depth where a profile (depth, value) ascending in depth first drops below `level`.
-double crossing(const std::vector<std::pair<double, double>>& profile, double level) {
-  for (std::size_t i = 1; i < profile.size(); ++i) {
-    const auto [d0, v0] = profile[i - 1];
-    const auto [d1, v1] = profile[i];
-    if (v1 < level && level <= v0) return d0 + (level - v0) / (v1 - v0) * (d1 - d0);
-  }
-  return NAN;
-}
-
 // Simulated column (cell centres, bottom to top) as (depth, h), with the boundary values.
 std::vector<std::pair<double, double>> depthProfile(const Grid& grid, const std::vector<double>& h,
                                                     double top_value, double bottom_value) {
@@ -132,7 +122,7 @@ void celia2() {
         "celia1990_p2_si_" + std::to_string(static_cast<int>(times[n] / 1000)) + "ks.csv");
     const auto simulated = depthProfile(sim.grid(), columns[n], -0.75, -10.0);
     for (double level : {-2.0, -5.0, -8.0}) {
-      const double ref = crossing(reference, level), got = crossing(simulated, level);
+      const double ref = firstCrossing(reference, level), got = firstCrossing(simulated, level);
       report("celia2 t = %.0f s, h = %.0f m: front %.4f m (reference %.4f m)", times[n], level, got,
              ref);
       expect(std::fabs(got - ref) < 0.005, "celia2 front within 5 mm");
@@ -167,7 +157,7 @@ Celia1Result celia1Run(const std::string& form, const std::string& iteration, do
   const auto profile =
       depthProfile(sim.grid(), theta, waterContent(sand, -0.207), waterContent(sand, -0.615));
   const RichardsSolver& solver = richardsOf(sim);
-  return {100.0 * crossing(profile, mid), solver.massBalanceRatio(), column,
+  return {100.0 * firstCrossing(profile, mid), solver.massBalanceRatio(), column,
           solver.nonlinearIterationsTotal(), solver.rejectedTotal()};
 }
 

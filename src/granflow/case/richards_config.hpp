@@ -62,7 +62,10 @@ struct RichardsNumericsConfig {
   int max_iterations = 25;
   double min_dt = 1e-6;  // s; a step that fails below it stops the run
   double dt_increase = 1.25, dt_decrease = 0.7;
-  int iterations_low = 4, iterations_high = 10;  // grow below, shrink above
+  // Grow Δt at or below iterations_low iterations, shrink at or above iterations_high; 0: by
+  // iteration (Newton 5 and 10, Picard 8 and 16: Picard converges linearly).
+  int iterations_low = 0, iterations_high = 0;
+  bool predictor = true;  // start each substep from h extrapolated in time (else from h^n)
 };
 
 struct RichardsConfig {

@@ -324,13 +324,20 @@ ProfileLineConfig parseProfile(const Value& v, const GridConfig& grid) {
   return profile;
 }
 
+bool trueOrFalse(const Value& value) {
+  const std::string text = toString(value);
+  if (text != "true" && text != "false") value.fail("expected true or false, got '" + text + "'");
+  return text == "true";
+}
+
 constexpr std::string_view kForms[] = {"mixed", "pressure_head", "switching"};
 constexpr std::string_view kIterations[] = {"newton", "picard"};
 constexpr std::string_view kFaceConductivities[] = {"arithmetic", "harmonic", "upstream"};
 constexpr std::string_view kNumericsKeys[] = {
     "form",           "switch_threshold",   "iteration",      "face_conductivity",
     "head_tolerance", "residual_tolerance", "max_iterations", "min_dt",
-    "dt_increase",    "dt_decrease",        "iterations_low", "iterations_high"};
+    "dt_increase",    "dt_decrease",        "iterations_low", "iterations_high",
+    "predictor"};
 constexpr Range kAboveOne{1.0, kMaxMagnitude, true, false};
 constexpr Range kOpenUnit{0.0, 1.0, true, true};
 
@@ -352,9 +359,13 @@ RichardsNumericsConfig parseNumerics(const Value& v) {
   if (auto low = map.find("iterations_low")) n.iterations_low = toInt(*low, 1, 1000);
   if (auto high = map.find("iterations_high")) {
     n.iterations_high = toInt(*high, 1, 1000);
-    if (n.iterations_high <= n.iterations_low)
-      high->fail("must be greater than iterations_low (" + std::to_string(n.iterations_low) + ")");
+    // Left out, a threshold follows the iteration (Newton 5 / 10, Picard 8 / 16).
+    const bool picard = n.iteration == "picard";
+    const int low = n.iterations_low > 0 ? n.iterations_low : (picard ? 8 : 5);
+    if (n.iterations_high <= low)
+      high->fail("must be greater than iterations_low (" + std::to_string(low) + ")");
   }
+  if (auto predictor = map.find("predictor")) n.predictor = trueOrFalse(*predictor);
   return n;
 }
 
@@ -393,12 +404,8 @@ RichardsConfig parseRichards(const Value& v, const CaseConfig& config) {
         if (richards.profiles[i].name == richards.profiles.back().name)
           item.fail("profile name '" + richards.profiles.back().name + "' is used twice");
     }
-  if (auto phreatic = map.find("phreatic_surface")) {
-    const std::string text = toString(*phreatic);
-    if (text != "true" && text != "false")
-      phreatic->fail("expected true or false, got '" + text + "'");
-    richards.phreatic_surface = text == "true";
-  }
+  if (auto phreatic = map.find("phreatic_surface"))
+    richards.phreatic_surface = trueOrFalse(*phreatic);
   richards.numerics = parseNumerics(sectionOf(map, "numerics"));
   return richards;
 }

@@ -17,18 +17,23 @@ SoilPoint vanGenuchten(const SoilHydraulics& soil, double h) {
   const double ah = soil.alpha * std::fabs(h);
   const double y = std::pow(ah, n);
   const double se = std::pow(1.0 + y, -m);
-  const double dse_dh = soil.alpha * m * n * std::pow(ah, n - 1.0) * std::pow(1.0 + y, -m - 1.0);
+  // (α|h|)^(n−1) = y / (α|h|) and (1 + y)^(−m−1) = Se / (1 + y): three pow calls in all (this
+  // runs for every cell at every residual evaluation).
+  const double dse_dh = soil.alpha * m * n * (y / ah) * (se / (1.0 + y));
   const double w = y / (1.0 + y);  // 1 − Se^(1/m)
-  const double f = 1.0 - std::pow(w, m);
+  const double wm = std::pow(w, m);
+  const double f = 1.0 - wm;
   const double ks = soil.saturated_conductivity;
+  const double root = std::sqrt(se);
   SoilPoint p;
   p.theta = soil.theta_r + (soil.theta_s - soil.theta_r) * se;
   p.capacity = (soil.theta_s - soil.theta_r) * dse_dh;
-  p.conductivity = ks * std::sqrt(se) * f * f;
-  // dK/dSe = Ks [½ Se^−½ f² + 2 Se^½ f df/dSe],  df/dSe = w^(m−1) Se^(1/m − 1).
+  p.conductivity = ks * root * f * f;
+  // dK/dSe = Ks [½ Se^−½ f² + 2 Se^½ f df/dSe],  df/dSe = w^(m−1) Se^(1/m − 1), where
+  // Se^(1/m) = 1 / (1 + y).
   if (se > 0.0 && w > 0.0) {
-    const double df_dse = std::pow(w, m - 1.0) * std::pow(se, 1.0 / m - 1.0);
-    const double dk_dse = ks * (0.5 * f * f / std::sqrt(se) + 2.0 * std::sqrt(se) * f * df_dse);
+    const double df_dse = (wm / w) / ((1.0 + y) * se);
+    const double dk_dse = ks * (0.5 * f * f / root + 2.0 * root * f * df_dse);
     p.dconductivity = dk_dse * dse_dh;
   }
   return p;

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdio>
 #include <limits>
+#include <stdexcept>
 
 #include "granflow/io/atomic_file.hpp"
 #include "granflow/util/divergence_error.hpp"
@@ -59,10 +60,22 @@ RichardsSolver::RichardsSolver(const CaseConfig& config, FieldSet& fields)
       dim_(fields.grid().dimension()),
       vertical_(fields.grid().verticalAxis()),
       newton_(config.richards.numerics.iteration == "newton"),
+      form_(config.richards.numerics.form == "switching"
+                ? Form::Switching
+                : (config.richards.numerics.form == "pressure_head" ? Form::PressureHead
+                                                                    : Form::Mixed)),
       face_rule_(static_cast<int>(faceRuleOf(config.richards.numerics.face_conductivity))) {
+  const RichardsNumericsConfig& numerics = richards_.numerics;
+  iterations_low_ = numerics.iterations_low > 0 ? numerics.iterations_low : (newton_ ? 5 : 8);
+  iterations_high_ = numerics.iterations_high > 0 ? numerics.iterations_high : (newton_ ? 10 : 16);
+  if (iterations_high_ <= iterations_low_)
+    throw std::invalid_argument(
+        std::string("richards.numerics: iterations_high (") + std::to_string(iterations_high_) +
+        ") must be greater than iterations_low (" + std::to_string(iterations_low_) + ")");
   h_ = &fields_.add("h", Location::cell());
   h_old_ = &fields_.add("h_old", Location::cell());
   iterate_ = &fields_.add("h_iterate", Location::cell());
+  h_previous_ = &fields_.add("h_previous", Location::cell());
   for (const char* name : {"total_head", "theta", "saturation", "conductivity"})
     fields_.add(name, Location::cell());
   for (int a = 0; a < dim_; ++a)
@@ -91,7 +104,8 @@ RichardsSolver::RichardsSolver(const CaseConfig& config, FieldSet& fields)
   // Fixed points: the owned cell containing each point.
   const IndexBox& owned = grid_.ownedCells();
   fixed_value_.assign(owned.count(), kNaN);
-  mixed_.assign(owned.count(), 1);
+  mixed_.assign(owned.count(), form_ == Form::Mixed ? 1 : 0);
+  theta_old_.assign(owned.count(), 0.0);
   for (const FixedPointConfig& point : richards_.fixed_points) {
     GridIndex p{0, 0, 0};
     for (int a = 0; a < dim_; ++a)
@@ -218,7 +232,15 @@ void RichardsSolver::attach(StagePipeline& pipeline) {
 
 // ---- residual --------------------------------------------------------------------------------
 
+// SNES evaluates the Jacobian at the iterate of the last residual (often in another Vec): an
+// iterate equal to the one loaded is not evaluated again (the soil functions are the cost).
 void RichardsSolver::loadIterate(Vec x) {
+  if (iterate_loaded_) {
+    PetscBool same = PETSC_FALSE;
+    GF_PETSC(VecEqual(x, iterate_->global(), &same));
+    if (same) return;
+  }
+  iterate_loaded_ = true;
   GF_PETSC(VecCopy(x, iterate_->global()));
   iterate_->updateGhosts();
   auto h = iterate_->readGhosted();
@@ -304,7 +326,6 @@ void RichardsSolver::residual(Vec x, Vec f) {
   const auto h_old = h_old_->readOwned();
   Field::Access<double> out(f, grid_.ownedCells(), false);
   const double volume = grid_.cellVolume();
-  const std::string& form = richards_.numerics.form;
   forEach(grid_.ownedCells(), [&](int i, int j, int k) {
     const GridIndex c{i, j, k};
     const std::size_t o = ownedIndex(c);
@@ -315,13 +336,13 @@ void RichardsSolver::residual(Vec x, Vec f) {
     }
     const SoilHydraulics& soil = soils_[static_cast<std::size_t>(soil_of_[ghostedIndex(c)])];
     const SoilPoint& p = point_[ghostedIndex(c)];
-    if (form == "switching" && std::fabs(hc - hn) >= richards_.numerics.switch_threshold)
+    if (form_ == Form::Switching && std::fabs(hc - hn) >= richards_.numerics.switch_threshold)
       mixed_[o] = 1;  // latched for the rest of the substep
-    const bool mixed = form == "mixed" || (form == "switching" && mixed_[o]);
+    const bool mixed = mixed_[o] != 0;
     const double ss = soil.specific_storage * p.theta / soil.theta_s;
     double rate = 0.0;
     if (mixed)
-      rate = (p.theta - waterContent(soil, hn) + ss * (hc - hn)) / dt_;
+      rate = (p.theta - theta_old_[o] + ss * (hc - hn)) / dt_;
     else
       rate = (p.capacity + ss) * (hc - hn) / dt_;
     double r = volume * rate;
@@ -336,7 +357,6 @@ void RichardsSolver::jacobian(Vec x, Mat j_mat) {
   const auto h = iterate_->readGhosted();
   const auto h_old = h_old_->readOwned();
   const double volume = grid_.cellVolume();
-  const std::string& form = richards_.numerics.form;
   GF_PETSC(MatZeroEntries(j_mat));
   forEach(grid_.ownedCells(), [&](int i, int j, int k) {
     const GridIndex c{i, j, k};
@@ -353,7 +373,7 @@ void RichardsSolver::jacobian(Vec x, Mat j_mat) {
     const SoilHydraulics& soil = soils_[static_cast<std::size_t>(soil_of_[ghostedIndex(c)])];
     const SoilPoint& p = point_[ghostedIndex(c)];
     const double hc = h(i, j, k), hn = h_old(i, j, k);
-    const bool mixed = form == "mixed" || (form == "switching" && mixed_[o]);
+    const bool mixed = mixed_[o] != 0;
     const double ss_sw = soil.specific_storage * p.theta / soil.theta_s;
     const double dss_sw = soil.specific_storage * p.capacity / soil.theta_s;
     double diagonal = 0.0;
@@ -445,8 +465,20 @@ PetscErrorCode RichardsSolver::convergenceCallback(SNES snes, PetscInt it, Petsc
 bool RichardsSolver::solveStep(double t_new, double dt) {
   t_new_ = t_new;
   dt_ = dt;
-  std::fill(mixed_.begin(), mixed_.end(), richards_.numerics.form == "switching" ? 0 : 1);
+  std::fill(mixed_.begin(), mixed_.end(), form_ == Form::Mixed ? 1 : 0);
+  {  // θ(h^n), which every residual evaluation of the substep needs
+    const auto h_old = h_old_->readOwned();
+    forEach(grid_.ownedCells(), [&](int i, int j, int k) {
+      const GridIndex c{i, j, k};
+      theta_old_[ownedIndex(c)] =
+          waterContent(soils_[static_cast<std::size_t>(soil_of_[ghostedIndex(c)])], h_old(i, j, k));
+    });
+  }
   h_->copyFrom(*h_old_);
+  // Initial iterate: h^n extrapolated linearly from the last substep (numerics.predictor).
+  if (richards_.numerics.predictor && dt_previous_ > 0.0)
+    GF_PETSC(VecAXPBYPCZ(h_->global(), dt / dt_previous_, -dt / dt_previous_, 1.0, h_old_->global(),
+                         h_previous_->global()));
   GF_PETSC(SNESSolve(snes_, nullptr, h_->global()));
   SNESConvergedReason reason = SNES_CONVERGED_ITERATING;
   PetscInt iterations = 0, linear = 0;
@@ -482,13 +514,15 @@ void RichardsSolver::advance(const StepContext& context) {
     }
     const long long iterations = step_nonlinear_ - before;
     accumulateBalance(sub, last_step_);
+    h_previous_->copyFrom(*h_old_);
+    dt_previous_ = sub;
     h_old_->copyFrom(*h_);
     t += sub;
     ++step_substeps_;
     ++substeps_total_;
-    if (iterations <= numerics.iterations_low)
+    if (iterations <= iterations_low_)
       dt_try = std::min(std::max(dt_try, sub) * numerics.dt_increase, config_.time.max_dt);
-    else if (iterations >= numerics.iterations_high)
+    else if (iterations >= iterations_high_)
       dt_try = sub * numerics.dt_decrease;
   }
   total_.storage_change += last_step_.storage_change;
@@ -513,7 +547,7 @@ void RichardsSolver::accumulateBalance(double dt, Balance& step) const {
     const SoilHydraulics& soil = soils_[static_cast<std::size_t>(soil_of_[ghostedIndex(c)])];
     const SoilPoint& p = point_[ghostedIndex(c)];
     const double hc = h(i, j, k), hn = h_old(i, j, k);
-    const double change = volume * (p.theta - waterContent(soil, hn) +
+    const double change = volume * (p.theta - theta_old_[o] +
                                     soil.specific_storage * p.theta / soil.theta_s * (hc - hn));
     storage += change;
     mixed_cells += mixed_[o] ? 1 : 0;
@@ -734,6 +768,15 @@ bool RichardsSolver::writeProfile(double time, const std::filesystem::path& fold
   std::snprintf(name, sizeof name, "phreatic_t%.6f.csv", time);
   writeFileAtomically(folder / "profiles" / name, text);
   return true;
+}
+
+double firstCrossing(const std::vector<std::pair<double, double>>& profile, double level) {
+  for (std::size_t i = 1; i < profile.size(); ++i) {
+    const auto [d0, v0] = profile[i - 1];
+    const auto [d1, v1] = profile[i];
+    if (v1 < level && level <= v0) return d0 + (level - v0) / (v1 - v0) * (d1 - d0);
+  }
+  return kNaN;
 }
 
 }  // namespace granflow

@@ -33,6 +33,7 @@
 #include <filesystem>
 
 #include <array>
+#include <utility>
 #include <vector>
 
 #include "granflow/physics/soil_water_retention.hpp"
@@ -122,16 +123,23 @@ class RichardsSolver : public Solver {
   const Grid& grid_;
   int dim_, vertical_;
   bool newton_;
+  enum class Form { Mixed, PressureHead, Switching };
+  Form form_;
+  int iterations_low_, iterations_high_;  // Δt control thresholds (numerics, 0 resolved)
   int face_rule_;  // FaceRule (richards.cpp), decided once: faceFlux runs per face per residual
   std::vector<SoilHydraulics> soils_;  // by index
   std::vector<int> soil_of_;           // per ghosted cell (geometry, so ghosts too)
   std::vector<SoilPoint> point_;       // per ghosted cell, at the current iterate
   std::vector<double> fixed_value_;    // per owned cell: head to hold, NaN if free
   std::vector<char> mixed_;            // per owned cell: mixed form this substep (switching)
+  std::vector<double> theta_old_;      // per owned cell: θ(h^n) of the substep
   Field* h_ = nullptr;
   Field* h_old_ = nullptr;
   Field* iterate_ = nullptr;
-  DM matrix_dm_ = nullptr;  // star stencil, same layout as the grid's cell DMDA
+  Field* h_previous_ = nullptr;  // h at the start of the last accepted substep (predictor)
+  double dt_previous_ = 0.0;     // its Δt; 0 before the first
+  bool iterate_loaded_ = false;  // iterate_ and point_ hold a loaded iterate
+  DM matrix_dm_ = nullptr;       // star stencil, same layout as the grid's cell DMDA
   Mat jacobian_ = nullptr;
   Vec residual_vec_ = nullptr;
   SNES snes_ = nullptr;
@@ -144,5 +152,9 @@ class RichardsSolver : public Solver {
   std::array<double, 6> side_inflow_{};
   long long mixed_cells_ = 0;
 };
+
+// Where a profile of (depth, value) pairs ascending in depth first drops below `level`, linear
+// between points; NaN if it never does. Front positions for the verification checks.
+double firstCrossing(const std::vector<std::pair<double, double>>& profile, double level);
 
 }  // namespace granflow

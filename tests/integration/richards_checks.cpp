@@ -11,6 +11,7 @@
 //   seepage        steady flow through a rectangular block, tail water h2, seepage face:
 //                  discharge within 2 % of Dupuit-Charny K (h1² − h2²) / (2L), exit point > h2
 //   ranks          the seepage block on 2 ranks equals the serial run on rank 0
+//   restart        Celia 2 restarted from a checkpoint equals the uninterrupted run (1e-12)
 //   urea           urea drainage on a 2 cm grid for 10 min: the exit point never rises, mass
 //                  balance ratio within 1e-6 of 1 (urea_full: the shipped 1 cm case, 40 min)
 
@@ -280,6 +281,58 @@ void ranks() {
   expect(discharge_difference < 1e-6, "2-rank discharge equals 1-rank within 1e-6");
 }
 
+// Celia 2 to 50 ks with checkpoints every 10 ks, then again from the 20 ks checkpoint: the
+// restart carries the adaptive Δt, the predictor state and the mass-balance totals, so it takes
+// the same substeps and ends with the same h and totals.
+void restart() {
+  CaseConfig config = shippedCase("celia_problem2");
+  config.time.end = 50000;
+  config.output.checkpoint_interval = 10000;
+  config.output.profile_times = {};
+  config.output.field_interval = 0;
+  struct Run {
+    std::vector<double> h;
+    RichardsSolver::Balance total;
+    long long substeps, iterations;
+  };
+  const auto runToEnd = [&](RunOptions options) {
+    Simulation sim(PETSC_COMM_WORLD, config, options);
+    sim.initialise();
+    while (!sim.finished()) sim.step();
+    const RichardsSolver& solver = richardsOf(sim);
+    Run run{solver.allHeads(), solver.cumulativeBalance(), solver.substepsTotal(),
+            solver.nonlinearIterationsTotal()};
+    sim.finish();
+    return run;
+  };
+  const RunOptions first = scratchRun("restart_a");
+  const Run whole = runToEnd(first);
+  // Checkpoints are step_NNNNNNNN.h5 in step order: take the second (t = 20 ks).
+  std::vector<std::filesystem::path> files;
+  for (const auto& entry : std::filesystem::directory_iterator(first.output_folder / "checkpoints"))
+    if (entry.path().extension() == ".h5") files.push_back(entry.path());
+  std::sort(files.begin(), files.end());
+  if (files.size() < 2) throw std::runtime_error("restart: expected checkpoints every 10 ks");
+  RunOptions second = scratchRun("restart_b");
+  second.restart_from = files[1];
+  const Run resumed = runToEnd(second);
+  const double dh = maxDifference(whole.h, resumed.h);
+  const double d_storage = std::fabs(whole.total.storage_change - resumed.total.storage_change) /
+                           std::fabs(whole.total.storage_change);
+  const double d_inflow = std::fabs(whole.total.net_inflow - resumed.total.net_inflow) /
+                          std::fabs(whole.total.net_inflow);
+  report("restart at 20 ks: max |dh| = %.3g m, storage %.3g, inflow %.3g (relative differences)",
+         dh, d_storage, d_inflow);
+  report("restart: substeps %.0f vs %.0f, iterations %.0f vs %.0f",
+         static_cast<double>(whole.substeps), static_cast<double>(resumed.substeps),
+         static_cast<double>(whole.iterations), static_cast<double>(resumed.iterations));
+  expect(dh <= 1e-12, "restarted h equals the uninterrupted run within 1e-12 m");
+  expect(d_storage <= 1e-12 && d_inflow <= 1e-12,
+         "restarted mass-balance totals equal the uninterrupted run within 1e-12");
+  expect(whole.substeps == resumed.substeps && whole.iterations == resumed.iterations,
+         "restart takes the same substeps and iterations");
+}
+
 // The shipped case on 2 cm cells to 10 min (default suite), or as shipped (1 cm, 40 min).
 void urea(bool full) {
   CaseConfig config = shippedCase("urea_drainage_richards");
@@ -329,6 +382,8 @@ int main(int argc, char** argv) {
       ranks();
     else if (check == "urea")
       urea(false);
+    else if (check == "restart")
+      restart();
     else if (check == "urea_full")
       urea(true);
     else

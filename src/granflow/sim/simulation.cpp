@@ -218,10 +218,13 @@ void Simulation::setInitialState() {
 void Simulation::restartFrom(const fs::path& checkpoint) {
   std::vector<Field*> state;
   for (const std::string& name : solver_->stateFields()) state.push_back(&fields_->get(name));
-  const CheckpointHeader header = readCheckpoint(checkpoint, state);
+  std::vector<std::string> scalars;
+  for (const auto& entry : solver_->checkpointScalars()) scalars.push_back(entry.first);
+  const CheckpointHeader header = readCheckpoint(checkpoint, state, scalars);
   time_ = header.time;
   step_ = header.step;
   last_dt_ = header.dt;
+  solver_->restoreCheckpointScalars(header.extras);
   solver_->prepare(time_);
   outputs_->frames.resumeSeries(time_);
   outputs_->monitors.resume(time_);
@@ -411,7 +414,8 @@ fs::path Simulation::writeCheckpointNow() {
   const fs::path path = folder_ / "checkpoints" / name;
   std::vector<const Field*> state;
   for (const std::string& field : solver_->stateFields()) state.push_back(&fields_->get(field));
-  writeCheckpoint(path, CheckpointHeader{time_, step_, last_dt_, {}}, state);
+  writeCheckpoint(path, CheckpointHeader{time_, step_, last_dt_, solver_->checkpointScalars()},
+                  state);
   last_checkpoint_ = path;
   outputs_->log.info("checkpoint " + path.string() + " (t = " + formatTime(time_) + " s)");
   outputs_->manifest.set("last_checkpoint", path.string());

@@ -217,9 +217,41 @@ bool RichardsSolver::setInitialState(double) {
 
 void RichardsSolver::prepare(double time) {
   h_old_->copyFrom(*h_);
-  if (dt_next_ <= 0.0 || time == 0.0)
-    dt_next_ = std::min(config_.time.max_dt, config_.time.initial_dt.value_or(config_.time.max_dt));
+  t_new_ = time;  // boundary series (exit point, diagnostics) at the current time
+  if (!restored_) {
+    // A fresh start or a rollback: no previous substep to extrapolate from.
+    dt_previous_ = 0.0;
+    if (dt_next_ <= 0.0 || time == 0.0)
+      dt_next_ =
+          std::min(config_.time.max_dt, config_.time.initial_dt.value_or(config_.time.max_dt));
+  }
+  restored_ = false;
   updateDiagnostics();
+}
+
+// The adaptive Δt, the predictor's last Δt (h_previous is a state field) and the cumulative
+// totals: a restart then takes the same substeps as the uninterrupted run.
+std::map<std::string, double> RichardsSolver::checkpointScalars() const {
+  return {{"richards_dt_next", dt_next_},
+          {"richards_dt_previous", dt_previous_},
+          {"richards_storage_change", total_.storage_change},
+          {"richards_net_inflow", total_.net_inflow},
+          {"richards_gross_exchange", total_.gross_exchange},
+          {"richards_nonlinear_total", static_cast<double>(nonlinear_total_)},
+          {"richards_substeps_total", static_cast<double>(substeps_total_)},
+          {"richards_rejected_total", static_cast<double>(rejected_total_)}};
+}
+
+void RichardsSolver::restoreCheckpointScalars(const std::map<std::string, double>& scalars) {
+  const auto get = [&](const char* name) { return scalars.at(name); };
+  dt_next_ = get("richards_dt_next");
+  dt_previous_ = get("richards_dt_previous");
+  total_ = {get("richards_storage_change"), get("richards_net_inflow"),
+            get("richards_gross_exchange")};
+  nonlinear_total_ = static_cast<long long>(get("richards_nonlinear_total"));
+  substeps_total_ = static_cast<long long>(get("richards_substeps_total"));
+  rejected_total_ = static_cast<long long>(get("richards_rejected_total"));
+  restored_ = true;
 }
 
 void RichardsSolver::attach(StagePipeline& pipeline) {

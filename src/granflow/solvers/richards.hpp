@@ -52,7 +52,9 @@ class RichardsSolver : public Solver {
   void attach(StagePipeline& pipeline) override;
   void prepare(double time) override;
   double stableDt(double) const override { return dt_next_; }
-  std::vector<std::string> stateFields() const override { return {"h"}; }
+  std::vector<std::string> stateFields() const override { return {"h", "h_previous"}; }
+  std::map<std::string, double> checkpointScalars() const override;
+  void restoreCheckpointScalars(const std::map<std::string, double>& scalars) override;
   std::vector<std::string> outputFields() const override {
     return {"h", "total_head", "theta", "saturation", "conductivity", "darcy_flux"};
   }
@@ -138,6 +140,7 @@ class RichardsSolver : public Solver {
   Field* iterate_ = nullptr;
   Field* h_previous_ = nullptr;  // h at the start of the last accepted substep (predictor)
   double dt_previous_ = 0.0;     // its Δt; 0 before the first
+  bool restored_ = false;        // restoreCheckpointScalars ran: the next prepare() keeps all
   bool iterate_loaded_ = false;  // iterate_ and point_ hold a loaded iterate
   DM matrix_dm_ = nullptr;       // star stencil, same layout as the grid's cell DMDA
   Mat jacobian_ = nullptr;

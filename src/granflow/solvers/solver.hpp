@@ -68,6 +68,11 @@ class Solver {
   virtual double stableDt(double cfl) const = 0;
   // Fields saved in checkpoints (everything needed to continue the run exactly).
   virtual std::vector<std::string> stateFields() const = 0;
+  // Scalars a checkpoint carries besides the state fields so that a restart continues exactly
+  // (an adaptive Δt, cumulative totals), by name; restoreCheckpointScalars gets them back from
+  // a checkpoint before prepare().
+  virtual std::map<std::string, double> checkpointScalars() const { return {}; }
+  virtual void restoreCheckpointScalars(const std::map<std::string, double>&) {}
   // Output field names (case-file names) this solver can write.
   virtual std::vector<std::string> outputFields() const = 0;
   // A solver-specific monitor value (e.g. linear iterations); nullopt if unknown.

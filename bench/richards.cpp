@@ -45,7 +45,8 @@ CaseConfig benchCase(const std::string& name) {
 }
 
 // Numerics overrides for exploring the Δt control and tolerances: -head_tolerance X,
-// -residual_tolerance X, -iterations_low N, -iterations_high N, -dt_increase X, -max_dt X.
+// -residual_tolerance X, -iterations_low N, -iterations_high N, -dt_increase X, -max_dt X,
+// -predictor BOOL, -form mixed|pressure_head|switching.
 void applyOverrides(CaseConfig& config) {
   RichardsNumericsConfig& n = config.richards.numerics;
   PetscReal value = 0;
@@ -65,6 +66,9 @@ void applyOverrides(CaseConfig& config) {
   real("-max_dt", config.time.max_dt);
   integer("-iterations_low", n.iterations_low);
   integer("-iterations_high", n.iterations_high);
+  char form[32] = "";
+  GF_PETSC(PetscOptionsGetString(nullptr, nullptr, "-form", form, sizeof form, &set));
+  if (set) n.form = form;
   PetscBool flag = PETSC_FALSE;
   GF_PETSC(PetscOptionsGetBool(nullptr, nullptr, "-predictor", &flag, &set));
   if (set) n.predictor = flag;

@@ -79,6 +79,10 @@ add_test(NAME richards_ranks
          COMMAND ${MPIEXEC_EXECUTABLE} --oversubscribe -np 2 $<TARGET_FILE:richards_checks> ranks)
 set_tests_properties(richards_ranks PROPERTIES LABELS "mpi;richards" ENVIRONMENT
                      "${GRANFLOW_MPI_ENV}" TIMEOUT 300)
+# The steady urea case to 2 h (about 5-10 s serial).
+add_test(NAME validation_richards_urea_steady COMMAND $<TARGET_FILE:richards_checks> urea_steady)
+set_tests_properties(validation_richards_urea_steady PROPERTIES LABELS "validation;richards"
+                     ENVIRONMENT "${GRANFLOW_MPI_ENV}" TIMEOUT 900)
 # The urea transient as shipped (1 cm cells, 40 min; about 10-20 s serial).
 add_test(NAME validation_richards_urea COMMAND $<TARGET_FILE:richards_checks> urea_full)
 set_tests_properties(validation_richards_urea PROPERTIES LABELS "validation;richards" ENVIRONMENT

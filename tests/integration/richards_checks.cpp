@@ -18,6 +18,8 @@
 //   (1e-12) urea           urea drainage on a 2 cm grid for 10 min: the exit point never rises,
 //   mass
 //                  balance ratio within 1e-6 of 1 (urea_full: the shipped 1 cm case, 40 min)
+//   urea_steady    the steady urea case to 2 h: inflow = outflow, discharge within 2 % of
+//                  Dupuit-Charny with the capillary fringe, a seepage face above the bed
 
 #include <petscsys.h>
 #include <unistd.h>
@@ -492,6 +494,52 @@ void urea(bool full) {
   expect(std::fabs(ratio - 1.0) < 1e-6, "urea mass balance within 1e-6");
 }
 
+// The steady urea drainage (§5.6, cases/urea_steady_richards.yaml) run to its end (2 h): the
+// inflow from the reservoir side equals the seepage outflow (steady) and the seepage face stands
+// above the bed (no tail water). Dupuit-Charny K h1² / (2 L) ignores the flow in the capillary
+// fringe, which in urea (1/α = 3.3 cm against h1 = 35 cm) is not small: with hydrostatic
+// verticals the Kirchhoff potential adds K hc (h1 − h2) / L, hc = ∫ kr(−s) ds over s > 0 (the
+// capillary height of the soil, 2.9 cm). The discharge is reported against both and asserted
+// within 2 % of the fringe-corrected value.
+void ureaSteady() {
+  CaseConfig config = shippedCase("urea_steady_richards");
+  config.output.field_interval = 0;
+  Simulation sim(PETSC_COMM_WORLD, config, scratchRun("urea_steady"));
+  sim.initialise();
+  double outflow_before = 0.0;
+  while (!sim.finished()) {
+    if (sim.time() < 0.9 * config.time.end) outflow_before = -richardsOf(sim).sideInflow(kSideXMax);
+    sim.step();
+  }
+  const RichardsSolver& solver = richardsOf(sim);
+  const double inflow = solver.sideInflow(kSideXMin), outflow = -solver.sideInflow(kSideXMax);
+  const SoilHydraulics& urea = config.richards.soils.at("urea");
+  const double k = urea.saturated_conductivity;
+  const double h1 = config.richards.boundaries[kSideXMin].level, length = config.grid.extent[0];
+  double hc = 0.0;  // midpoint rule to |h| = 2 m (kr < 1e-20 there)
+  const int n = 200000;
+  for (int i = 0; i < n; ++i) hc += conductivity(urea, -2.0 * (i + 0.5) / n) / k * 2.0 / n;
+  const double charny = k * h1 * h1 / (2.0 * length);
+  const double fringe = charny + k * hc * h1 / length;
+  const double exit = solver.exitPoint();
+  report("urea steady (h1 = %.2f m): inflow %.6e, outflow %.6e m2/s; mass balance ratio %.12f", h1,
+         inflow, outflow, solver.massBalanceRatio());
+  report(
+      "urea steady: Dupuit-Charny %.6e m2/s (discharge %+.2f %%); with the capillary fringe "
+      "(hc = %.4f m) %.6e",
+      charny, 100.0 * (outflow - charny) / charny, hc, fringe);
+  report(
+      "urea steady: discharge vs fringe-corrected %+.2f %%; seepage face up to z = %.3f m; "
+      "outflow change over the last 10 %% of the run %.3g %%",
+      100.0 * (outflow - fringe) / fringe, exit, 100.0 * (outflow - outflow_before) / outflow);
+  sim.finish();
+  expect(std::fabs(inflow - outflow) < 1e-3 * outflow,
+         "urea steady: inflow equals outflow (0.1 %)");
+  expect(std::fabs(outflow - fringe) <= 0.02 * fringe,
+         "urea steady: discharge within 2 % of Dupuit-Charny with the capillary fringe");
+  expect(exit > 0.02, "urea steady: a seepage face above the bed (exit point > 2 cm)");
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -520,6 +568,8 @@ int main(int argc, char** argv) {
       column3d();
     else if (check == "flux_fixed")
       fluxAndFixedPoint();
+    else if (check == "urea_steady")
+      ureaSteady();
     else if (check == "urea_full")
       urea(true);
     else

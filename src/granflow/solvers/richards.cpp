@@ -520,7 +520,91 @@ bool RichardsSolver::solveStep(double t_new, double dt) {
   step_nonlinear_ += iterations;
   nonlinear_total_ += iterations;
   step_linear_ += linear;
-  return reason > 0 && !h_->hasNonFinite();
+  const bool ok = reason > 0 && !h_->hasNonFinite();
+  if (!ok) last_failure_ = failureDiagnosis(reason);
+  return ok;
+}
+
+// Why the last substep failed, for the message of a run that cannot proceed: PETSc's reason
+// (and the linear solver's), and the cell with the largest residual with its soil state. Very
+// dry cells of a steep retention curve (C and K vanish for α|h| >> 1) make the Newton matrix
+// singular however small Δt is: that case gets its own hint.
+std::string RichardsSolver::failureDiagnosis(int snes_reason) const {
+  std::string text = std::string("nonlinear solver: ") +
+                     SNESConvergedReasons[static_cast<SNESConvergedReason>(snes_reason)];
+  if (snes_reason == SNES_DIVERGED_LINEAR_SOLVE) {
+    KSP ksp = nullptr;
+    PC pc = nullptr;
+    KSPConvergedReason ksp_reason = KSP_CONVERGED_ITERATING;
+    PCFailedReason pc_reason = PC_NOERROR;
+    GF_PETSC(SNESGetKSP(snes_, &ksp));
+    GF_PETSC(KSPGetConvergedReason(ksp, &ksp_reason));
+    GF_PETSC(KSPGetPC(ksp, &pc));
+    GF_PETSC(PCGetFailedReason(pc, &pc_reason));
+    text += std::string(" (linear solver: ") + KSPConvergedReasons[ksp_reason];
+    if (pc_reason != PC_NOERROR) text += std::string(", ") + PCFailedReasons[pc_reason];
+    text += ")";
+  }
+  // The worst cells of the residual (|R| Δt / V) and of the last update |δh|: position, h, C,
+  // K / Ks (the largest over the ranks wins).
+  Vec update = nullptr;
+  GF_PETSC(SNESGetSolutionUpdate(snes_, &update));
+  const auto h = iterate_->readOwned();
+  const auto worst = [&](Vec v, double scale) {
+    std::array<double, 7> mine{-1.0, 0, 0, 0, 0, 0, 0};
+    const Field::Access<const double> values(v, grid_.ownedCells(), true);
+    forEach(grid_.ownedCells(), [&](int i, int j, int k) {
+      const double value = std::fabs(values(i, j, k)) * scale;
+      if (!(value > mine[0])) return;
+      const GridIndex c{i, j, k};
+      const SoilHydraulics& soil = soils_[static_cast<std::size_t>(soil_of_[ghostedIndex(c)])];
+      const SoilPoint p = evaluateSoil(soil, h(i, j, k));
+      mine = {value,
+              grid_.cellCentre(0, i),
+              dim_ == 3 ? grid_.cellCentre(1, j) : 0.0,
+              zOf(c),
+              h(i, j, k),
+              p.capacity,
+              p.conductivity / soil.saturated_conductivity};
+    });
+    std::vector<double> all(7 * static_cast<std::size_t>(grid_.ranks()));
+    MPI_Allgather(mine.data(), 7, MPI_DOUBLE, all.data(), 7, MPI_DOUBLE, grid_.comm());
+    std::size_t best = 0;
+    for (std::size_t r = 0; r < all.size(); r += 7)
+      if (all[r] > all[best]) best = r;
+    return std::array<double, 7>{all[best],     all[best + 1], all[best + 2], all[best + 3],
+                                 all[best + 4], all[best + 5], all[best + 6]};
+  };
+  const auto describe = [&](const char* what, const std::array<double, 7>& cell) {
+    char line[320];
+    std::snprintf(line, sizeof line,
+                  "; largest %s %.3g at x = %.4g%s, z = %.4g m (h = %.4g m, "
+                  "C = %.3g 1/m, K/Ks = %.3g)",
+                  what, cell[0], cell[1],
+                  dim_ == 3 ? (", y = " + formatSeconds(cell[2])).c_str() : "", cell[3], cell[4],
+                  cell[5], cell[6]);
+    return std::string(line);
+  };
+  const auto residual_cell = worst(residual_vec_, dt_ / grid_.cellVolume());
+  text += describe("residual |R| dt / V", residual_cell);
+  bool dry = residual_cell[5] < 1e-8 && residual_cell[6] < 1e-8;
+  if (update) {
+    const auto update_cell = worst(update, 1.0);
+    text += describe("head update |dh| (m)", update_cell);
+    dry = dry || (update_cell[5] < 1e-8 && update_cell[6] < 1e-8);
+  }
+  if (dry)
+    text +=
+        ". The soil there is so dry that theta and K hardly change with h (a steep retention "
+        "curve far from saturation): the Newton matrix is nearly singular however small dt is "
+        "and h there does not settle. Start from a wetter state (initial h closer to 0, e.g. "
+        "above -3/alpha), use a less steep curve or specific_storage > 0, or try iteration: "
+        "picard";
+  else
+    text +=
+        ". Try a smaller time.initial_dt or time.max_dt, iteration: picard, or "
+        "face_conductivity: upstream";
+  return text;
 }
 
 void RichardsSolver::advance(const StepContext& context) {
@@ -539,9 +623,10 @@ void RichardsSolver::advance(const StepContext& context) {
       h_->copyFrom(*h_old_);
       dt_try = sub * 0.5;
       if (dt_try < numerics.min_dt)
-        throw DivergenceError("richards: the nonlinear solve did not converge at t = " +
-                              formatSeconds(t) + " s even with dt = " + formatSeconds(sub) +
-                              " s (numerics.min_dt = " + formatSeconds(numerics.min_dt) + " s)");
+        throw DivergenceError(
+            "richards: the nonlinear solve did not converge at t = " + formatSeconds(t) +
+            " s even with dt = " + formatSeconds(sub) +
+            " s (numerics.min_dt = " + formatSeconds(numerics.min_dt) + " s); " + last_failure_);
       continue;
     }
     const long long iterations = step_nonlinear_ - before;
@@ -556,6 +641,11 @@ void RichardsSolver::advance(const StepContext& context) {
       dt_try = std::min(std::max(dt_try, sub) * numerics.dt_increase, config_.time.max_dt);
     else if (iterations >= iterations_high_)
       dt_try = sub * numerics.dt_decrease;
+    if (dt_try < numerics.min_dt)
+      throw DivergenceError("richards: dt fell to " + formatSeconds(dt_try) +
+                            " s at t = " + formatSeconds(t) + " s, below numerics.min_dt = " +
+                            formatSeconds(numerics.min_dt) + " s (substeps converge only in " +
+                            std::to_string(iterations) + " iterations at this dt)");
   }
   total_.storage_change += last_step_.storage_change;
   total_.net_inflow += last_step_.net_inflow;

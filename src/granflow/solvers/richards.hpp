@@ -102,6 +102,7 @@ class RichardsSolver : public Solver {
 
   void buildSolver();
   bool solveStep(double t_new, double dt);
+  std::string failureDiagnosis(int snes_reason) const;
   void loadIterate(Vec x);
   FaceFlux faceFlux(const ConstFieldView& h, const GridIndex& c, int axis, bool high,
                     double t) const;
@@ -154,6 +155,7 @@ class RichardsSolver : public Solver {
   double seepage_outflow_ = 0.0;
   std::array<double, 6> side_inflow_{};
   long long mixed_cells_ = 0;
+  std::string last_failure_;  // failureDiagnosis of the last failed substep
 };
 
 // Where a profile of (depth, value) pairs ascending in depth first drops below `level`, linear

@@ -35,6 +35,7 @@
 #include "granflow/case/case_parser.hpp"
 #include "granflow/sim/simulation.hpp"
 #include "granflow/solvers/richards.hpp"
+#include "granflow/util/divergence_error.hpp"
 #include "granflow/util/petsc_error.hpp"
 
 using namespace granflow;
@@ -465,6 +466,34 @@ void restart() {
          "restart takes the same substeps and iterations");
 }
 
+// The seepage block with a very steep retention curve (n = 10, as urea) and its dry start above
+// the water table: C and K vanish in the dry cells, the Newton matrix is nearly singular however
+// small Δt is, and Δt collapses (the 0.4 m cells against 1/α = 3.3 cm do not help: even a
+// saturated start fails). The run must stop with a message that says so.
+void steepDry() {
+  CaseConfig config = parseCase(kSeepageBlock, "seepage_block");
+  SoilHydraulics& sand = config.richards.soils.at("sand");
+  sand.n = 10.0;
+  sand.theta_r = 0.01;
+  config.richards.numerics.min_dt = 1e-4;
+  Simulation sim(PETSC_COMM_WORLD, config, scratchRun("steep_dry"));
+  sim.initialise();
+  std::string message;
+  try {
+    while (!sim.finished()) sim.step();
+  } catch (const DivergenceError& error) {
+    message = error.what();
+  }
+  if (rank() == 0) std::printf("steep dry start: %s\n", message.c_str());
+  expect(message.find("min_dt") != std::string::npos,
+         "steep dry start stops at min_dt with a DivergenceError");
+  expect(message.find("so dry that theta and K hardly change") != std::string::npos &&
+             message.find("h = ") != std::string::npos,
+         "the message names the dry cells and the remedy");
+  expect(message.find("coarse against the capillary length") != std::string::npos,
+         "the message says the 0.4 m cells are coarse against 1/alpha = 3.3 cm");
+}
+
 // The shipped case on 2 cm cells to 10 min (default suite), or as shipped (1 cm, 40 min).
 void urea(bool full) {
   CaseConfig config = shippedCase("urea_drainage_richards");
@@ -562,6 +591,8 @@ int main(int argc, char** argv) {
       urea(false);
     else if (check == "restart")
       restart();
+    else if (check == "steep_dry")
+      steepDry();
     else if (check == "switching")
       switching();
     else if (check == "column3d")

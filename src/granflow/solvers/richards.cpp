@@ -593,17 +593,45 @@ std::string RichardsSolver::failureDiagnosis(int snes_reason) const {
     text += describe("head update |dh| (m)", update_cell);
     dry = dry || (update_cell[5] < 1e-8 && update_cell[6] < 1e-8);
   }
+  // Cells too dry to respond to h (C and K / Ks below 1e-8): their rows of the Newton matrix
+  // are nearly zero (an LU zero pivot, a stalled line search, updates that do not settle).
+  long long dry_cells = 0;
+  double driest = 0.0;
+  forEach(grid_.ownedCells(), [&](int i, int j, int k) {
+    const GridIndex c{i, j, k};
+    const SoilHydraulics& soil = soils_[static_cast<std::size_t>(soil_of_[ghostedIndex(c)])];
+    const SoilPoint p = evaluateSoil(soil, h(i, j, k));
+    if (p.capacity < 1e-8 && p.conductivity < 1e-8 * soil.saturated_conductivity &&
+        h(i, j, k) < 0) {
+      ++dry_cells;
+      driest = std::min(driest, h(i, j, k));
+    }
+  });
+  dry_cells = grid_.sum(dry_cells);
+  driest = -grid_.max(-driest);
+  dry = dry || dry_cells > 0;
   if (dry)
-    text +=
-        ". The soil there is so dry that theta and K hardly change with h (a steep retention "
-        "curve far from saturation): the Newton matrix is nearly singular however small dt is "
-        "and h there does not settle. Start from a wetter state (initial h closer to 0, e.g. "
-        "above -3/alpha), use a less steep curve or specific_storage > 0, or try iteration: "
-        "picard";
+    text += ". " + std::to_string(dry_cells) + " cells (down to h = " + formatSeconds(driest) +
+            " m) are so dry that theta and K hardly change with h (a steep retention curve far "
+            "from saturation): the Newton matrix is nearly singular there however small dt is. "
+            "Start from a wetter state (initial h closer to 0, e.g. above -3/alpha), use a less "
+            "steep curve or specific_storage > 0, or try iteration: picard";
   else
     text +=
         ". Try a smaller time.initial_dt or time.max_dt, iteration: picard, or "
         "face_conductivity: upstream";
+  // A retention curve that changes over less than a cell (capillary length 1/α for van
+  // Genuchten, h_b for Brooks-Corey) makes every cell's θ and K jump: the grid is too coarse.
+  const double dz = grid_.spacing(vertical_);
+  for (const auto& [name, soil] : richards_.soils) {
+    const double length = soil.model == RetentionModel::VanGenuchten  ? 1.0 / soil.alpha
+                          : soil.model == RetentionModel::BrooksCorey ? soil.air_entry
+                                                                      : 0.0;
+    if (length > 0.0 && dz > length)
+      text += ". Note: the cells (dz = " + formatSeconds(dz) +
+              " m) are coarse against the capillary length of soil '" + name + "' (" +
+              formatSeconds(length) + " m), so its theta and K jump across a cell: refine the grid";
+  }
   return text;
 }
 

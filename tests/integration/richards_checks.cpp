@@ -244,9 +244,11 @@ struct SeepageResult {
   std::vector<double> h;
 };
 
-SeepageResult seepageRun(MPI_Comm comm, const std::string& name, double end = 0.0) {
+SeepageResult seepageRun(MPI_Comm comm, const std::string& name, double end = 0.0,
+                         std::array<int, 2> cells = {0, 0}) {
   CaseConfig config = parseCase(kSeepageBlock, "seepage_block");
   if (end > 0.0) config.time.end = end;
+  if (cells[0] > 0) config.grid.cells = {cells[0], cells[1], 1};
   Simulation sim(comm, config, scratchRun(name, comm));
   sim.initialise();
   while (!sim.finished()) sim.step();
@@ -268,15 +270,21 @@ void seepage() {
   expect(r.exit_point > h2 + 0.1, "seepage face above the tail water");
 }
 
+// The ranks check runs the block on 1 m cells: what it compares (every cell's h and the
+// discharge, 1 vs 2 ranks, through the seepage faces and the rank boundary) does not need the
+// 0.4 m cells of the discharge check, and BoomerAMG's set-up cost per Newton iteration does not
+// shrink with the grid, so fewer cells mostly means fewer iterations.
+constexpr std::array<int, 2> kRanksGrid{10, 6};
+
 void ranks() {
   int size = 1;
   MPI_Comm_size(PETSC_COMM_WORLD, &size);
   if (size < 2) throw std::runtime_error("the ranks check needs 2 MPI ranks");
   // The transient part (500 s) is enough to compare, and keeps the test short.
-  const SeepageResult parallel = seepageRun(PETSC_COMM_WORLD, "ranks_parallel", 500.0);
+  const SeepageResult parallel = seepageRun(PETSC_COMM_WORLD, "ranks_parallel", 500.0, kRanksGrid);
   double difference = 0.0, discharge_difference = 0.0;
   if (rank() == 0) {
-    const SeepageResult serial = seepageRun(PETSC_COMM_SELF, "ranks_serial", 500.0);
+    const SeepageResult serial = seepageRun(PETSC_COMM_SELF, "ranks_serial", 500.0, kRanksGrid);
     difference = maxDifference(serial.h, parallel.h);
     discharge_difference = std::fabs(serial.discharge - parallel.discharge) / serial.discharge;
   }
@@ -286,6 +294,8 @@ void ranks() {
          discharge_difference);
   expect(difference < 1e-6, "2 ranks equal 1 rank within 1e-6 m");
   expect(discharge_difference < 1e-6, "2-rank discharge equals 1-rank within 1e-6");
+  report("2 ranks: exit point %.3f m", parallel.exit_point);
+  expect(parallel.exit_point > 1.0, "the compared state has a seepage face above the tail water");
 }
 
 // The switching form of Hao et al. (h0 = 0.03 m) on Celia problem 1: cells whose head changes

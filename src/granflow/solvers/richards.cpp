@@ -179,7 +179,10 @@ void RichardsSolver::buildSolver() {
   GF_PETSC(SNESSetTolerances(snes_, 0.0, 0.0, 0.0, numerics.max_iterations, -1));
   SNESLineSearch line_search = nullptr;
   GF_PETSC(SNESGetLineSearch(snes_, &line_search));
-  GF_PETSC(SNESLineSearchSetType(line_search, newton_ ? SNESLINESEARCHBT : SNESLINESEARCHBASIC));
+  // Backtracking for both: with full Picard steps the seepage faces of a saturated block (C = 0,
+  // Ss = 0: no storage term however small Δt) switch back and forth and the urea transient
+  // cannot start.
+  GF_PETSC(SNESLineSearchSetType(line_search, SNESLINESEARCHBT));
   KSP ksp = nullptr;
   GF_PETSC(SNESGetKSP(snes_, &ksp));
   // Saturated zones with Ss = 0 make the Jacobian an elliptic operator that ILU-GMRES cannot

@@ -12,7 +12,7 @@
 // mean of the two cells' K; a boundary face is half a cell away. One residual R(h) (water volume
 // per second, per cell) is solved either by the modified Picard iteration of Celia, Bouloutas &
 // Zarba (1990) — Jacobian with K lagged — or by Newton with the full Jacobian; both through
-// PETSc SNES (newtonls; basic line search for Picard, backtracking for Newton) and KSP, options
+// PETSc SNES (newtonls with backtracking line search for both) and KSP, options
 // prefix "richards_". Convergence: max |δh| < head_tolerance and max |R| Δt / V <
 // residual_tolerance.
 //

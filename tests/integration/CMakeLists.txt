@@ -85,7 +85,8 @@ add_executable(richards_checks richards_checks.cpp)
 target_link_libraries(richards_checks PRIVATE granflow granflow_warnings)
 target_compile_definitions(richards_checks PRIVATE GRANFLOW_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
                            GRANFLOW_TEST_DATA_DIR="${CMAKE_SOURCE_DIR}/tests/data")
-foreach(check celia2 celia1 picard_newton seepage urea)
+foreach(check celia2 celia1 picard_newton seepage urea restart switching column3d
+              flux_fixed steep_dry)
   add_test(NAME richards_${check} COMMAND $<TARGET_FILE:richards_checks> ${check})
   set_tests_properties(richards_${check} PROPERTIES LABELS "richards" ENVIRONMENT
                        "${GRANFLOW_MPI_ENV}" TIMEOUT 300)
@@ -94,6 +95,10 @@ add_test(NAME richards_ranks
          COMMAND ${MPIEXEC_EXECUTABLE} --oversubscribe -np 2 $<TARGET_FILE:richards_checks> ranks)
 set_tests_properties(richards_ranks PROPERTIES LABELS "mpi;richards" ENVIRONMENT
                      "${GRANFLOW_MPI_ENV}" TIMEOUT 300)
+# The steady urea case to 2 h (about 5-10 s serial).
+add_test(NAME validation_richards_urea_steady COMMAND $<TARGET_FILE:richards_checks> urea_steady)
+set_tests_properties(validation_richards_urea_steady PROPERTIES LABELS "validation;richards"
+                     ENVIRONMENT "${GRANFLOW_MPI_ENV}" TIMEOUT 900)
 # The urea transient as shipped (1 cm cells, 40 min; about 10-20 s serial).
 add_test(NAME validation_richards_urea COMMAND $<TARGET_FILE:richards_checks> urea_full)
 set_tests_properties(validation_richards_urea PROPERTIES LABELS "validation;richards" ENVIRONMENT

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdio>
 #include <limits>
+#include <stdexcept>
 
 #include "granflow/io/atomic_file.hpp"
 #include "granflow/util/divergence_error.hpp"
@@ -59,10 +60,22 @@ RichardsSolver::RichardsSolver(const CaseConfig& config, FieldSet& fields)
       dim_(fields.grid().dimension()),
       vertical_(fields.grid().verticalAxis()),
       newton_(config.richards.numerics.iteration == "newton"),
+      form_(config.richards.numerics.form == "switching"
+                ? Form::Switching
+                : (config.richards.numerics.form == "pressure_head" ? Form::PressureHead
+                                                                    : Form::Mixed)),
       face_rule_(static_cast<int>(faceRuleOf(config.richards.numerics.face_conductivity))) {
+  const RichardsNumericsConfig& numerics = richards_.numerics;
+  iterations_low_ = numerics.iterations_low > 0 ? numerics.iterations_low : (newton_ ? 5 : 8);
+  iterations_high_ = numerics.iterations_high > 0 ? numerics.iterations_high : (newton_ ? 10 : 16);
+  if (iterations_high_ <= iterations_low_)
+    throw std::invalid_argument(
+        std::string("richards.numerics: iterations_high (") + std::to_string(iterations_high_) +
+        ") must be greater than iterations_low (" + std::to_string(iterations_low_) + ")");
   h_ = &fields_.add("h", Location::cell());
   h_old_ = &fields_.add("h_old", Location::cell());
   iterate_ = &fields_.add("h_iterate", Location::cell());
+  h_previous_ = &fields_.add("h_previous", Location::cell());
   for (const char* name : {"total_head", "theta", "saturation", "conductivity"})
     fields_.add(name, Location::cell());
   for (int a = 0; a < dim_; ++a)
@@ -91,7 +104,8 @@ RichardsSolver::RichardsSolver(const CaseConfig& config, FieldSet& fields)
   // Fixed points: the owned cell containing each point.
   const IndexBox& owned = grid_.ownedCells();
   fixed_value_.assign(owned.count(), kNaN);
-  mixed_.assign(owned.count(), 1);
+  mixed_.assign(owned.count(), form_ == Form::Mixed ? 1 : 0);
+  theta_old_.assign(owned.count(), 0.0);
   for (const FixedPointConfig& point : richards_.fixed_points) {
     GridIndex p{0, 0, 0};
     for (int a = 0; a < dim_; ++a)
@@ -165,7 +179,10 @@ void RichardsSolver::buildSolver() {
   GF_PETSC(SNESSetTolerances(snes_, 0.0, 0.0, 0.0, numerics.max_iterations, -1));
   SNESLineSearch line_search = nullptr;
   GF_PETSC(SNESGetLineSearch(snes_, &line_search));
-  GF_PETSC(SNESLineSearchSetType(line_search, newton_ ? SNESLINESEARCHBT : SNESLINESEARCHBASIC));
+  // Backtracking for both: with full Picard steps the seepage faces of a saturated block (C = 0,
+  // Ss = 0: no storage term however small Δt) switch back and forth and the urea transient
+  // cannot start.
+  GF_PETSC(SNESLineSearchSetType(line_search, SNESLINESEARCHBT));
   KSP ksp = nullptr;
   GF_PETSC(SNESGetKSP(snes_, &ksp));
   // Saturated zones with Ss = 0 make the Jacobian an elliptic operator that ILU-GMRES cannot
@@ -203,9 +220,41 @@ bool RichardsSolver::setInitialState(double) {
 
 void RichardsSolver::prepare(double time) {
   h_old_->copyFrom(*h_);
-  if (dt_next_ <= 0.0 || time == 0.0)
-    dt_next_ = std::min(config_.time.max_dt, config_.time.initial_dt.value_or(config_.time.max_dt));
+  t_new_ = time;  // boundary series (exit point, diagnostics) at the current time
+  if (!restored_) {
+    // A fresh start or a rollback: no previous substep to extrapolate from.
+    dt_previous_ = 0.0;
+    if (dt_next_ <= 0.0 || time == 0.0)
+      dt_next_ =
+          std::min(config_.time.max_dt, config_.time.initial_dt.value_or(config_.time.max_dt));
+  }
+  restored_ = false;
   updateDiagnostics();
+}
+
+// The adaptive Δt, the predictor's last Δt (h_previous is a state field) and the cumulative
+// totals: a restart then takes the same substeps as the uninterrupted run.
+std::map<std::string, double> RichardsSolver::checkpointScalars() const {
+  return {{"richards_dt_next", dt_next_},
+          {"richards_dt_previous", dt_previous_},
+          {"richards_storage_change", total_.storage_change},
+          {"richards_net_inflow", total_.net_inflow},
+          {"richards_gross_exchange", total_.gross_exchange},
+          {"richards_nonlinear_total", static_cast<double>(nonlinear_total_)},
+          {"richards_substeps_total", static_cast<double>(substeps_total_)},
+          {"richards_rejected_total", static_cast<double>(rejected_total_)}};
+}
+
+void RichardsSolver::restoreCheckpointScalars(const std::map<std::string, double>& scalars) {
+  const auto get = [&](const char* name) { return scalars.at(name); };
+  dt_next_ = get("richards_dt_next");
+  dt_previous_ = get("richards_dt_previous");
+  total_ = {get("richards_storage_change"), get("richards_net_inflow"),
+            get("richards_gross_exchange")};
+  nonlinear_total_ = static_cast<long long>(get("richards_nonlinear_total"));
+  substeps_total_ = static_cast<long long>(get("richards_substeps_total"));
+  rejected_total_ = static_cast<long long>(get("richards_rejected_total"));
+  restored_ = true;
 }
 
 void RichardsSolver::attach(StagePipeline& pipeline) {
@@ -218,7 +267,15 @@ void RichardsSolver::attach(StagePipeline& pipeline) {
 
 // ---- residual --------------------------------------------------------------------------------
 
+// SNES evaluates the Jacobian at the iterate of the last residual (often in another Vec): an
+// iterate equal to the one loaded is not evaluated again (the soil functions are the cost).
 void RichardsSolver::loadIterate(Vec x) {
+  if (iterate_loaded_) {
+    PetscBool same = PETSC_FALSE;
+    GF_PETSC(VecEqual(x, iterate_->global(), &same));
+    if (same) return;
+  }
+  iterate_loaded_ = true;
   GF_PETSC(VecCopy(x, iterate_->global()));
   iterate_->updateGhosts();
   auto h = iterate_->readGhosted();
@@ -304,7 +361,6 @@ void RichardsSolver::residual(Vec x, Vec f) {
   const auto h_old = h_old_->readOwned();
   Field::Access<double> out(f, grid_.ownedCells(), false);
   const double volume = grid_.cellVolume();
-  const std::string& form = richards_.numerics.form;
   forEach(grid_.ownedCells(), [&](int i, int j, int k) {
     const GridIndex c{i, j, k};
     const std::size_t o = ownedIndex(c);
@@ -315,13 +371,13 @@ void RichardsSolver::residual(Vec x, Vec f) {
     }
     const SoilHydraulics& soil = soils_[static_cast<std::size_t>(soil_of_[ghostedIndex(c)])];
     const SoilPoint& p = point_[ghostedIndex(c)];
-    if (form == "switching" && std::fabs(hc - hn) >= richards_.numerics.switch_threshold)
+    if (form_ == Form::Switching && std::fabs(hc - hn) >= richards_.numerics.switch_threshold)
       mixed_[o] = 1;  // latched for the rest of the substep
-    const bool mixed = form == "mixed" || (form == "switching" && mixed_[o]);
+    const bool mixed = mixed_[o] != 0;
     const double ss = soil.specific_storage * p.theta / soil.theta_s;
     double rate = 0.0;
     if (mixed)
-      rate = (p.theta - waterContent(soil, hn) + ss * (hc - hn)) / dt_;
+      rate = (p.theta - theta_old_[o] + ss * (hc - hn)) / dt_;
     else
       rate = (p.capacity + ss) * (hc - hn) / dt_;
     double r = volume * rate;
@@ -336,7 +392,6 @@ void RichardsSolver::jacobian(Vec x, Mat j_mat) {
   const auto h = iterate_->readGhosted();
   const auto h_old = h_old_->readOwned();
   const double volume = grid_.cellVolume();
-  const std::string& form = richards_.numerics.form;
   GF_PETSC(MatZeroEntries(j_mat));
   forEach(grid_.ownedCells(), [&](int i, int j, int k) {
     const GridIndex c{i, j, k};
@@ -353,7 +408,7 @@ void RichardsSolver::jacobian(Vec x, Mat j_mat) {
     const SoilHydraulics& soil = soils_[static_cast<std::size_t>(soil_of_[ghostedIndex(c)])];
     const SoilPoint& p = point_[ghostedIndex(c)];
     const double hc = h(i, j, k), hn = h_old(i, j, k);
-    const bool mixed = form == "mixed" || (form == "switching" && mixed_[o]);
+    const bool mixed = mixed_[o] != 0;
     const double ss_sw = soil.specific_storage * p.theta / soil.theta_s;
     const double dss_sw = soil.specific_storage * p.capacity / soil.theta_s;
     double diagonal = 0.0;
@@ -445,8 +500,20 @@ PetscErrorCode RichardsSolver::convergenceCallback(SNES snes, PetscInt it, Petsc
 bool RichardsSolver::solveStep(double t_new, double dt) {
   t_new_ = t_new;
   dt_ = dt;
-  std::fill(mixed_.begin(), mixed_.end(), richards_.numerics.form == "switching" ? 0 : 1);
+  std::fill(mixed_.begin(), mixed_.end(), form_ == Form::Mixed ? 1 : 0);
+  {  // θ(h^n), which every residual evaluation of the substep needs
+    const auto h_old = h_old_->readOwned();
+    forEach(grid_.ownedCells(), [&](int i, int j, int k) {
+      const GridIndex c{i, j, k};
+      theta_old_[ownedIndex(c)] =
+          waterContent(soils_[static_cast<std::size_t>(soil_of_[ghostedIndex(c)])], h_old(i, j, k));
+    });
+  }
   h_->copyFrom(*h_old_);
+  // Initial iterate: h^n extrapolated linearly from the last substep (numerics.predictor).
+  if (richards_.numerics.predictor && dt_previous_ > 0.0)
+    GF_PETSC(VecAXPBYPCZ(h_->global(), dt / dt_previous_, -dt / dt_previous_, 1.0, h_old_->global(),
+                         h_previous_->global()));
   GF_PETSC(SNESSolve(snes_, nullptr, h_->global()));
   SNESConvergedReason reason = SNES_CONVERGED_ITERATING;
   PetscInt iterations = 0, linear = 0;
@@ -456,7 +523,119 @@ bool RichardsSolver::solveStep(double t_new, double dt) {
   step_nonlinear_ += iterations;
   nonlinear_total_ += iterations;
   step_linear_ += linear;
-  return reason > 0 && !h_->hasNonFinite();
+  const bool ok = reason > 0 && !h_->hasNonFinite();
+  if (!ok) last_failure_ = failureDiagnosis(reason);
+  return ok;
+}
+
+// Why the last substep failed, for the message of a run that cannot proceed: PETSc's reason
+// (and the linear solver's), and the cell with the largest residual with its soil state. Very
+// dry cells of a steep retention curve (C and K vanish for α|h| >> 1) make the Newton matrix
+// singular however small Δt is: that case gets its own hint.
+std::string RichardsSolver::failureDiagnosis(int snes_reason) const {
+  std::string text = std::string("nonlinear solver: ") +
+                     SNESConvergedReasons[static_cast<SNESConvergedReason>(snes_reason)];
+  if (snes_reason == SNES_DIVERGED_LINEAR_SOLVE) {
+    KSP ksp = nullptr;
+    PC pc = nullptr;
+    KSPConvergedReason ksp_reason = KSP_CONVERGED_ITERATING;
+    PCFailedReason pc_reason = PC_NOERROR;
+    GF_PETSC(SNESGetKSP(snes_, &ksp));
+    GF_PETSC(KSPGetConvergedReason(ksp, &ksp_reason));
+    GF_PETSC(KSPGetPC(ksp, &pc));
+    GF_PETSC(PCGetFailedReason(pc, &pc_reason));
+    text += std::string(" (linear solver: ") + KSPConvergedReasons[ksp_reason];
+    if (pc_reason != PC_NOERROR) text += std::string(", ") + PCFailedReasons[pc_reason];
+    text += ")";
+  }
+  // The worst cells of the residual (|R| Δt / V) and of the last update |δh|: position, h, C,
+  // K / Ks (the largest over the ranks wins).
+  Vec update = nullptr;
+  GF_PETSC(SNESGetSolutionUpdate(snes_, &update));
+  const auto h = iterate_->readOwned();
+  const auto worst = [&](Vec v, double scale) {
+    std::array<double, 7> mine{-1.0, 0, 0, 0, 0, 0, 0};
+    const Field::Access<const double> values(v, grid_.ownedCells(), true);
+    forEach(grid_.ownedCells(), [&](int i, int j, int k) {
+      const double value = std::fabs(values(i, j, k)) * scale;
+      if (!(value > mine[0])) return;
+      const GridIndex c{i, j, k};
+      const SoilHydraulics& soil = soils_[static_cast<std::size_t>(soil_of_[ghostedIndex(c)])];
+      const SoilPoint p = evaluateSoil(soil, h(i, j, k));
+      mine = {value,
+              grid_.cellCentre(0, i),
+              dim_ == 3 ? grid_.cellCentre(1, j) : 0.0,
+              zOf(c),
+              h(i, j, k),
+              p.capacity,
+              p.conductivity / soil.saturated_conductivity};
+    });
+    std::vector<double> all(7 * static_cast<std::size_t>(grid_.ranks()));
+    MPI_Allgather(mine.data(), 7, MPI_DOUBLE, all.data(), 7, MPI_DOUBLE, grid_.comm());
+    std::size_t best = 0;
+    for (std::size_t r = 0; r < all.size(); r += 7)
+      if (all[r] > all[best]) best = r;
+    return std::array<double, 7>{all[best],     all[best + 1], all[best + 2], all[best + 3],
+                                 all[best + 4], all[best + 5], all[best + 6]};
+  };
+  const auto describe = [&](const char* what, const std::array<double, 7>& cell) {
+    char line[320];
+    std::snprintf(line, sizeof line,
+                  "; largest %s %.3g at x = %.4g%s, z = %.4g m (h = %.4g m, "
+                  "C = %.3g 1/m, K/Ks = %.3g)",
+                  what, cell[0], cell[1],
+                  dim_ == 3 ? (", y = " + formatSeconds(cell[2])).c_str() : "", cell[3], cell[4],
+                  cell[5], cell[6]);
+    return std::string(line);
+  };
+  const auto residual_cell = worst(residual_vec_, dt_ / grid_.cellVolume());
+  text += describe("residual |R| dt / V", residual_cell);
+  bool dry = residual_cell[5] < 1e-8 && residual_cell[6] < 1e-8;
+  if (update) {
+    const auto update_cell = worst(update, 1.0);
+    text += describe("head update |dh| (m)", update_cell);
+    dry = dry || (update_cell[5] < 1e-8 && update_cell[6] < 1e-8);
+  }
+  // Cells too dry to respond to h (C and K / Ks below 1e-8): their rows of the Newton matrix
+  // are nearly zero (an LU zero pivot, a stalled line search, updates that do not settle).
+  long long dry_cells = 0;
+  double driest = 0.0;
+  forEach(grid_.ownedCells(), [&](int i, int j, int k) {
+    const GridIndex c{i, j, k};
+    const SoilHydraulics& soil = soils_[static_cast<std::size_t>(soil_of_[ghostedIndex(c)])];
+    const SoilPoint p = evaluateSoil(soil, h(i, j, k));
+    if (p.capacity < 1e-8 && p.conductivity < 1e-8 * soil.saturated_conductivity &&
+        h(i, j, k) < 0) {
+      ++dry_cells;
+      driest = std::min(driest, h(i, j, k));
+    }
+  });
+  dry_cells = grid_.sum(dry_cells);
+  driest = -grid_.max(-driest);
+  dry = dry || dry_cells > 0;
+  if (dry)
+    text += ". " + std::to_string(dry_cells) + " cells (down to h = " + formatSeconds(driest) +
+            " m) are so dry that theta and K hardly change with h (a steep retention curve far "
+            "from saturation): the Newton matrix is nearly singular there however small dt is. "
+            "Start from a wetter state (initial h closer to 0, e.g. above -3/alpha), use a less "
+            "steep curve or specific_storage > 0, or try iteration: picard";
+  else
+    text +=
+        ". Try a smaller time.initial_dt or time.max_dt, iteration: picard, or "
+        "face_conductivity: upstream";
+  // A retention curve that changes over less than a cell (capillary length 1/α for van
+  // Genuchten, h_b for Brooks-Corey) makes every cell's θ and K jump: the grid is too coarse.
+  const double dz = grid_.spacing(vertical_);
+  for (const auto& [name, soil] : richards_.soils) {
+    const double length = soil.model == RetentionModel::VanGenuchten  ? 1.0 / soil.alpha
+                          : soil.model == RetentionModel::BrooksCorey ? soil.air_entry
+                                                                      : 0.0;
+    if (length > 0.0 && dz > length)
+      text += ". Note: the cells (dz = " + formatSeconds(dz) +
+              " m) are coarse against the capillary length of soil '" + name + "' (" +
+              formatSeconds(length) + " m), so its theta and K jump across a cell: refine the grid";
+  }
+  return text;
 }
 
 void RichardsSolver::advance(const StepContext& context) {
@@ -475,21 +654,29 @@ void RichardsSolver::advance(const StepContext& context) {
       h_->copyFrom(*h_old_);
       dt_try = sub * 0.5;
       if (dt_try < numerics.min_dt)
-        throw DivergenceError("richards: the nonlinear solve did not converge at t = " +
-                              formatSeconds(t) + " s even with dt = " + formatSeconds(sub) +
-                              " s (numerics.min_dt = " + formatSeconds(numerics.min_dt) + " s)");
+        throw DivergenceError(
+            "richards: the nonlinear solve did not converge at t = " + formatSeconds(t) +
+            " s even with dt = " + formatSeconds(sub) +
+            " s (numerics.min_dt = " + formatSeconds(numerics.min_dt) + " s); " + last_failure_);
       continue;
     }
     const long long iterations = step_nonlinear_ - before;
     accumulateBalance(sub, last_step_);
+    h_previous_->copyFrom(*h_old_);
+    dt_previous_ = sub;
     h_old_->copyFrom(*h_);
     t += sub;
     ++step_substeps_;
     ++substeps_total_;
-    if (iterations <= numerics.iterations_low)
+    if (iterations <= iterations_low_)
       dt_try = std::min(std::max(dt_try, sub) * numerics.dt_increase, config_.time.max_dt);
-    else if (iterations >= numerics.iterations_high)
+    else if (iterations >= iterations_high_)
       dt_try = sub * numerics.dt_decrease;
+    if (dt_try < numerics.min_dt)
+      throw DivergenceError("richards: dt fell to " + formatSeconds(dt_try) +
+                            " s at t = " + formatSeconds(t) + " s, below numerics.min_dt = " +
+                            formatSeconds(numerics.min_dt) + " s (substeps converge only in " +
+                            std::to_string(iterations) + " iterations at this dt)");
   }
   total_.storage_change += last_step_.storage_change;
   total_.net_inflow += last_step_.net_inflow;
@@ -513,7 +700,7 @@ void RichardsSolver::accumulateBalance(double dt, Balance& step) const {
     const SoilHydraulics& soil = soils_[static_cast<std::size_t>(soil_of_[ghostedIndex(c)])];
     const SoilPoint& p = point_[ghostedIndex(c)];
     const double hc = h(i, j, k), hn = h_old(i, j, k);
-    const double change = volume * (p.theta - waterContent(soil, hn) +
+    const double change = volume * (p.theta - theta_old_[o] +
                                     soil.specific_storage * p.theta / soil.theta_s * (hc - hn));
     storage += change;
     mixed_cells += mixed_[o] ? 1 : 0;
@@ -734,6 +921,15 @@ bool RichardsSolver::writeProfile(double time, const std::filesystem::path& fold
   std::snprintf(name, sizeof name, "phreatic_t%.6f.csv", time);
   writeFileAtomically(folder / "profiles" / name, text);
   return true;
+}
+
+double firstCrossing(const std::vector<std::pair<double, double>>& profile, double level) {
+  for (std::size_t i = 1; i < profile.size(); ++i) {
+    const auto [d0, v0] = profile[i - 1];
+    const auto [d1, v1] = profile[i];
+    if (v1 < level && level <= v0) return d0 + (level - v0) / (v1 - v0) * (d1 - d0);
+  }
+  return kNaN;
 }
 
 }  // namespace granflow

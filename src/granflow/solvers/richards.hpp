@@ -12,7 +12,7 @@
 // mean of the two cells' K; a boundary face is half a cell away. One residual R(h) (water volume
 // per second, per cell) is solved either by the modified Picard iteration of Celia, Bouloutas &
 // Zarba (1990) — Jacobian with K lagged — or by Newton with the full Jacobian; both through
-// PETSc SNES (newtonls; basic line search for Picard, backtracking for Newton) and KSP, options
+// PETSc SNES (newtonls with backtracking line search for both) and KSP, options
 // prefix "richards_". Convergence: max |δh| < head_tolerance and max |R| Δt / V <
 // residual_tolerance.
 //
@@ -33,6 +33,7 @@
 #include <filesystem>
 
 #include <array>
+#include <utility>
 #include <vector>
 
 #include "granflow/physics/soil_water_retention.hpp"
@@ -51,7 +52,9 @@ class RichardsSolver : public Solver {
   void attach(StagePipeline& pipeline) override;
   void prepare(double time) override;
   double stableDt(double) const override { return dt_next_; }
-  std::vector<std::string> stateFields() const override { return {"h"}; }
+  std::vector<std::string> stateFields() const override { return {"h", "h_previous"}; }
+  std::map<std::string, double> checkpointScalars() const override;
+  void restoreCheckpointScalars(const std::map<std::string, double>& scalars) override;
   std::vector<std::string> outputFields() const override {
     return {"h", "total_head", "theta", "saturation", "conductivity", "darcy_flux"};
   }
@@ -99,6 +102,7 @@ class RichardsSolver : public Solver {
 
   void buildSolver();
   bool solveStep(double t_new, double dt);
+  std::string failureDiagnosis(int snes_reason) const;
   void loadIterate(Vec x);
   FaceFlux faceFlux(const ConstFieldView& h, const GridIndex& c, int axis, bool high,
                     double t) const;
@@ -122,16 +126,24 @@ class RichardsSolver : public Solver {
   const Grid& grid_;
   int dim_, vertical_;
   bool newton_;
+  enum class Form { Mixed, PressureHead, Switching };
+  Form form_;
+  int iterations_low_, iterations_high_;  // Δt control thresholds (numerics, 0 resolved)
   int face_rule_;  // FaceRule (richards.cpp), decided once: faceFlux runs per face per residual
   std::vector<SoilHydraulics> soils_;  // by index
   std::vector<int> soil_of_;           // per ghosted cell (geometry, so ghosts too)
   std::vector<SoilPoint> point_;       // per ghosted cell, at the current iterate
   std::vector<double> fixed_value_;    // per owned cell: head to hold, NaN if free
   std::vector<char> mixed_;            // per owned cell: mixed form this substep (switching)
+  std::vector<double> theta_old_;      // per owned cell: θ(h^n) of the substep
   Field* h_ = nullptr;
   Field* h_old_ = nullptr;
   Field* iterate_ = nullptr;
-  DM matrix_dm_ = nullptr;  // star stencil, same layout as the grid's cell DMDA
+  Field* h_previous_ = nullptr;  // h at the start of the last accepted substep (predictor)
+  double dt_previous_ = 0.0;     // its Δt; 0 before the first
+  bool restored_ = false;        // restoreCheckpointScalars ran: the next prepare() keeps all
+  bool iterate_loaded_ = false;  // iterate_ and point_ hold a loaded iterate
+  DM matrix_dm_ = nullptr;       // star stencil, same layout as the grid's cell DMDA
   Mat jacobian_ = nullptr;
   Vec residual_vec_ = nullptr;
   SNES snes_ = nullptr;
@@ -143,6 +155,11 @@ class RichardsSolver : public Solver {
   double seepage_outflow_ = 0.0;
   std::array<double, 6> side_inflow_{};
   long long mixed_cells_ = 0;
+  std::string last_failure_;  // failureDiagnosis of the last failed substep
 };
+
+// Where a profile of (depth, value) pairs ascending in depth first drops below `level`, linear
+// between points; NaN if it never does. Front positions for the verification checks.
+double firstCrossing(const std::vector<std::pair<double, double>>& profile, double level);
 
 }  // namespace granflow

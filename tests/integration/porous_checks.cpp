@@ -146,13 +146,14 @@ void damBreakVolume() {
                 kMaterials);
   Simulation sim(PETSC_COMM_WORLD, parseCase(text, "porous_dam_break.yaml"), g_tally.run("volume"));
   sim.initialise();
-  const double v0 = heavyVolume(sim.fields().get("gamma"));
+  const double v0 = poreVolume(sim.fields());
   while (!sim.finished()) sim.step();
   sim.finish();
-  const double v1 = heavyVolume(sim.fields().get("gamma"));
+  const double v1 = poreVolume(sim.fields());
   const double error = std::abs(v1 - v0) / v0;
   std::snprintf(text, sizeof text,
-                "porous dam break (Lin geometry, 1 cm, %.2f s, %lld steps): water volume %.12e -> "
+                "porous dam break (Lin geometry, 1 cm, %.2f s, %lld steps): water volume sum(n gamma V) "
+                "%.12e -> "
                 "%.12e, relative change %.2e (<= 1e-10)",
                 sim.time(), sim.stepCount(), v0, v1, error);
   g_tally.check(error <= 1e-10, text);

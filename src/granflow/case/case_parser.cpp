@@ -497,7 +497,7 @@ constexpr std::string_view kMonitorNames[] = {
     "linear_iterations", "light_volume",
     // two_phase solver diagnostics, gate, porous media
     "pressure_iterations", "viscous_diffusion_number", "pressure_clipped_cells", "gate_lip",
-    "held_volume",
+    "held_volume", "boundary_inflow", "clipped_volume",
     // solver richards (richards_parser.cpp checks which solver may list which)
     "mass_balance", "mass_balance_step", "mass_balance_error", "water_volume", "net_inflow",
     "seepage_outflow", "exit_point", "nonlinear_iterations", "substeps", "rejected_steps",

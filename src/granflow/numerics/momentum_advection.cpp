@@ -23,7 +23,8 @@ namespace {
 template <bool kWithDensity>
 void advectiveFluxDivergence(int dimension, int axis, const std::array<double, 3>& spacing,
                              const IndexBox& faces, const std::array<ConstFieldView, 3>& velocity,
-                             ConstFieldView rho, FieldView mass, FieldView momentum) {
+                             ConstFieldView rho, FieldView mass, FieldView momentum,
+                             FieldView dilatation = FieldView()) {
   const ConstFieldView& q = velocity[static_cast<std::size_t>(axis)];
   auto at = [](const ConstFieldView& v, std::array<int, 3> p) { return v(p[0], p[1], p[2]); };
   auto shift = [](std::array<int, 3> p, int b, int by) {
@@ -32,7 +33,7 @@ void advectiveFluxDivergence(int dimension, int axis, const std::array<double, 3
   };
   forEach(faces, [&](int i, int j, int k) {
     const std::array<int, 3> f{i, j, k};
-    double mass_sum = 0.0, momentum_sum = 0.0;
+    double mass_sum = 0.0, momentum_sum = 0.0, dilatation_sum = 0.0;
     for (int b = 0; b < dimension; ++b) {
       const ConstFieldView& ub = velocity[static_cast<std::size_t>(b)];
       double u_plus, u_minus;
@@ -51,6 +52,7 @@ void advectiveFluxDivergence(int dimension, int axis, const std::array<double, 3
       const double q_minus =
           vanLeerInterfaceValue(at(q, m2), at(q, m1), at(q, f), at(q, p1), u_minus);
       const double h = spacing[static_cast<std::size_t>(b)];
+      dilatation_sum += (u_plus - u_minus) / h;
       if constexpr (kWithDensity) {
         const double r_plus = u_plus >= 0.0 ? at(rho, f) : at(rho, p1);
         const double r_minus = u_minus >= 0.0 ? at(rho, m1) : at(rho, f);
@@ -61,6 +63,7 @@ void advectiveFluxDivergence(int dimension, int axis, const std::array<double, 3
       }
     }
     if constexpr (kWithDensity) mass(i, j, k) = mass_sum;
+    if (dilatation.data()) dilatation(i, j, k) = dilatation_sum;
     momentum(i, j, k) = momentum_sum;
   });
 }
@@ -78,9 +81,10 @@ void massConsistentMomentumAdvection(int dimension, int axis, const std::array<d
                                      const IndexBox& faces,
                                      const std::array<ConstFieldView, 3>& velocity,
                                      ConstFieldView face_density, FieldView mass_divergence,
-                                     FieldView momentum_divergence) {
+                                     FieldView momentum_divergence,
+                                     FieldView transport_divergence) {
   advectiveFluxDivergence<true>(dimension, axis, spacing, faces, velocity, face_density,
-                                mass_divergence, momentum_divergence);
+                                mass_divergence, momentum_divergence, transport_divergence);
 }
 
 }  // namespace granflow

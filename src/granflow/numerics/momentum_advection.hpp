@@ -32,11 +32,15 @@ void momentumAdvection(int dimension, int axis, const std::array<double, 3>& spa
 //   M = Σ_b ∂_b(U_b ρ̃),    P = Σ_b ∂_b(U_b ρ̃ ũ_a).
 // Without it, light-phase momentum next to the heavy phase is overrun by the heavy phase's and
 // spurious air jets grow (they set the time step). `face_density` is ghosted like the velocity.
+// With `transport_divergence` (a view with data), also D = Σ_b ∂_b U_b, the divergence of the
+// transport velocity over the control volume (the mean of the two cells' ∇·u: 0 to round-off
+// where ∇·u = 0; not so at the edge of a porous medium, where ∇·(n u) = 0 instead).
 void massConsistentMomentumAdvection(int dimension, int axis, const std::array<double, 3>& spacing,
                                      const IndexBox& faces,
                                      const std::array<ConstFieldView, 3>& velocity,
                                      ConstFieldView face_density, FieldView mass_divergence,
-                                     FieldView momentum_divergence);
+                                     FieldView momentum_divergence,
+                                     FieldView transport_divergence = FieldView());
 
 // The advected value at the interface between m1 and p1 for transport velocity U (exposed for
 // unit tests): van Leer upwind reconstruction from the four values m2, m1 | p1, p2.

@@ -62,8 +62,14 @@ std::array<int, 3> vofSweepOrder(long long step, int dimension) {
   return {0, 1, 2};
 }
 
-VofSweepStats vofSweep(const VofSweepParams& params, const IndexBox& owned, ConstFieldView gamma,
-                       ConstFieldView face_velocity, ConstFieldView dilation, FieldView gamma_new) {
+namespace {
+
+// The sweep; kPorous: the porosity-weighted form (vof_advection.hpp). The plain form is its own
+// instantiation so that it stays exactly the scheme without porosity.
+template <bool kPorous>
+VofSweepStats sweepLines(const VofSweepParams& params, const IndexBox& owned, ConstFieldView gamma,
+                         ConstFieldView face_velocity, ConstFieldView dilation,
+                         FieldView gamma_new, const VofPorosity* porosity) {
   VofSweepStats stats;
   const int axis = params.axis;
   const auto along = static_cast<std::size_t>(axis);
@@ -78,6 +84,12 @@ VofSweepStats vofSweep(const VofSweepParams& params, const IndexBox& owned, Cons
   const std::ptrdiff_t velocity_stride = strideAlong(face_velocity.storage(), axis);
   const std::ptrdiff_t dilation_stride = strideAlong(dilation.storage(), axis);
   const std::ptrdiff_t out_stride = strideAlong(gamma_new.storage(), axis);
+  std::ptrdiff_t cell_n_stride = 0, face_n_stride = 0;
+  if constexpr (kPorous) {
+    cell_n_stride = strideAlong(porosity->cell.storage(), axis);
+    face_n_stride = strideAlong(porosity->face.storage(), axis);
+  }
+  double boundary_inflow = 0.0;
   std::array<int, 3> first{};
   for (int t2 = owned.lo[across2]; t2 < owned.hi(static_cast<int>(across2)); ++t2) {
     for (int t1 = owned.lo[across1]; t1 < owned.hi(static_cast<int>(across1)); ++t1) {
@@ -88,36 +100,72 @@ VofSweepStats vofSweep(const VofSweepParams& params, const IndexBox& owned, Cons
       const double* u = &face_velocity(first[0], first[1], first[2]);
       const double* c_c = &dilation(first[0], first[1], first[2]);
       double* out = &gamma_new(first[0], first[1], first[2]);
+      const double* n_cell = nullptr;
+      const double* n_face = nullptr;
+      if constexpr (kPorous) {
+        n_cell = &porosity->cell(first[0], first[1], first[2]);
+        n_face = &porosity->face(first[0], first[1], first[2]);
+      }
       // Flux through face n of the line (the low face of its cell n), cell n - 1 upwind if the
-      // flow goes +axis: fraction of the donor's strip of width |C| next to the face.
+      // flow goes +axis: fraction of the donor's strip of width |C| next to the face (porous:
+      // the volume Courant number n_f C, the strip n_f |C| / n_donor of the donor's pores).
       auto faceFlux = [&](int n, double courant) {
         if (courant == 0.0) return 0.0;
         const int donor = courant > 0.0 ? n - 1 : n;
         const double donor_gamma = g[donor * gamma_stride];
+        double volume_courant = courant, width = std::abs(courant);
+        if constexpr (kPorous) {
+          volume_courant = n_face[n * face_n_stride] * courant;
+          width = std::min(1.0, std::abs(volume_courant) / n_cell[donor * cell_n_stride]);
+        }
         if (!geometric || donor_gamma <= kUniformCellTolerance ||
             donor_gamma >= 1.0 - kUniformCellTolerance)
-          return courant * donor_gamma;
+          return volume_courant * donor_gamma;
         std::array<int, 3> donor_cell = first;
         donor_cell[along] += donor;
-        const double width = std::abs(courant);
         const double start = courant > 0.0 ? 1.0 - width : 0.0;
-        return courant *
+        return volume_courant *
                reconstructedStripFraction(params, gamma, donor_cell, donor_gamma, start, width);
       };
       double courant_low = courant_per_velocity * u[0];
       double flux_low = faceFlux(0, courant_low);
+      if (params.low_boundary) boundary_inflow += flux_low;
       for (int n = 0; n < cells; ++n) {
         const double courant_high = courant_per_velocity * u[(n + 1) * velocity_stride];
         const double flux_high = faceFlux(n + 1, courant_high);
-        const double updated = g[n * gamma_stride] - (flux_high - flux_low) +
-                               c_c[n * dilation_stride] * (courant_high - courant_low);
-        out[n * out_stride] = clipToUnitInterval(updated, stats);
+        if constexpr (kPorous) {
+          const double n_c = n_cell[n * cell_n_stride];
+          const double dilation_rate = n_face[(n + 1) * face_n_stride] * courant_high -
+                                       n_face[n * face_n_stride] * courant_low;
+          const double updated =
+              g[n * gamma_stride] +
+              (-(flux_high - flux_low) + c_c[n * dilation_stride] * dilation_rate) / n_c;
+          const double clipped_before = stats.clipped_volume;
+          out[n * out_stride] = clipToUnitInterval(updated, stats);
+          stats.clipped_volume = clipped_before + n_c * (stats.clipped_volume - clipped_before);
+        } else {
+          const double updated = g[n * gamma_stride] - (flux_high - flux_low) +
+                                 c_c[n * dilation_stride] * (courant_high - courant_low);
+          out[n * out_stride] = clipToUnitInterval(updated, stats);
+        }
         courant_low = courant_high;
         flux_low = flux_high;
       }
+      if (params.high_boundary) boundary_inflow -= flux_low;
     }
   }
+  stats.boundary_inflow = boundary_inflow;
   return stats;
+}
+
+}  // namespace
+
+VofSweepStats vofSweep(const VofSweepParams& params, const IndexBox& owned, ConstFieldView gamma,
+                       ConstFieldView face_velocity, ConstFieldView dilation, FieldView gamma_new,
+                       const VofPorosity* porosity) {
+  if (porosity)
+    return sweepLines<true>(params, owned, gamma, face_velocity, dilation, gamma_new, porosity);
+  return sweepLines<false>(params, owned, gamma, face_velocity, dilation, gamma_new, nullptr);
 }
 
 double vofCourantNumber(int dimension, const IndexBox& owned,

@@ -46,6 +46,18 @@
 //   c_c        covers the owned box.
 // The volume of gamma leaving the domain through a face is whatever that face's flux says: a
 // wall must have u = 0 on its faces; an inflow face takes its content from the ghost cells.
+// With params.low_boundary / high_boundary set (the owned box's first / last face along the
+// sweep axis is on the domain boundary), the sweep sums the fluxes through those faces into
+// stats.boundary_inflow, so a driver can close the volume balance with open sides exactly.
+//
+// Porosity-weighted form (a porous medium with the intrinsic velocity of Wang et al. 2015,
+// solvers/porous_medium.hpp): n dgamma/dt + div(gamma n u) = 0 with n the porosity (1 in clear
+// fluid), n_c per cell and n_f per face, fixed over the step. Each sweep then is
+//   gamma_i <- gamma_i + [-(F_{i+1/2} - F_{i-1/2}) + c_c,i (n_f C_{i+1/2} - n_f C_{i-1/2})] / n_c,i,
+//   F = n_f C f,  f the donor's PLIC fraction in the strip of width n_f |C| / n_c,donor (the pore
+// volume that crosses the face, as a fraction of the donor's pore volume),
+// so sum_i n_c gamma_i V is conserved to round-off when div_h(n_f u) = 0. Where n = 1 it is the
+// scheme above bit for bit (the kernel without porosity is a separate instantiation).
 
 #include <array>
 #include <cstddef>
@@ -63,12 +75,14 @@ inline constexpr double kVofClipTolerance = 1e-12;
 struct VofSweepStats {
   std::size_t clipped_cells = 0;  // cells that left [0, 1] by more than kVofClipTolerance
   double max_excursion = 0.0;     // largest distance outside [0, 1] before clipping, any size
-  double clipped_volume = 0.0;    // sum of (clipped - unclipped) gamma, in cell volumes
+  double clipped_volume = 0.0;    // sum of (clipped - unclipped) n_c gamma, in cell volumes
+  double boundary_inflow = 0.0;   // flux in through the flagged boundary faces, cell volumes
 
   void merge(const VofSweepStats& other) {
     clipped_cells += other.clipped_cells;
     max_excursion = max_excursion > other.max_excursion ? max_excursion : other.max_excursion;
     clipped_volume += other.clipped_volume;
+    boundary_inflow += other.boundary_inflow;
   }
 };
 
@@ -79,6 +93,16 @@ struct VofSweepParams {
   std::array<double, 3> spacing{1.0, 1.0, 1.0};  // h per axis
   VofFluxScheme scheme = VofFluxScheme::Plic;
   InterfaceNormalMethod normal = InterfaceNormalMethod::MixedYoungsCentred;
+  // The owned box's first / last face along `axis` lies on the domain boundary (not periodic):
+  // its fluxes are summed into VofSweepStats::boundary_inflow.
+  bool low_boundary = false, high_boundary = false;
+};
+
+// Porosity of the porosity-weighted sweep: `cell` covers owned +- 1 along the sweep axis (the
+// donors), `face` the faces lo..hi along it (laid out like the face velocity).
+struct VofPorosity {
+  ConstFieldView cell;
+  ConstFieldView face;
 };
 
 // c_c = 1 where gamma > 1/2, else 0, over `box`.
@@ -89,8 +113,10 @@ void computeDilationIndicator(const IndexBox& box, ConstFieldView gamma, FieldVi
 std::array<int, 3> vofSweepOrder(long long step, int dimension);
 
 // One directional sweep; see the contract above.
+// With `porosity` null, the plain sweep; else the porosity-weighted one.
 VofSweepStats vofSweep(const VofSweepParams& params, const IndexBox& owned, ConstFieldView gamma,
-                       ConstFieldView face_velocity, ConstFieldView dilation, FieldView gamma_new);
+                       ConstFieldView face_velocity, ConstFieldView dilation, FieldView gamma_new,
+                       const VofPorosity* porosity = nullptr);
 
 // The split CFL number of W&Y: max over owned cells of sum_d max(|u_lo|, |u_hi|) dt / h_d.
 double vofCourantNumber(int dimension, const IndexBox& owned,

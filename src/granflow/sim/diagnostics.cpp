@@ -13,6 +13,26 @@ double heavyVolume(const Field& gamma) {
   return gamma.grid().sum(sum) * gamma.grid().cellVolume();
 }
 
+double poreVolume(const FieldSet& fields, bool light) {
+  const Field& gamma = fields.get("gamma");
+  if (!fields.has("porous_mask") || !fields.has("porosity")) {
+    const double heavy = heavyVolume(gamma);
+    return light ? gamma.grid().cellVolume() * static_cast<double>(gamma.grid().totalCells()) -
+                       heavy
+                 : heavy;
+  }
+  auto g = gamma.readOwned();
+  auto mask = fields.get("porous_mask").readOwned();
+  auto porosity = fields.get("porosity").readOwned();
+  double sum = 0.0;
+  forEach(gamma.owned(), [&](int i, int j, int k) {
+    const double m = std::clamp(mask(i, j, k), 0.0, 1.0);
+    const double n = 1.0 - m * (1.0 - porosity(i, j, k));
+    sum += n * (light ? 1.0 - g(i, j, k) : g(i, j, k));
+  });
+  return gamma.grid().sum(sum) * gamma.grid().cellVolume();
+}
+
 double fieldMin(const Field& field) {
   auto f = field.readOwned();
   double low = std::numeric_limits<double>::infinity();

@@ -1,6 +1,7 @@
 #pragma once
 // Integral and geometric diagnostics of the heavy phase, computed collectively from the fields:
-//   volume           Σ γ V_cell                       (m³; per unit width in 2-D: m²)
+//   volume           Σ γ V_cell                       (m³; per unit width in 2-D: m²);
+//                    in a porous case Σ n γ V_cell (poreVolume)
 //   gamma_min/max    extremes of γ
 //   kinetic_energy   Σ ½ ρ |u|² V_cell, u averaged from faces to the cell centre
 //   front            furthest x of the heavy phase on the bed: in the bottom cell row, the last
@@ -16,6 +17,10 @@
 namespace granflow {
 
 double heavyVolume(const Field& gamma);
+// The heavy-phase volume of a porous case, Σ n_c γ V with n_c = 1 − m (1 − n) from the cell
+// fields porous_mask m and porosity n (solvers/porous_medium.hpp); heavyVolume(gamma) without
+// them. light = true: the light phase's, Σ n_c (1 − γ) V.
+double poreVolume(const FieldSet& fields, bool light = false);
 double fieldMin(const Field& field);
 double fieldMax(const Field& field);
 double kineticEnergy(const FieldSet& fields);

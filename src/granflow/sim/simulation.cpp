@@ -349,10 +349,12 @@ void Simulation::recordMonitors() {
   bool ghosts_fresh = false;
   for (const std::string& name : config_.output.monitors) {
     if (name == "volume") {
-      values.push_back(heavyVolume(gamma));
+      values.push_back(fields_->has("porous_mask") ? poreVolume(*fields_) : heavyVolume(gamma));
     } else if (name == "light_volume") {
-      values.push_back(grid_->cellVolume() * static_cast<double>(grid_->totalCells()) -
-                       heavyVolume(gamma));
+      values.push_back(fields_->has("porous_mask")
+                           ? poreVolume(*fields_, true)
+                           : grid_->cellVolume() * static_cast<double>(grid_->totalCells()) -
+                                 heavyVolume(gamma));
     } else if (name == "gamma_min") {
       values.push_back(fieldMin(gamma));
     } else if (name == "gamma_max") {

@@ -38,7 +38,8 @@ PhasePair phasePairOf(const CaseConfig& config) {
 VolumeFractionTransport::VolumeFractionTransport(const Grid& grid, VofFluxScheme scheme)
     : grid_(grid), scheme_(scheme), dilation_(grid.ownedCells().count(), 0.0) {}
 
-VofSweepStats VolumeFractionTransport::advect(FieldSet& fields, double dt, long long step) {
+VofSweepStats VolumeFractionTransport::advect(FieldSet& fields, double dt, long long step,
+                                              const Porosity* porosity) {
   const int dim = grid_.dimension();
   Field& gamma = fields.get("gamma");
   const IndexBox& owned = grid_.ownedCells();
@@ -53,13 +54,25 @@ VofSweepStats VolumeFractionTransport::advect(FieldSet& fields, double dt, long 
     const int axis = order[static_cast<std::size_t>(s)];
     gamma.updateGhosts();
     extrapolateBoundaryGhosts(gamma);
-    const VofSweepParams params{dim,     axis,    dt,
-                                spacing, scheme_, InterfaceNormalMethod::MixedYoungsCentred};
+    VofSweepParams params{dim,     axis,    dt,
+                          spacing, scheme_, InterfaceNormalMethod::MixedYoungsCentred};
+    if (!grid_.periodic(axis)) {
+      params.low_boundary = owned.lo[static_cast<std::size_t>(axis)] == 0;
+      params.high_boundary = owned.hi(axis) == grid_.cells(axis);
+    }
     auto in = gamma.readGhosted();
     auto out = gamma.writeOwned();  // in place: the sweep reads the ghosted copy
     auto face = fields.get(velocityFieldName(axis, dim)).readGhosted();
-    stats.merge(vofSweep(params, owned, in.view(), face.view(),
-                         ConstFieldView(dilation_.data(), owned), out.view()));
+    if (porosity) {
+      auto n_cell = porosity->cell->readGhosted();
+      auto n_face = porosity->face[static_cast<std::size_t>(axis)]->readGhosted();
+      const VofPorosity views{n_cell.view(), n_face.view()};
+      stats.merge(vofSweep(params, owned, in.view(), face.view(),
+                           ConstFieldView(dilation_.data(), owned), out.view(), &views));
+    } else {
+      stats.merge(vofSweep(params, owned, in.view(), face.view(),
+                           ConstFieldView(dilation_.data(), owned), out.view()));
+    }
   }
   gamma.updateGhosts();
   extrapolateBoundaryGhosts(gamma);

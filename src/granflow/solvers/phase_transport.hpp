@@ -8,6 +8,7 @@
 // physics/rheology.hpp (eqs 4.16-4.20), evaluated with the cell's strain-rate norm and the
 // pressure of the previous step (negative pressure clipped to 0 and counted).
 
+#include <array>
 #include <optional>
 #include <vector>
 
@@ -38,8 +39,16 @@ class VolumeFractionTransport {
  public:
   VolumeFractionTransport(const Grid& grid, VofFluxScheme scheme);
   // Advances γ over dt with the face velocities in `fields` (ghosts up to date), sweep order from
-  // the step index. γ's ghosts are fresh on return. Returns the sweeps' bound statistics.
-  VofSweepStats advect(FieldSet& fields, double dt, long long step);
+  // the step index. γ's ghosts are fresh on return. Returns the sweeps' bound statistics of this
+  // rank (boundary_inflow: the volume in through the domain's non-periodic sides, in cell
+  // volumes). With `porosity`, the porosity-weighted form n ∂γ/∂t + ∇·(γ n u) = 0 of
+  // vof_advection.hpp: cell n (ghosts fresh) and n at the faces of every axis (ghosts fresh).
+  struct Porosity {
+    const Field* cell = nullptr;
+    std::array<const Field*, 3> face{nullptr, nullptr, nullptr};
+  };
+  VofSweepStats advect(FieldSet& fields, double dt, long long step,
+                       const Porosity* porosity = nullptr);
 
  private:
   const Grid& grid_;

@@ -47,7 +47,11 @@ PorousMedium::PorousMedium(const CaseConfig& config, FieldSet& fields, const Pha
     linear_[slot] = std::make_unique<Field>(grid_, face, "drag_linear");
     quadratic_[slot] = std::make_unique<Field>(grid_, face, "drag_quadratic");
     scratch_[slot] = std::make_unique<Field>(grid_, face, "drag_scratch");
+    face_porosity_[slot] = std::make_unique<Field>(grid_, face, "face_porosity");
+    weighted_flux_[slot] = std::make_unique<Field>(grid_, face, "porous_flux");
+    weighted_beta_[slot] = std::make_unique<Field>(grid_, face, "porous_beta");
   }
+  cell_porosity_ = std::make_unique<Field>(grid_, Location::cell(), "effective_porosity");
   fillFromRegions();
 }
 
@@ -88,8 +92,89 @@ void PorousMedium::fillFromRegions() {
   });
 }
 
+void PorousMedium::updatePorosity() {
+  {
+    auto mask = fields_.get("porous_mask").readOwned();
+    auto porosity = fields_.get("porosity").readOwned();
+    auto n = cell_porosity_->writeOwned();
+    forEach(grid_.ownedCells(), [&](int i, int j, int k) {
+      const double m = std::clamp(mask(i, j, k), 0.0, 1.0);
+      // m = 0: exactly 1 (no medium, the clear-fluid scheme bit for bit).
+      n(i, j, k) = 1.0 - m * (1.0 - porosity(i, j, k));
+    });
+  }
+  cell_porosity_->updateGhosts();
+  extrapolateBoundaryGhosts(*cell_porosity_);
+  auto n = cell_porosity_->readGhosted();
+  for (int a = 0; a < grid_.dimension(); ++a) {
+    Field& face = *face_porosity_[static_cast<std::size_t>(a)];
+    {
+      auto out = face.writeOwned();
+      cellToFaceMean(a, grid_.cells(a), grid_.periodic(a), face.owned(), n.view(), out.view());
+    }
+    face.updateGhosts();
+  }
+}
+
+std::array<const Field*, 3> PorousMedium::weightedFlux(const std::array<const Field*, 3>& u) {
+  std::array<const Field*, 3> out{nullptr, nullptr, nullptr};
+  for (int a = 0; a < grid_.dimension(); ++a) {
+    const auto slot = static_cast<std::size_t>(a);
+    Field& flux = *weighted_flux_[slot];
+    {
+      auto q = flux.writeOwned();
+      auto v = u[slot]->readOwned();
+      auto n = face_porosity_[slot]->readOwned();
+      forEach(flux.owned(), [&](int i, int j, int k) { q(i, j, k) = n(i, j, k) * v(i, j, k); });
+    }
+    flux.updateGhosts();
+    out[slot] = &flux;
+  }
+  return out;
+}
+
+std::array<const Field*, 3> PorousMedium::weightedCoefficient(const std::array<const Field*, 3>& beta) {
+  std::array<const Field*, 3> out{nullptr, nullptr, nullptr};
+  for (int a = 0; a < grid_.dimension(); ++a) {
+    const auto slot = static_cast<std::size_t>(a);
+    Field& weighted = *weighted_beta_[slot];
+    {
+      auto w = weighted.writeOwned();
+      auto b = beta[slot]->readOwned();
+      auto n = face_porosity_[slot]->readOwned();
+      forEach(weighted.owned(),
+              [&](int i, int j, int k) { w(i, j, k) = n(i, j, k) * b(i, j, k); });
+    }
+    out[slot] = &weighted;
+  }
+  return out;
+}
+
+double PorousMedium::porousCourantRate() const {
+  const GhostedVelocity u(fields_);
+  auto n_cell = cell_porosity_->readOwned();
+  std::array<Field::Access<const double>, 3> n_face{
+      face_porosity_[0]->readGhosted(), face_porosity_[grid_.dimension() > 1 ? 1 : 0]->readGhosted(),
+      face_porosity_[grid_.dimension() > 2 ? 2 : 0]->readGhosted()};
+  double rate = 0.0;
+  forEach(grid_.ownedCells(), [&](int i, int j, int k) {
+    double sum = 0.0;
+    for (int a = 0; a < grid_.dimension(); ++a) {
+      const auto slot = static_cast<std::size_t>(a);
+      const ConstFieldView n = n_face[slot].view();
+      const GridIndex low{i, j, k};
+      const GridIndex high = shifted(low, a, 1);
+      sum += std::max(std::abs(at(n, low) * at(u[a], low)), std::abs(at(n, high) * at(u[a], high))) /
+             grid_.spacing(a);
+    }
+    rate = std::max(rate, sum / n_cell(i, j, k));
+  });
+  return grid_.max(rate);
+}
+
 void PorousMedium::prepareStep(Field& viscosity) {
   const int dim = grid_.dimension();
+  updatePorosity();
   {
     auto mask = fields_.get("porous_mask").readOwned();
     auto porosity = fields_.get("porosity").readOwned();
@@ -101,8 +186,12 @@ void PorousMedium::prepareStep(Field& viscosity) {
       DragCoefficients c;
       if (m > 0.0 && permeability(i, j, k) > 0.0)
         c = dragCoefficients(porosity(i, j, k), permeability(i, j, k));
-      d(i, j, k) = m * c.d;
-      f(i, j, k) = m * c.f;
+      // Per unit Darcy flux q = n u: m d / n = m / k and m f / n² = m 2 Fn / √k; the faces
+      // multiply back by n_f and n_f² (below), so that a face half in the medium carries half
+      // the medium's resistance to the flux q that crosses it.
+      const double n = porosity(i, j, k);
+      d(i, j, k) = m > 0.0 ? m * c.d / n : 0.0;
+      f(i, j, k) = m > 0.0 ? m * c.f / (n * n) : 0.0;
     });
   }
   for (Field* cell : {cell_d_.get(), cell_f_.get(), &viscosity}) {
@@ -126,9 +215,11 @@ void PorousMedium::prepareStep(Field& viscosity) {
       cellToFaceMean(a, cells, periodic, faces, d.view(), linear.view());
       cellToFaceMean(a, cells, periodic, faces, f.view(), quadratic.view());
       cellToFaceMean(a, cells, periodic, faces, eta.view(), eta_face.view());
+      auto n_face = face_porosity_[slot]->readOwned();
       forEach(faces, [&](int i, int j, int k) {
-        linear(i, j, k) *= eta_face(i, j, k);
-        quadratic(i, j, k) *= 0.5;
+        const double n = n_face(i, j, k);
+        linear(i, j, k) *= n * eta_face(i, j, k);
+        quadratic(i, j, k) *= 0.5 * n * n;
       });
       faceSpeed(dim, a, faces, u.views(), eta_face.view());
       forEach(faces, [&](int i, int j, int k) { quadratic(i, j, k) *= eta_face(i, j, k); });
@@ -179,6 +270,7 @@ void PorousMedium::holdLevel() {
   double added = 0.0;
   {
     auto g = gamma.writeOwned();
+    auto n = cell_porosity_->readOwned();
     forEach(grid_.ownedCells(), [&](int i, int j, int k) {
       const std::array<int, 3> index{i, j, k};
       for (int a = 0; a < dim; ++a) {
@@ -187,7 +279,7 @@ void PorousMedium::holdLevel() {
       }
       const double low = grid_.faceCoordinate(vertical, index[vertical]);
       const double fill = std::clamp((held.level - low) / h, 0.0, 1.0);
-      added += fill - g(i, j, k);
+      added += n(i, j, k) * (fill - g(i, j, k));
       g(i, j, k) = fill;
     });
   }

@@ -3,25 +3,35 @@
 // physics/darcy_forchheimer.hpp (dissertation eqs 5.3-5.6, Wang et al. 2015), switched on by a
 // mask field (the dissertation's change to porousInterFoam, §5.1), taken implicitly.
 //
-// Formulation (§5.1, eq 5.4): the solver's u is the INTRINSIC (pore) velocity of Wang et al.
-// everywhere, with ∇·u = 0 and the VOF equation ∂γ/∂t + ∇·(γ u) = 0 unchanged, and
+// Formulation (Wang et al. 2015, the intrinsic-velocity form of §5.1): the solver's u is the
+// INTRINSIC (pore) velocity everywhere, and with n the porosity (1 in clear fluid)
+//   ∇·(n u) = 0                                  continuity (the Darcy flux q = n u is solenoidal)
+//   n ∂γ/∂t + ∇·(γ n u) = 0                      VOF: the water volume is Σ n γ V
 //   ρ (∂u/∂t + ∇·(u u)) = −∇p + ∇·(η (∇u + ∇uᵀ)) + ρ g + m S,   S = −(η d + ½ ρ |u| f) u,
 // Vp = 0 (a static medium; the coupled solver will move it), m ∈ [0, 1] the mask. Inside a
-// uniform medium this is exactly Darcy-Forchheimer for the Darcy flux q = n u (and the phreatic
-// surface falls at q/n = u, so the storage is right as well). As in the dissertation's solver,
-// the porosity does not enter the continuity and VOF equations: across the boundary between
-// the medium and clear water the intrinsic velocity, not q, is continuous. Water volumes and
-// "discharges" of this model are therefore Σ γ V and ∫ u; the Darcy discharge of the medium is
-// n ∫ u (what the tests compare with Darcy and Dupuit).
+// uniform medium this is exactly Darcy-Forchheimer for the Darcy flux q = n u, and across the
+// boundary between the medium and clear water q (not u) is continuous, so water entering the
+// block fills its pores (n of the cell volume), not the whole cell. (§5.1's ∇·u = 0 with plain
+// VOF, taken literally, stores water in the block as if n were 1 at that boundary.)
+// Discretely: the effective cell porosity n_c = 1 − m (1 − n) and the face porosity n_f = the
+// mean of the two cells' n_c (a boundary face: its inside cell) weight the divergence and the
+// Poisson coefficient of the projection, ∇·(n_f β_f ∇p) = ∇·(n_f u*), uⁿ⁺¹ = u* − β_f ∇p, and
+// the VOF sweep (numerics/vof_advection.hpp, porosity-weighted form). Where n = 1 (no medium)
+// every weight is exactly 1 and the scheme is the clear-fluid one bit for bit. The momentum
+// advection is left in its clear-fluid form (in the medium the Darcy drag dominates it).
+// Water volumes are Σ n_c γ V (monitor volume); the Darcy discharge of the medium is n ∫ u.
 //
 // Fields (cells, in the FieldSet, written to VTK on request): porous_mask m (the fraction of the
 // cell inside a porous region), porosity n (1 outside), permeability k (m², 0 outside). They are
 // read again at the start of every step, so any code may move or reshape the medium between
-// steps by rewriting them (or call fillFromRegions). Faces take the mean of the two cells'
-// m d and m f, and of the cell viscosities.
+// steps by rewriting them (or call fillFromRegions). Faces take d_f = n_f · mean(m d / n) and
+// f_f = n_f² · mean(m f / n²) over the two cells (the resistance per unit Darcy flux, m / k and
+// m 2 Fn / √k, averaged, so that a face half in the medium resists the flux q = n_f u_f through
+// it by half the medium's Darcy law), and the mean of the cell viscosities.
 //
 // A held level (the steady drainage of §5.6): after every step γ in a box is reset to the fill
-// below the level; the added volume is summed (monitor held_volume) so balances can close.
+// below the level; the added water volume (Σ n_c Δγ V) is summed (monitor held_volume) so
+// balances can close.
 //
 // Implicit sink: a_f = (η_f d_f + ½ ρ_f |uⁿ|_f f_f)/ρ_f (|u| lagged, Picard; exact at a steady
 // state), then u^{n+1} = (u* − Δt/ρ_f ∇p)/(1 + Δt a_f) through the projection
@@ -45,9 +55,19 @@ class PorousMedium {
   // porous_mask, porosity and permeability from the case regions (sub-cell samples; in a cell
   // several regions share, n and k are those of the region holding most samples).
   void fillFromRegions();
-  // Start of a step: cell m d, m f from the fields, and the face parts η_f d_f and ½ f_f |uⁿ|_f.
-  // The velocity ghosts must be fresh.
+  // Start of a step: cell m d, m f from the fields, the face parts η_f d_f and ½ f_f |uⁿ|_f, and
+  // the porosities n_c, n_f of the step. The velocity ghosts must be fresh.
   void prepareStep(Field& viscosity);
+  // n_c = 1 − m (1 − n) (ghosts fresh after prepareStep) and n_f at the faces of `axis`.
+  const Field& cellPorosity() const { return *cell_porosity_; }
+  const Field& facePorosity(int axis) const { return *face_porosity_[static_cast<std::size_t>(axis)]; }
+  // The projection's porosity weights: flux ← n_f u (ghosts fresh, for the divergence) and
+  // weighted β ← n_f β (for the Poisson matrix) on every owned face; returns the fields.
+  std::array<const Field*, 3> weightedFlux(const std::array<const Field*, 3>& u);
+  std::array<const Field*, 3> weightedCoefficient(const std::array<const Field*, 3>& beta);
+  // The split-VOF Courant rate of the porosity-weighted sweep: max over cells of
+  // Σ_a max(n_f |u| on its two a-faces) / (n_c h_a), 1/s (velocity ghosts fresh). Collective.
+  double porousCourantRate() const;
   // In the projection, before the divergence of u*: scales u* and β on every face.
   void applyImplicitDrag(double dt, const std::array<const Field*, 3>& face_density,
                          const std::array<Field*, 3>& u, const std::array<Field*, 3>& beta);
@@ -65,6 +85,9 @@ class PorousMedium {
   std::vector<double> region_permeability_;  // m², per case region
   std::unique_ptr<Field> cell_d_, cell_f_;
   FaceFields linear_, quadratic_, scratch_;
+  std::unique_ptr<Field> cell_porosity_;
+  FaceFields face_porosity_, weighted_flux_, weighted_beta_;
+  void updatePorosity();
   double last_max_rate_ = 0.0;
   double held_volume_ = 0.0;
 };

@@ -70,8 +70,12 @@ TwoPhaseSolver::TwoPhaseSolver(const CaseConfig& config, FieldSet& fields)
     }
     viscous_solver_->setWallViscosityCap(side, caps);
   }
-  if (!config.porous.regions.empty())
+  if (!config.porous.regions.empty()) {
     porous_ = std::make_unique<PorousMedium>(config, fields_, phases_);
+    for (int a = 0; a < dim; ++a)
+      transport_divergence_[static_cast<std::size_t>(a)] =
+          std::make_unique<Field>(grid_, Location::faceNormalTo(a), "transport_divergence");
+  }
 }
 
 TwoPhaseSolver::~TwoPhaseSolver() = default;
@@ -147,7 +151,8 @@ void TwoPhaseSolver::refreshVelocityGhosts() {
 
 double TwoPhaseSolver::stableDt(double cfl) const {
   const int dim = grid_.dimension();
-  const double rate = courantRate(fields_);
+  double rate = courantRate(fields_);
+  if (porous_) rate = std::max(rate, porous_->porousCourantRate());
   double h_min = grid_.spacing(0), g2 = 0.0;
   for (int a = 0; a < dim; ++a) {
     h_min = std::min(h_min, grid_.spacing(a));
@@ -209,7 +214,21 @@ void TwoPhaseSolver::updateCellProperties() {
 }
 
 void TwoPhaseSolver::advectInterface(const StepContext& context) {
-  transport_.advect(fields_, context.dt, context.step);
+  VofSweepStats stats;
+  if (porous_) {
+    VolumeFractionTransport::Porosity porosity;
+    porosity.cell = &porous_->cellPorosity();
+    for (int a = 0; a < grid_.dimension(); ++a)
+      porosity.face[static_cast<std::size_t>(a)] = &porous_->facePorosity(a);
+    stats = transport_.advect(fields_, context.dt, context.step, &porosity);
+  } else {
+    stats = transport_.advect(fields_, context.dt, context.step);
+  }
+  // The water-volume balance (monitors boundary_inflow, clipped_volume): Σ n γ V changes by
+  // exactly these two between steps (and by held_volume with a held level).
+  const double volume = grid_.cellVolume();
+  boundary_inflow_ += grid_.sum(stats.boundary_inflow) * volume;
+  clipped_volume_ += grid_.sum(stats.clipped_volume) * volume;
 }
 
 void TwoPhaseSolver::computeFaceDensities(FaceFields& target) {
@@ -254,8 +273,15 @@ void TwoPhaseSolver::advanceMomentum(const StepContext& context) {
       if (consistent) {
         auto rho = old_face_density_[slot]->readGhosted();
         auto mass = mass_divergence_[slot]->writeOwned();
-        massConsistentMomentumAdvection(dim, a, spacing, advection_[slot]->owned(), views,
-                                        rho.view(), mass.view(), momentum.view());
+        if (porous_) {
+          auto dilatation = transport_divergence_[slot]->writeOwned();
+          massConsistentMomentumAdvection(dim, a, spacing, advection_[slot]->owned(), views,
+                                          rho.view(), mass.view(), momentum.view(),
+                                          dilatation.view());
+        } else {
+          massConsistentMomentumAdvection(dim, a, spacing, advection_[slot]->owned(), views,
+                                          rho.view(), mass.view(), momentum.view());
+        }
       } else {
         momentumAdvection(dim, a, spacing, advection_[slot]->owned(), views, momentum.view());
       }
@@ -269,6 +295,21 @@ void TwoPhaseSolver::advanceMomentum(const StepContext& context) {
     auto momentum = advection_[slot]->readOwned();
     auto mass = mass_divergence_[slot]->readOwned();
     auto rho = old_face_density_[slot]->readOwned();
+    if (porous_ && consistent) {
+      // ∇·u ≠ 0 at the edges of the medium (∇·(n u) = 0): the advection in the convective form
+      // of Wang et al.'s intrinsic momentum equation, ρ u·∇u — the mass-consistent fluxes less
+      // their dilatation part ρ_f D (resp. ρ_f u D), so that water entering or leaving the pores
+      // is neither compressed nor stretched (D = 0 to round-off elsewhere).
+      auto dilatation = transport_divergence_[slot]->readOwned();
+      forEach(velocity(a).owned(), [&](int i, int j, int k) {
+        const double r = rho(i, j, k), d = dilatation(i, j, k);
+        const double rho_new =
+            std::clamp(r - context.dt * (mass(i, j, k) - r * d), rho_low, rho_high);
+        u(i, j, k) =
+            (r * u(i, j, k) - context.dt * (momentum(i, j, k) - r * u(i, j, k) * d)) / rho_new;
+      });
+      continue;
+    }
     forEach(velocity(a).owned(), [&](int i, int j, int k) {
       if (!consistent) {
         u(i, j, k) -= context.dt * momentum(i, j, k);
@@ -505,8 +546,14 @@ void TwoPhaseSolver::project(const StepContext& context) {
   }
   if (porous_) applyPorousDrag(context.dt);
   refreshVelocityGhosts();
-  faceDivergence(grid_, u_read, *divergence_);
-  pressure_solver_->assemble(beta);
+  if (porous_) {
+    // Wang et al.: ∇·(n_f β ∇p) = ∇·(n_f u*), then u = u* − β ∇p (solvers/porous_medium.hpp).
+    faceDivergence(grid_, porous_->weightedFlux(u_read), *divergence_);
+    pressure_solver_->assemble(porous_->weightedCoefficient(beta));
+  } else {
+    faceDivergence(grid_, u_read, *divergence_);
+    pressure_solver_->assemble(beta);
+  }
   Field& pressure = fields_.get("pressure");
   last_pressure_iterations_ = pressure_solver_->solve(*divergence_, pressure);
   projectVelocity(beta, pressure, u, boundaries_.sides, 0.0);
@@ -541,6 +588,8 @@ std::optional<double> TwoPhaseSolver::monitor(const std::string& name) const {
     return std::min(gate_lip_, grid_.cells(grid_.dimension() - 1) *
                                    grid_.spacing(grid_.dimension() - 1));  // capped once clear
   if (name == "held_volume") return porous_ ? porous_->heldVolume() : 0.0;
+  if (name == "boundary_inflow") return boundary_inflow_;
+  if (name == "clipped_volume") return clipped_volume_;
   if (name == "pressure_clipped_cells")
     return static_cast<double>(last_property_stats_.pressure_clipped);
   return std::nullopt;

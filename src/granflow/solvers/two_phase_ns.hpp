@@ -21,8 +21,9 @@
 //                        or all explicit when Δt η/(ρ h²) is tiny (water, air: no solve)
 //   projection           ∇·(Δt/ρ_f ∇pⁿ⁺¹) = ∇·u**,  uⁿ⁺¹ = u** − Δt/ρ_f ∇pⁿ⁺¹
 //                        (in a porous medium with the implicit sink: solvers/porous_medium.hpp)
-// Δt: Σ_d |u_d| Δt / h_d ≤ CFL (the split-VOF bound) and Δt ≤ CFL √(h / |g|) while the flow
-// is at rest. Boundaries: no-slip, free-slip, open atmosphere (p = 0; air may enter or leave).
+// Δt: Σ_d |u_d| Δt / h_d ≤ CFL (the split-VOF bound; in a porous medium also with the
+// porosity-weighted Courant numbers n_f |u_d| Δt / (n_c h_d)) and Δt ≤ CFL √(h / |g|) while the
+// flow is at rest. Boundaries: no-slip, free-slip, open atmosphere (p = 0; air may enter or leave).
 
 #include <array>
 #include <memory>
@@ -100,10 +101,14 @@ class TwoPhaseSolver : public Solver {
   std::array<double, 3> gravity_{0, 0, 0};
   // ρ_f of γⁿ⁺¹ (viscous step, projection) and of γⁿ (mass-consistent momentum advection).
   FaceFields face_density_, old_face_density_, mass_divergence_, beta_, advection_, blocked_;
+  FaceFields transport_divergence_;  // porous media only: D of the momentum advection
   std::unique_ptr<Field> divergence_;
   std::unique_ptr<PressurePoisson> pressure_solver_;
   std::unique_ptr<ViscousDiffusion> viscous_solver_;
   int last_pressure_iterations_ = 0, last_viscous_iterations_ = 0;
+  // Water-volume balance since the start of the run: volume in through the domain boundary
+  // (the VOF fluxes of its faces) and added by the clipping of γ to [0, 1], in m³ (m² in 2-D).
+  double boundary_inflow_ = 0.0, clipped_volume_ = 0.0;
   double last_diffusion_number_ = 0.0;
   PropertyStats last_property_stats_;
   // Per side, per tangential axis: the cap fields of a Coulomb-slip wall (else null).

@@ -5,7 +5,10 @@
 //     q = K L / b at low speed and of the Darcy-Forchheimer root (physics/darcy_forchheimer.hpp)
 //     at high speed;
 //   - a still, saturated block of urea under a free surface stays still: max |u| <= 1e-8 m/s;
-//   - a small dam break into a crushed-rock block conserves the water volume to 1e-10 relative.
+//   - a small dam break into a crushed-rock block conserves the water volume Σ n γ V to 1e-10
+//     relative (closed tank);
+//   - a block draining through an open side: the change of Σ n γ V equals the boundary flux
+//     (plus clipping) to 1e-10 of the initial volume.
 // Prints every number and "N passed, M failed"; exits non-zero on any failure.
 
 #include <petscsys.h>
@@ -159,6 +162,48 @@ void damBreakVolume() {
   g_tally.check(error <= 1e-10, text);
 }
 
+// Volume balance with an open side: a saturated crushed-rock block (0.1 <= x <= 0.4 m, water to
+// 0.25 m, reservoir upstream at the same level) drains through its free face into an empty zone
+// whose end x = 0.6 m is open, 1 cm cells, 1.5 s. The stored water Σ n γ V must change by exactly
+// the volume through the open sides (the VOF fluxes of the boundary faces, monitor
+// boundary_inflow) plus what the clipping of γ added (clipped_volume): |ΔV − inflow − clipped| /
+// V0 <= 1e-10; and the run must really lose water (outflow > 1 % of V0) for the check to mean
+// anything.
+void openVolumeBalance() {
+  char text[1600];
+  std::snprintf(text, sizeof text,
+                "name: porous_outflow\ngrid: {extent: [0.6, 0.3], cells: [60, 30]}\n"
+                "time: {end: 1.5, cfl: 0.5, max_dt: 0.01}\n%s"
+                "initial: {regions: [{type: box, material: water, min: [0, 0], max: [0.4, 0.25]}]}\n"
+                "boundaries: {x_max: open, z_max: open}\n"
+                "porous: {regions: [{type: box, min: [0.1, 0], max: [0.4, 0.3], porosity: 0.49, "
+                "grain_diameter: 0.0159}]}\n"
+                "output: {fields: [gamma], monitors: [volume, boundary_inflow, clipped_volume]}\n"
+                "solver: {type: two_phase}\n",
+                kMaterials);
+  Simulation sim(PETSC_COMM_WORLD, parseCase(text, "porous_outflow.yaml"), g_tally.run("outflow"));
+  sim.initialise();
+  const double v0 = poreVolume(sim.fields());
+  while (!sim.finished()) sim.step();
+  sim.finish();
+  const double v1 = poreVolume(sim.fields());
+  const double inflow = sim.solver().monitor("boundary_inflow").value_or(NAN);
+  const double clipped = sim.solver().monitor("clipped_volume").value_or(NAN);
+  const double imbalance = std::abs((v1 - v0) - inflow - clipped) / v0;
+  std::snprintf(text, sizeof text,
+                "porous drainage through an open side (%.2f s, %lld steps): stored water %.12e -> "
+                "%.12e, boundary inflow %.6e (outflow %.2f %% of V0), clipped %.2e, "
+                "|dV - inflow - clipped| / V0 = %.2e (<= 1e-10)",
+                sim.time(), sim.stepCount(), v0, v1, inflow, -100.0 * inflow / v0, clipped,
+                imbalance);
+  g_tally.check(imbalance <= 1e-10, text);
+  std::snprintf(text, sizeof text,
+                "porous drainage through an open side: outflow %.3e = %.2f %% of V0 (>= 1 %%, "
+                "else the balance above tests nothing)",
+                -inflow, -100.0 * inflow / v0);
+  g_tally.check(-inflow >= 0.01 * v0, text);
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -171,6 +216,7 @@ int main(int argc, char** argv) {
                 1.0, true);
     stillBlock();
     damBreakVolume();
+    openVolumeBalance();
     int rank = 0;
     MPI_Comm_rank(PETSC_COMM_WORLD, &rank);
     if (rank == 0) {

@@ -48,6 +48,8 @@ PorousMedium::PorousMedium(const CaseConfig& config, FieldSet& fields, const Pha
     quadratic_[slot] = std::make_unique<Field>(grid_, face, "drag_quadratic");
     scratch_[slot] = std::make_unique<Field>(grid_, face, "drag_scratch");
     face_porosity_[slot] = std::make_unique<Field>(grid_, face, "face_porosity");
+    static_linear_[slot] = std::make_unique<Field>(grid_, face, "drag_static_linear");
+    static_quadratic_[slot] = std::make_unique<Field>(grid_, face, "drag_static_quadratic");
     weighted_flux_[slot] = std::make_unique<Field>(grid_, face, "porous_flux");
     weighted_beta_[slot] = std::make_unique<Field>(grid_, face, "porous_beta");
   }
@@ -172,8 +174,24 @@ double PorousMedium::porousCourantRate() const {
   return grid_.max(rate);
 }
 
-void PorousMedium::prepareStep(Field& viscosity) {
-  const int dim = grid_.dimension();
+bool PorousMedium::mediumChanged() {
+  bool changed = medium_snapshot_.empty();
+  std::size_t at_value = 0;
+  const IndexBox& owned = grid_.ownedCells();
+  medium_snapshot_.resize(3 * owned.count());
+  for (const char* name : {"porous_mask", "porosity", "permeability"}) {
+    auto values = fields_.get(name).readOwned();
+    forEach(owned, [&](int i, int j, int k) {
+      double& kept = medium_snapshot_[at_value++];
+      if (kept != values(i, j, k)) changed = true;
+      kept = values(i, j, k);
+    });
+  }
+  // Every rank recomputes when any rank's medium changed (the face means read neighbours).
+  return grid_.max(changed ? 1.0 : 0.0) > 0.0;
+}
+
+void PorousMedium::updateStaticCoefficients() {
   updatePorosity();
   {
     auto mask = fields_.get("porous_mask").readOwned();
@@ -194,36 +212,50 @@ void PorousMedium::prepareStep(Field& viscosity) {
       f(i, j, k) = m > 0.0 ? m * c.f / (n * n) : 0.0;
     });
   }
-  for (Field* cell : {cell_d_.get(), cell_f_.get(), &viscosity}) {
+  for (Field* cell : {cell_d_.get(), cell_f_.get()}) {
     cell->updateGhosts();
     extrapolateBoundaryGhosts(*cell);
   }
-  const GhostedVelocity u(fields_);
   auto d = cell_d_->readGhosted();
   auto f = cell_f_->readGhosted();
+  for (int a = 0; a < grid_.dimension(); ++a) {
+    const auto slot = static_cast<std::size_t>(a);
+    const IndexBox& faces = static_linear_[slot]->owned();
+    auto linear = static_linear_[slot]->writeOwned();
+    auto quadratic = static_quadratic_[slot]->writeOwned();
+    cellToFaceMean(a, grid_.cells(a), grid_.periodic(a), faces, d.view(), linear.view());
+    cellToFaceMean(a, grid_.cells(a), grid_.periodic(a), faces, f.view(), quadratic.view());
+    auto n_face = face_porosity_[slot]->readOwned();
+    forEach(faces, [&](int i, int j, int k) {
+      const double n = n_face(i, j, k);
+      linear(i, j, k) *= n;
+      quadratic(i, j, k) *= 0.5 * n * n;
+    });
+  }
+}
+
+void PorousMedium::prepareStep(Field& viscosity) {
+  const int dim = grid_.dimension();
+  // The medium's own coefficients only when its fields changed since the last step.
+  if (mediumChanged()) updateStaticCoefficients();
+  viscosity.updateGhosts();
+  extrapolateBoundaryGhosts(viscosity);
+  const GhostedVelocity u(fields_);
   auto eta = viscosity.readGhosted();
   for (int a = 0; a < dim; ++a) {
     const auto slot = static_cast<std::size_t>(a);
     const IndexBox& faces = linear_[slot]->owned();
-    const int cells = grid_.cells(a);
-    const bool periodic = grid_.periodic(a);
-    {
-      // linear ← d_f, quadratic ← f_f, scratch ← η_f; then the products.
-      auto linear = linear_[slot]->writeOwned();
-      auto quadratic = quadratic_[slot]->writeOwned();
-      auto eta_face = scratch_[slot]->writeOwned();
-      cellToFaceMean(a, cells, periodic, faces, d.view(), linear.view());
-      cellToFaceMean(a, cells, periodic, faces, f.view(), quadratic.view());
-      cellToFaceMean(a, cells, periodic, faces, eta.view(), eta_face.view());
-      auto n_face = face_porosity_[slot]->readOwned();
-      forEach(faces, [&](int i, int j, int k) {
-        const double n = n_face(i, j, k);
-        linear(i, j, k) *= n * eta_face(i, j, k);
-        quadratic(i, j, k) *= 0.5 * n * n;
-      });
-      faceSpeed(dim, a, faces, u.views(), eta_face.view());
-      forEach(faces, [&](int i, int j, int k) { quadratic(i, j, k) *= eta_face(i, j, k); });
-    }
+    // linear ← n_f mean(m d / n) η_f, quadratic ← ½ n_f² mean(m f / n²) |uⁿ|_f.
+    auto linear = linear_[slot]->writeOwned();
+    auto quadratic = quadratic_[slot]->writeOwned();
+    auto static_linear = static_linear_[slot]->readOwned();
+    auto static_quadratic = static_quadratic_[slot]->readOwned();
+    cellToFaceMean(a, grid_.cells(a), grid_.periodic(a), faces, eta.view(), linear.view());
+    faceSpeed(dim, a, faces, u.views(), quadratic.view());
+    forEach(faces, [&](int i, int j, int k) {
+      linear(i, j, k) *= static_linear(i, j, k);
+      quadratic(i, j, k) *= static_quadratic(i, j, k);
+    });
   }
 }
 

@@ -40,6 +40,7 @@
 
 #include <array>
 #include <memory>
+#include <vector>
 
 #include "granflow/case/case_config.hpp"
 #include "granflow/grid/field.hpp"
@@ -87,6 +88,13 @@ class PorousMedium {
   FaceFields linear_, quadratic_, scratch_;
   std::unique_ptr<Field> cell_porosity_;
   FaceFields face_porosity_, weighted_flux_, weighted_beta_;
+  // The parts that depend on the medium only (n_c, n_f, n_f mean(m d / n), ½ n_f² mean(m f /
+  // n²)), recomputed when porous_mask, porosity or permeability changed since the last step
+  // (compared with a copy of their owned values).
+  FaceFields static_linear_, static_quadratic_;
+  std::vector<double> medium_snapshot_;
+  bool mediumChanged();
+  void updateStaticCoefficients();
   void updatePorosity();
   double last_max_rate_ = 0.0;
   double held_volume_ = 0.0;

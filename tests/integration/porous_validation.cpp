@@ -121,9 +121,9 @@ void dupuit() {
     report(std::abs(q - exact) <= 0.03 * exact, line);
   }
   std::snprintf(line, sizeof line,
-                "held reservoir inflow over 1500-2000 s times n: %.5e m^2/s (%+.2f %% of "
-                "Dupuit-Charny; not asserted)",
-                n * held_rate, 100.0 * (n * held_rate - exact) / exact);
+                "held reservoir inflow (water volume, sum n dgamma V) over 1500-2000 s: %.5e "
+                "m^2/s (%+.2f %% of Dupuit-Charny; not asserted)",
+                held_rate, 100.0 * (held_rate - exact) / exact);
   report(true, line);
   const Polyline phreatic = phreaticSurface(sim.fields(), 1.0, 9.81);
   int rank = 0;

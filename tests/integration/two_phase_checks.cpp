@@ -145,6 +145,31 @@ void hydrostatic(int dimension, const std::string& top, double heavy_viscosity =
   }
 }
 
+// Still air in a 2-D tank 0.4 × 0.5 m (1 cm cells) open on top AND at x_max: the atmosphere
+// beyond the open side is hydrostatic in the light phase (projection.hpp AtmosphericPressure),
+// so nothing may move (with p = 0 on the whole side the air ran through it at ~3 m/s).
+void stillAirOpenSide() {
+  const RunOptions options = scratchRun("gf_open_side");
+  const std::string text =
+      "name: open_side\ngrid: {extent: [0.4, 0.5], cells: [40, 50]}\n"
+      "time: {end: 1.0, cfl: 0.5, max_dt: 0.01}\n"
+      "materials: {water: {density: 1000, viscosity: 1.0e-3}, air: {density: 1.0, viscosity: "
+      "1.8e-5}}\n"
+      "physics: {heavy_material: water}\n"
+      "boundaries: {x_max: open, z_max: open}\n"
+      "output: {fields: [gamma], monitors: [volume]}\nsolver: {type: two_phase}\n";
+  Simulation sim(PETSC_COMM_WORLD, parseCase(text, "open_side.yaml"), options);
+  sim.initialise();
+  while (!sim.finished()) sim.step();
+  sim.finish();
+  const double speed = maxSpeed(sim);
+  char line[200];
+  std::snprintf(line, sizeof line,
+                "still air, open top and open side: max |u| after %.2f s = %.2e m/s (<= 1e-8)",
+                sim.time(), speed);
+  expect(speed <= 1e-8, line);
+}
+
 // A water column held by a full-height gate (blocked x-faces at x = 0.1) in a tank open on top.
 // A small 3-D dam break: the heavy-phase volume is conserved to round-off and 0 <= gamma <= 1.
 void damBreak3d() {
@@ -376,6 +401,7 @@ int main(int argc, char** argv) {
     hydrostatic(3, "open");
     hydrostatic(2, "no_slip");
     hydrostatic(2, "open", 1.0e5);
+    stillAirOpenSide();
     damBreak3d();
     granularColumn();
     gateHoldsWater();

@@ -885,7 +885,8 @@ void PressurePoisson::updateCoarseOperators() {
   }
 }
 
-void PressurePoisson::assemble(const std::array<const Field*, 3>& beta, double p_atmosphere) {
+void PressurePoisson::assemble(const std::array<const Field*, 3>& beta,
+                               const AtmosphericPressure& p_atmosphere) {
   const auto start = std::chrono::steady_clock::now();
   const Grid& grid = *grid_;
   const int dim = grid.dimension();
@@ -995,24 +996,30 @@ void PressurePoisson::assemble(const std::array<const Field*, 3>& beta, double p
           }
           if (periodic[axis]) continue;
           // Boundary faces: the low one of the first cell, the high one of the last.
-          auto wall = [&](std::size_t c, double coefficient, bool open) {
+          // The boundary face of cell (i, j, k) on side `up` of this axis (one rank: global
+          // indices are local ones).
+          auto wall = [&](std::size_t c, double coefficient, bool open, std::size_t i, bool up) {
             if (!(coefficient > 0.0) || !open) return;
             e[c] += 2.0 * coefficient;
-            boundary_data[c] += 2.0 * coefficient * p_atmosphere;
+            const std::array<int, 3> cell{static_cast<int>(i), static_cast<int>(j),
+                                          static_cast<int>(k)};
+            boundary_data[c] +=
+                2.0 * coefficient * boundaryFaceAtmosphere(grid, p_atmosphere, a, up, cell);
           };
           if (a == 0) {
             w[base] = 0.0;
-            wall(base, row[0] * inv_h2[0], open_low);
-            wall(base + nx - 1, row[nx] * inv_h2[0], open_high);
+            wall(base, row[0] * inv_h2[0], open_low, 0, false);
+            wall(base + nx - 1, row[nx] * inv_h2[0], open_high, nx - 1, true);
           } else if (index[axis] == 0 || index[axis] == na - 1) {
             const int jj = static_cast<int>(j), kk = static_cast<int>(k);
             const double* high_row = a == 1 ? &b(0, jj + 1, kk) : &b(0, jj, kk + 1);
             for (std::size_t i = 0; i < nx; ++i) {
               if (index[axis] == 0) {
-                wall(base + i, w[base + i], open_low);
+                wall(base + i, w[base + i], open_low, i, false);
                 w[base + i] = 0.0;
               }
-              if (index[axis] == na - 1) wall(base + i, high_row[i] * inv_h2[axis], open_high);
+              if (index[axis] == na - 1)
+                wall(base + i, high_row[i] * inv_h2[axis], open_high, i, true);
             }
           }
         }
@@ -1067,7 +1074,7 @@ void PressurePoisson::assemble(const std::array<const Field*, 3>& beta, double p
           if (on_boundary) {
             if ((up ? high[a] : low[a]) != BoundaryKind::Open) continue;  // wall: Neumann
             diagonal += 2.0 * coefficient;  // Dirichlet p_atm at the face
-            rhs += 2.0 * coefficient * p_atmosphere;
+            rhs += 2.0 * coefficient * boundaryFaceAtmosphere(grid, p_atmosphere, a, up, cell);
             if (fine) fine->e[static_cast<std::size_t>(a)][local] += 2.0 * coefficient;
             continue;
           }

@@ -97,6 +97,7 @@
 
 #include "granflow/case/case_config.hpp"
 #include "granflow/grid/field.hpp"
+#include "granflow/numerics/projection.hpp"
 
 namespace granflow {
 
@@ -147,7 +148,8 @@ class PressurePoisson {
 
   // Fills the matrix from the face coefficients beta[0..dim-1] (owned values are read; their
   // neighbour values are gathered here) and the open-side right-hand-side terms for p_atmosphere.
-  void assemble(const std::array<const Field*, 3>& beta, double p_atmosphere = 0.0);
+  void assemble(const std::array<const Field*, 3>& beta,
+                const AtmosphericPressure& p_atmosphere = {});
 
   // Solves A p = -div_star (+ open-side terms) from the initial guess in p (owned values).
   // Returns the CG iterations; throws DivergenceError (sim/simulation.hpp) if the KSP diverged.

@@ -38,9 +38,21 @@ void faceDivergence(const Grid& grid, const std::array<const Field*, 3>& u, Fiel
   });
 }
 
+double boundaryFaceAtmosphere(const Grid& grid, const AtmosphericPressure& atmosphere, int axis,
+                              bool high, const std::array<int, 3>& cell) {
+  if (atmosphere.weight[0] == 0.0 && atmosphere.weight[1] == 0.0 && atmosphere.weight[2] == 0.0)
+    return atmosphere.value;
+  std::array<double, 3> x{0.0, 0.0, 0.0};
+  for (int b = 0; b < grid.dimension(); ++b)
+    x[static_cast<std::size_t>(b)] =
+        b == axis ? grid.faceCoordinate(b, high ? grid.cells(b) : 0)
+                  : grid.cellCentre(b, cell[static_cast<std::size_t>(b)]);
+  return atmosphere.at(x);
+}
+
 void projectVelocity(const std::array<const Field*, 3>& beta, const Field& p,
                      std::array<Field*, 3> u, const std::array<BoundaryKind, 6>& sides,
-                     double p_atmosphere) {
+                     const AtmosphericPressure& p_atmosphere) {
   const Grid& grid = p.grid();
   checkSidesMatchGrid(grid, sides);
   const int dim = grid.dimension();
@@ -76,11 +88,11 @@ void projectVelocity(const std::array<const Field*, 3>& beta, const Field& p,
         if (!periodic && face == 0) {
           if (low != BoundaryKind::Open) return;  // wall: prescribed normal velocity
           p_right = pv(right[0], right[1], right[2]);
-          p_left = 2.0 * p_atmosphere - p_right;
+          p_left = 2.0 * boundaryFaceAtmosphere(grid, p_atmosphere, a, false, right) - p_right;
         } else if (!periodic && face == n) {
           if (high != BoundaryKind::Open) return;
           p_left = pv(left[0], left[1], left[2]);
-          p_right = 2.0 * p_atmosphere - p_left;
+          p_right = 2.0 * boundaryFaceAtmosphere(grid, p_atmosphere, a, true, left) - p_left;
         } else {
           p_left = pv(left[0], left[1], left[2]);
           p_right = pv(right[0], right[1], right[2]);

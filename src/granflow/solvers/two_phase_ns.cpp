@@ -53,6 +53,14 @@ TwoPhaseSolver::TwoPhaseSolver(const CaseConfig& config, FieldSet& fields)
     blocked_[slot] = std::make_unique<Field>(grid_, face, "blocked");
   }
   divergence_ = std::make_unique<Field>(grid_, Location::cell(), "divergence");
+  // The atmosphere beyond open sides: the light phase at rest, p = 0 at the top of the domain.
+  atmosphere_.reference[static_cast<std::size_t>(grid_.verticalAxis())] =
+      grid_.faceCoordinate(grid_.verticalAxis(), grid_.cells(grid_.verticalAxis()));
+  for (int a = 0; a < dim; ++a) {
+    const auto slot = static_cast<std::size_t>(a);
+    if (a != grid_.verticalAxis()) atmosphere_.reference[slot] = grid_.origin(a);
+    if (!grid_.periodic(a)) atmosphere_.weight[slot] = phases_.rho_light * gravity_[slot];
+  }
   if (config.gate)
     gate_face_ =
         static_cast<int>(std::lround((config.gate->position - grid_.origin(0)) / grid_.spacing(0)));
@@ -549,14 +557,14 @@ void TwoPhaseSolver::project(const StepContext& context) {
   if (porous_) {
     // Wang et al.: ∇·(n_f β ∇p) = ∇·(n_f u*), then u = u* − β ∇p (solvers/porous_medium.hpp).
     faceDivergence(grid_, porous_->weightedFlux(u_read), *divergence_);
-    pressure_solver_->assemble(porous_->weightedCoefficient(beta));
+    pressure_solver_->assemble(porous_->weightedCoefficient(beta), atmosphere_);
   } else {
     faceDivergence(grid_, u_read, *divergence_);
-    pressure_solver_->assemble(beta);
+    pressure_solver_->assemble(beta, atmosphere_);
   }
   Field& pressure = fields_.get("pressure");
   last_pressure_iterations_ = pressure_solver_->solve(*divergence_, pressure);
-  projectVelocity(beta, pressure, u, boundaries_.sides, 0.0);
+  projectVelocity(beta, pressure, u, boundaries_.sides, atmosphere_);
   refreshVelocityGhosts();
 }
 

@@ -23,7 +23,9 @@
 //                        (in a porous medium with the implicit sink: solvers/porous_medium.hpp)
 // Δt: Σ_d |u_d| Δt / h_d ≤ CFL (the split-VOF bound; in a porous medium also with the
 // porosity-weighted Courant numbers n_f |u_d| Δt / (n_c h_d)) and Δt ≤ CFL √(h / |g|) while the
-// flow is at rest. Boundaries: no-slip, free-slip, open atmosphere (p = 0; air may enter or leave).
+// flow is at rest. Boundaries: no-slip, free-slip, open atmosphere (air may enter or leave; p
+// there is that of the light phase at rest, ρ_light g·(x − x_top), 0 at the top of the domain,
+// so that still air at an open vertical side stays still).
 
 #include <array>
 #include <memory>
@@ -103,6 +105,7 @@ class TwoPhaseSolver : public Solver {
   FaceFields face_density_, old_face_density_, mass_divergence_, beta_, advection_, blocked_;
   FaceFields transport_divergence_;  // porous media only: D of the momentum advection
   std::unique_ptr<Field> divergence_;
+  AtmosphericPressure atmosphere_;  // p beyond open sides: hydrostatic in the light phase
   std::unique_ptr<PressurePoisson> pressure_solver_;
   std::unique_ptr<ViscousDiffusion> viscous_solver_;
   int last_pressure_iterations_ = 0, last_viscous_iterations_ = 0;

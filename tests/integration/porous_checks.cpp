@@ -154,11 +154,12 @@ void damBreakVolume() {
   sim.finish();
   const double v1 = poreVolume(sim.fields());
   const double error = std::abs(v1 - v0) / v0;
-  std::snprintf(text, sizeof text,
-                "porous dam break (Lin geometry, 1 cm, %.2f s, %lld steps): water volume sum(n gamma V) "
-                "%.12e -> "
-                "%.12e, relative change %.2e (<= 1e-10)",
-                sim.time(), sim.stepCount(), v0, v1, error);
+  std::snprintf(
+      text, sizeof text,
+      "porous dam break (Lin geometry, 1 cm, %.2f s, %lld steps): water volume sum(n gamma V) "
+      "%.12e -> "
+      "%.12e, relative change %.2e (<= 1e-10)",
+      sim.time(), sim.stepCount(), v0, v1, error);
   g_tally.check(error <= 1e-10, text);
 }
 
@@ -171,16 +172,17 @@ void damBreakVolume() {
 // anything.
 void openVolumeBalance() {
   char text[1600];
-  std::snprintf(text, sizeof text,
-                "name: porous_outflow\ngrid: {extent: [0.6, 0.3], cells: [60, 30]}\n"
-                "time: {end: 1.5, cfl: 0.5, max_dt: 0.01}\n%s"
-                "initial: {regions: [{type: box, material: water, min: [0, 0], max: [0.4, 0.25]}]}\n"
-                "boundaries: {x_max: open, z_max: open}\n"
-                "porous: {regions: [{type: box, min: [0.1, 0], max: [0.4, 0.3], porosity: 0.49, "
-                "grain_diameter: 0.0159}]}\n"
-                "output: {fields: [gamma], monitors: [volume, boundary_inflow, clipped_volume]}\n"
-                "solver: {type: two_phase}\n",
-                kMaterials);
+  std::snprintf(
+      text, sizeof text,
+      "name: porous_outflow\ngrid: {extent: [0.6, 0.3], cells: [60, 30]}\n"
+      "time: {end: 1.5, cfl: 0.5, max_dt: 0.01}\n%s"
+      "initial: {regions: [{type: box, material: water, min: [0, 0], max: [0.4, 0.25]}]}\n"
+      "boundaries: {x_max: open, z_max: open}\n"
+      "porous: {regions: [{type: box, min: [0.1, 0], max: [0.4, 0.3], porosity: 0.49, "
+      "grain_diameter: 0.0159}]}\n"
+      "output: {fields: [gamma], monitors: [volume, boundary_inflow, clipped_volume]}\n"
+      "solver: {type: two_phase}\n",
+      kMaterials);
   Simulation sim(PETSC_COMM_WORLD, parseCase(text, "porous_outflow.yaml"), g_tally.run("outflow"));
   sim.initialise();
   const double v0 = poreVolume(sim.fields());

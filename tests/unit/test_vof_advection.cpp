@@ -108,19 +108,10 @@ class SerialVofGrid {
   // One split step of the contract, with the velocities currently stored.
   VofSweepStats step(long long n, double dt, VofFluxScheme scheme = VofFluxScheme::Plic,
                      InterfaceNormalMethod normal = InterfaceNormalMethod::MixedYoungsCentred) {
-    const FieldView dilation(dilation_.data(), owned_);
-    computeDilationIndicator(owned_, constGamma(), dilation);
-    VofSweepStats stats;
-    const std::array<int, 3> order = vofSweepOrder(n, dimension_);
-    for (int s = 0; s < dimension_; ++s) {
-      const int axis = order[static_cast<std::size_t>(s)];
-      fillGhosts();
-      const FieldView out(gamma_new_.data(), owned_);
-      stats.merge(vofSweep({dimension_, axis, dt, spacing_, scheme, normal}, owned_, constGamma(),
-                           velocities()[static_cast<std::size_t>(axis)], readOnly(dilation), out));
-      copyBack();
-    }
-    return stats;
+    return splitStep(n, [&](int axis, ConstFieldView dilation, FieldView out) {
+      return vofSweep({dimension_, axis, dt, spacing_, scheme, normal}, owned_, constGamma(),
+                      velocities()[static_cast<std::size_t>(axis)], dilation, out);
+    });
   }
 
   VofSweepStats upwindUnsplitStep(double dt) {
@@ -145,7 +136,41 @@ class SerialVofGrid {
     return values;
   }
 
+  // One split step of the porosity-weighted form: `cell_porosity` over the ghosted box, face
+  // porosity per axis laid out like the velocities; on a non-periodic grid the fluxes through
+  // the domain's faces are summed into boundary_inflow.
+  VofSweepStats porousStep(long long n, double dt, const std::vector<double>& cell_porosity,
+                           const std::array<std::vector<double>, 3>& face_porosity) {
+    return splitStep(n, [&](int axis, ConstFieldView dilation, FieldView out) {
+      const auto slot = static_cast<std::size_t>(axis);
+      VofSweepParams params{dimension_, axis, dt, spacing_};
+      params.low_boundary = params.high_boundary = !periodic_;
+      const VofPorosity porosity{ConstFieldView(cell_porosity.data(), ghosted_),
+                                 ConstFieldView(face_porosity[slot].data(), face_box_[slot])};
+      return vofSweep(params, owned_, constGamma(), velocities()[slot], dilation, out, &porosity);
+    });
+  }
+  const IndexBox& ghosted() const { return ghosted_; }
+  const IndexBox& faces(int axis) const { return face_box_[static_cast<std::size_t>(axis)]; }
+
  private:
+  // The driver's loop: dilation indicator from gamma^n, then per sweep axis ghosts, sweep(axis,
+  // dilation, out) and the copy back.
+  template <typename Sweep>
+  VofSweepStats splitStep(long long n, Sweep sweep) {
+    const FieldView dilation(dilation_.data(), owned_);
+    computeDilationIndicator(owned_, constGamma(), dilation);
+    VofSweepStats stats;
+    const std::array<int, 3> order = vofSweepOrder(n, dimension_);
+    for (int s = 0; s < dimension_; ++s) {
+      fillGhosts();
+      stats.merge(sweep(order[static_cast<std::size_t>(s)], readOnly(dilation),
+                        FieldView(gamma_new_.data(), owned_)));
+      copyBack();
+    }
+    return stats;
+  }
+
   void copyBack() {
     const FieldView g = gamma();
     const ConstFieldView out(gamma_new_.data(), owned_);
@@ -484,6 +509,95 @@ TEST(VofUpwind, SplitSweepsConserveAndStayBounded) {
   // Measured (absolute L1): upwind 6.94e-2 (the disk smears out), PLIC 6.68e-4.
   EXPECT_LT(plic.l1_absolute, 0.02 * r.l1_absolute);
   EXPECT_LT(plic.l1_absolute, 8e-4);
+}
+
+}  // namespace
+}  // namespace granflow
+
+namespace granflow {
+namespace {
+
+// The porosity-weighted sweep with n = 1 everywhere is the plain sweep bit for bit (a rotating
+// disk, 20 steps).
+TEST(VofPorous, UnitPorosityIsThePlainSweepBitForBit) {
+  SerialVofGrid plain(2, {32, 32, 1}, {1.0, 1.0, 1.0}, true), porous = plain;
+  auto disk = [](double x, double y, double) {
+    return (x - 0.5) * (x - 0.5) + (y - 0.7) * (y - 0.7) < 0.15 * 0.15;
+  };
+  plain.fillBySampling(disk, 8);
+  porous.fillBySampling(disk, 8);
+  for (SerialVofGrid* grid : {&plain, &porous}) {
+    forEach(grid->faces(0), [&](int i, int j, int k) {
+      grid->velocity(0)(i, j, k) = -std::sin(kPi * (j + 0.5) / 32.0);
+    });
+    forEach(grid->faces(1), [&](int i, int j, int k) {
+      grid->velocity(1)(i, j, k) = std::sin(kPi * (i + 0.5) / 32.0);
+    });
+  }
+  const std::vector<double> ones(porous.ghosted().count(), 1.0);
+  const std::array<std::vector<double>, 3> face_ones{
+      std::vector<double>(porous.faces(0).count(), 1.0),
+      std::vector<double>(porous.faces(1).count(), 1.0), std::vector<double>()};
+  for (long long n = 0; n < 20; ++n) {
+    plain.step(n, 0.01);
+    porous.porousStep(n, 0.01, ones, face_ones);
+  }
+  int differ = 0;
+  forEach(plain.owned(), [&](int i, int j, int k) {
+    differ += plain.constGamma()(i, j, k) != porous.constGamma()(i, j, k) ? 1 : 0;
+  });
+  EXPECT_EQ(differ, 0);
+}
+
+// A planar front carried by a uniform Darcy flux q = n_f u = 0.5 m/s from clear fluid (n = 1,
+// x < 0.5) into a medium of n = 0.4, 40 x 4 cells of 0.025 m, open both ends (inflow gamma = 1):
+// sum n gamma V changes by exactly the boundary flux, gamma stays in [0, 1], and the water that
+// has entered the medium after 0.8 s (the front reaches x = 0.5 at 0.6 s, then moves at
+// q/n = 1.25 m/s) is 0.25 m deep in it: sum over the medium of gamma h = 0.25 m.
+TEST(VofPorous, PlanarFrontEntersAMediumConservingPoreVolume) {
+  const int nx = 40, ny = 4;
+  const double h = 0.025, q = 0.5, dt = 0.008;
+  SerialVofGrid grid(2, {nx, ny, 1}, {nx * h, ny * h, 1.0}, false);
+  grid.fillBySampling([](double x, double, double) { return x < 0.2; }, 8);
+  auto cellPorosity = [&](int i) { return (std::clamp(i, 0, nx - 1) + 0.5) * h < 0.5 ? 1.0 : 0.4; };
+  std::vector<double> cell(grid.ghosted().count(), 1.0);
+  const FieldView cell_view(cell.data(), grid.ghosted());
+  forEach(grid.ghosted(), [&](int i, int j, int k) { cell_view(i, j, k) = cellPorosity(i); });
+  std::array<std::vector<double>, 3> face{std::vector<double>(grid.faces(0).count()),
+                                          std::vector<double>(grid.faces(1).count()),
+                                          std::vector<double>()};
+  const FieldView face_x(face[0].data(), grid.faces(0)), face_y(face[1].data(), grid.faces(1));
+  forEach(grid.faces(0), [&](int i, int j, int k) {
+    const double n =
+        i == 0 ? cellPorosity(0)
+               : (i == nx ? cellPorosity(nx - 1) : 0.5 * (cellPorosity(i - 1) + cellPorosity(i)));
+    face_x(i, j, k) = n;
+    grid.velocity(0)(i, j, k) = q / n;
+  });
+  forEach(grid.faces(1), [&](int i, int j, int k) { face_y(i, j, k) = cellPorosity(i); });
+  auto poreVolume = [&]() {
+    double sum = 0.0;
+    forEach(grid.owned(),
+            [&](int i, int j, int k) { sum += cellPorosity(i) * grid.constGamma()(i, j, k); });
+    return sum * grid.cellVolume();
+  };
+  const double v0 = poreVolume();
+  double inflow = 0.0, low = 0.0, high = 1.0;
+  for (long long n = 0; n < 100; ++n) {
+    inflow += grid.porousStep(n, dt, cell, face).boundary_inflow * grid.cellVolume();
+    forEach(grid.owned(), [&](int i, int j, int k) {
+      low = std::min(low, grid.constGamma()(i, j, k));
+      high = std::max(high, grid.constGamma()(i, j, k));
+    });
+  }
+  const double v1 = poreVolume();
+  EXPECT_NEAR(inflow, q * 100 * dt * ny * h, 1e-14);
+  EXPECT_LE(std::abs(v1 - v0 - inflow) / v0, 1e-13);
+  EXPECT_GE(low, 0.0);
+  EXPECT_LE(high, 1.0);
+  double depth = 0.0;
+  for (int i = nx / 2; i < nx; ++i) depth += grid.constGamma()(i, 0, 0) * h;
+  EXPECT_NEAR(depth, 0.25, 1e-9);
 }
 
 }  // namespace

@@ -44,9 +44,9 @@ double boundaryFaceAtmosphere(const Grid& grid, const AtmosphericPressure& atmos
     return atmosphere.value;
   std::array<double, 3> x{0.0, 0.0, 0.0};
   for (int b = 0; b < grid.dimension(); ++b)
-    x[static_cast<std::size_t>(b)] =
-        b == axis ? grid.faceCoordinate(b, high ? grid.cells(b) : 0)
-                  : grid.cellCentre(b, cell[static_cast<std::size_t>(b)]);
+    x[static_cast<std::size_t>(b)] = b == axis
+                                         ? grid.faceCoordinate(b, high ? grid.cells(b) : 0)
+                                         : grid.cellCentre(b, cell[static_cast<std::size_t>(b)]);
   return atmosphere.at(x);
 }
 

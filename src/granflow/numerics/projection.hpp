@@ -7,10 +7,10 @@
 //   u_f <- u_f - beta_f (p_R - p_L) / h_a       L, R: the cells on the low / high side of face f,
 // applied on every face with beta_f > 0 except the boundary faces of wall sides (no-slip or
 // free-slip: the normal velocity there is prescribed and kept). Boundary faces of an OPEN side use
-// the Dirichlet value p = p_atm AT the face (AtmosphericPressure, at the face centre), i.e. the ghost
-// value 2 p_atm - p_inside, so the gradient is (p_atm - p_in) / (h/2) outward. Periodic sides wrap. Faces with beta_f = 0 (blocked
-// faces, e.g. a gate) keep their value. With the same beta and sides as PressurePoisson::assemble,
-// div(u_new) = -(residual of the pressure solve), cell by cell.
+// the Dirichlet value p = p_atm AT the face (AtmosphericPressure, at the face centre), i.e. the
+// ghost value 2 p_atm - p_inside, so the gradient is (p_atm - p_in) / (h/2) outward. Periodic sides
+// wrap. Faces with beta_f = 0 (blocked faces, e.g. a gate) keep their value. With the same beta and
+// sides as PressurePoisson::assemble, div(u_new) = -(residual of the pressure solve), cell by cell.
 //
 // `sides` is indexed by sideOf(axis, high, dimension) (case_config.hpp); a side must be Periodic
 // exactly when the grid axis is periodic.

@@ -68,8 +68,8 @@ namespace {
 // instantiation so that it stays exactly the scheme without porosity.
 template <bool kPorous>
 VofSweepStats sweepLines(const VofSweepParams& params, const IndexBox& owned, ConstFieldView gamma,
-                         ConstFieldView face_velocity, ConstFieldView dilation,
-                         FieldView gamma_new, const VofPorosity* porosity) {
+                         ConstFieldView face_velocity, ConstFieldView dilation, FieldView gamma_new,
+                         const VofPorosity* porosity) {
   VofSweepStats stats;
   const int axis = params.axis;
   const auto along = static_cast<std::size_t>(axis);

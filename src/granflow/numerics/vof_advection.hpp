@@ -53,8 +53,9 @@
 // Porosity-weighted form (a porous medium with the intrinsic velocity of Wang et al. 2015,
 // solvers/porous_medium.hpp): n dgamma/dt + div(gamma n u) = 0 with n the porosity (1 in clear
 // fluid), n_c per cell and n_f per face, fixed over the step. Each sweep then is
-//   gamma_i <- gamma_i + [-(F_{i+1/2} - F_{i-1/2}) + c_c,i (n_f C_{i+1/2} - n_f C_{i-1/2})] / n_c,i,
-//   F = n_f C f,  f the donor's PLIC fraction in the strip of width n_f |C| / n_c,donor (the pore
+//   gamma_i <- gamma_i + [-(F_{i+1/2} - F_{i-1/2}) + c_c,i (n_f C_{i+1/2} - n_f C_{i-1/2})] /
+//   n_c,i, F = n_f C f,  f the donor's PLIC fraction in the strip of width n_f |C| / n_c,donor (the
+//   pore
 // volume that crosses the face, as a fraction of the donor's pore volume),
 // so sum_i n_c gamma_i V is conserved to round-off when div_h(n_f u) = 0. Where n = 1 it is the
 // scheme above bit for bit (the kernel without porosity is a separate instantiation).

@@ -17,9 +17,9 @@ double poreVolume(const FieldSet& fields, bool light) {
   const Field& gamma = fields.get("gamma");
   if (!fields.has("porous_mask") || !fields.has("porosity")) {
     const double heavy = heavyVolume(gamma);
-    return light ? gamma.grid().cellVolume() * static_cast<double>(gamma.grid().totalCells()) -
-                       heavy
-                 : heavy;
+    return light
+               ? gamma.grid().cellVolume() * static_cast<double>(gamma.grid().totalCells()) - heavy
+               : heavy;
   }
   auto g = gamma.readOwned();
   auto mask = fields.get("porous_mask").readOwned();

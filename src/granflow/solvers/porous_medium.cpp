@@ -135,7 +135,8 @@ std::array<const Field*, 3> PorousMedium::weightedFlux(const std::array<const Fi
   return out;
 }
 
-std::array<const Field*, 3> PorousMedium::weightedCoefficient(const std::array<const Field*, 3>& beta) {
+std::array<const Field*, 3> PorousMedium::weightedCoefficient(
+    const std::array<const Field*, 3>& beta) {
   std::array<const Field*, 3> out{nullptr, nullptr, nullptr};
   for (int a = 0; a < grid_.dimension(); ++a) {
     const auto slot = static_cast<std::size_t>(a);
@@ -144,8 +145,7 @@ std::array<const Field*, 3> PorousMedium::weightedCoefficient(const std::array<c
       auto w = weighted.writeOwned();
       auto b = beta[slot]->readOwned();
       auto n = face_porosity_[slot]->readOwned();
-      forEach(weighted.owned(),
-              [&](int i, int j, int k) { w(i, j, k) = n(i, j, k) * b(i, j, k); });
+      forEach(weighted.owned(), [&](int i, int j, int k) { w(i, j, k) = n(i, j, k) * b(i, j, k); });
     }
     out[slot] = &weighted;
   }
@@ -156,7 +156,8 @@ double PorousMedium::porousCourantRate() const {
   const GhostedVelocity u(fields_);
   auto n_cell = cell_porosity_->readOwned();
   std::array<Field::Access<const double>, 3> n_face{
-      face_porosity_[0]->readGhosted(), face_porosity_[grid_.dimension() > 1 ? 1 : 0]->readGhosted(),
+      face_porosity_[0]->readGhosted(),
+      face_porosity_[grid_.dimension() > 1 ? 1 : 0]->readGhosted(),
       face_porosity_[grid_.dimension() > 2 ? 2 : 0]->readGhosted()};
   double rate = 0.0;
   forEach(grid_.ownedCells(), [&](int i, int j, int k) {
@@ -166,8 +167,9 @@ double PorousMedium::porousCourantRate() const {
       const ConstFieldView n = n_face[slot].view();
       const GridIndex low{i, j, k};
       const GridIndex high = shifted(low, a, 1);
-      sum += std::max(std::abs(at(n, low) * at(u[a], low)), std::abs(at(n, high) * at(u[a], high))) /
-             grid_.spacing(a);
+      sum +=
+          std::max(std::abs(at(n, low) * at(u[a], low)), std::abs(at(n, high) * at(u[a], high))) /
+          grid_.spacing(a);
     }
     rate = std::max(rate, sum / n_cell(i, j, k));
   });

@@ -61,7 +61,9 @@ class PorousMedium {
   void prepareStep(Field& viscosity);
   // n_c = 1 − m (1 − n) (ghosts fresh after prepareStep) and n_f at the faces of `axis`.
   const Field& cellPorosity() const { return *cell_porosity_; }
-  const Field& facePorosity(int axis) const { return *face_porosity_[static_cast<std::size_t>(axis)]; }
+  const Field& facePorosity(int axis) const {
+    return *face_porosity_[static_cast<std::size_t>(axis)];
+  }
   // The projection's porosity weights: flux ← n_f u (ghosts fresh, for the divergence) and
   // weighted β ← n_f β (for the Poisson matrix) on every owned face; returns the fields.
   std::array<const Field*, 3> weightedFlux(const std::array<const Field*, 3>& u);

@@ -25,8 +25,11 @@
 // step (implicit part only: the explicit transposed stress would need a solenoidal u*) and solves
 // the projection for δp = pⁿ⁺¹ − pⁿ: weight that no pressure balances meets the wall and yield
 // stresses in the same step (a heap or a Coulomb-held layer at rest stays exactly at rest).
-// Δt: Σ_d |u_d| Δt / h_d ≤ CFL (the split-VOF bound) and Δt ≤ CFL √(h / |g|) while the flow
-// is at rest. Boundaries: no-slip, free-slip, open atmosphere (p = 0; air may enter or leave).
+// Δt: Σ_d |u_d| Δt / h_d ≤ CFL (the split-VOF bound; in a porous medium also with the
+// porosity-weighted Courant numbers n_f |u_d| Δt / (n_c h_d)) and Δt ≤ CFL √(h / |g|) while the
+// flow is at rest. Boundaries: no-slip, free-slip, open atmosphere (air may enter or leave; p
+// there is that of the light phase at rest, ρ_light g·(x − x_top), 0 at the top of the domain,
+// so that still air at an open vertical side stays still).
 
 #include <array>
 #include <memory>
@@ -104,11 +107,16 @@ class TwoPhaseSolver : public Solver {
   std::array<double, 3> gravity_{0, 0, 0};
   // ρ_f of γⁿ⁺¹ (viscous step, projection) and of γⁿ (mass-consistent momentum advection).
   FaceFields face_density_, old_face_density_, mass_divergence_, beta_, advection_, blocked_;
+  FaceFields transport_divergence_;  // porous media only: D of the momentum advection
   std::unique_ptr<Field> divergence_, pressure_increment_;
-  bool incremental_ = false;  // solver.pressure_splitting: incremental
+  bool incremental_ = false;        // solver.pressure_splitting: incremental
+  AtmosphericPressure atmosphere_;  // p beyond open sides: hydrostatic in the light phase
   std::unique_ptr<PressurePoisson> pressure_solver_;
   std::unique_ptr<ViscousDiffusion> viscous_solver_;
   int last_pressure_iterations_ = 0, last_viscous_iterations_ = 0;
+  // Water-volume balance since the start of the run: volume in through the domain boundary
+  // (the VOF fluxes of its faces) and added by the clipping of γ to [0, 1], in m³ (m² in 2-D).
+  double boundary_inflow_ = 0.0, clipped_volume_ = 0.0;
   double last_diffusion_number_ = 0.0;
   PropertyStats last_property_stats_;
   // Per side, per tangential axis: the cap fields of a Coulomb-slip wall (else null).

@@ -103,6 +103,7 @@ double celia2FrontError(const Grid& grid, const std::map<double, std::vector<dou
 int main(int argc, char** argv) {
   if (PetscInitialize(&argc, &argv, nullptr, nullptr) != 0) return 1;
   usePetscExceptions();
+  std::setvbuf(stdout, nullptr, _IOLBF, 0);  // one line per run, also into a file
   try {
     PetscInt reps = 3;
     GF_PETSC(PetscOptionsGetInt(nullptr, nullptr, "-reps", &reps, nullptr));

@@ -107,6 +107,22 @@ TEST(SoilWaterRetention, VanGenuchtenDerivativesMatchFiniteDifferences) {
   expectDerivatives(urea(), {-0.2, -0.05, -0.033, -0.02, -0.005});
 }
 
+// The steep urea curve (n = 10) far from saturation and just below it: (α|h|)^n under- and
+// overflows toward 0 and 1e30+, and the three-pow evaluation must stay finite and ordered.
+TEST(SoilWaterRetention, VanGenuchtenSteepCurveStaysFinite) {
+  for (double h : {-1e-12, -1e-6, -0.4, -3.0, -100.0, -1e4}) {
+    const SoilPoint p = evaluateSoil(urea(), h);
+    EXPECT_TRUE(std::isfinite(p.theta) && std::isfinite(p.capacity) &&
+                std::isfinite(p.conductivity) && std::isfinite(p.dconductivity))
+        << "h = " << h;
+    EXPECT_GE(p.theta, urea().theta_r) << "h = " << h;
+    EXPECT_LE(p.theta, urea().theta_s) << "h = " << h;
+    EXPECT_GE(p.capacity, 0.0) << "h = " << h;
+    EXPECT_GE(p.conductivity, 0.0) << "h = " << h;
+    EXPECT_GE(p.dconductivity, 0.0) << "h = " << h;
+  }
+}
+
 TEST(SoilWaterRetention, HaverkampValuesAndDerivatives) {
   const SoilHydraulics s = celiaHaverkamp();
   // Celia problem 1 initial and boundary heads: −61.5 cm and −20.7 cm.

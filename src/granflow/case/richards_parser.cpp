@@ -356,14 +356,18 @@ RichardsNumericsConfig parseNumerics(const Value& v) {
   n.min_dt = numberOr(map, "min_dt", n.min_dt, kPositive);
   n.dt_increase = numberOr(map, "dt_increase", n.dt_increase, kAboveOne);
   n.dt_decrease = numberOr(map, "dt_decrease", n.dt_decrease, kOpenUnit);
-  if (auto low = map.find("iterations_low")) n.iterations_low = toInt(*low, 1, 1000);
-  if (auto high = map.find("iterations_high")) {
-    n.iterations_high = toInt(*high, 1, 1000);
-    // Left out, a threshold follows the iteration (Newton 5 / 10, Picard 8 / 16).
-    const bool picard = n.iteration == "picard";
-    const int low = n.iterations_low > 0 ? n.iterations_low : (picard ? 8 : 5);
-    if (n.iterations_high <= low)
-      high->fail("must be greater than iterations_low (" + std::to_string(low) + ")");
+  // Left out, a threshold follows the iteration (Newton 5 / 10, Picard 8 / 16).
+  const bool picard = n.iteration == "picard";
+  const auto low = map.find("iterations_low"), high = map.find("iterations_high");
+  if (low) n.iterations_low = toInt(*low, 1, 1000);
+  if (high) n.iterations_high = toInt(*high, 1, 1000);
+  const int low_value = n.iterations_low > 0 ? n.iterations_low : (picard ? 8 : 5);
+  const int high_value = n.iterations_high > 0 ? n.iterations_high : (picard ? 16 : 10);
+  if (high_value <= low_value) {
+    const std::string message = "iterations_high (" + std::to_string(high_value) +
+                                ") must be greater than iterations_low (" +
+                                std::to_string(low_value) + ")";
+    high ? high->fail(message) : low->fail(message);
   }
   if (auto predictor = map.find("predictor")) n.predictor = trueOrFalse(*predictor);
   return n;

@@ -70,7 +70,7 @@ target_link_libraries(richards_checks PRIVATE granflow granflow_warnings)
 target_compile_definitions(richards_checks PRIVATE GRANFLOW_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
                            GRANFLOW_TEST_DATA_DIR="${CMAKE_SOURCE_DIR}/tests/data")
 foreach(check celia2 celia1 picard_newton seepage urea restart switching column3d
-              flux_fixed steep_dry)
+              flux_fixed steep_dry urea_picard)
   add_test(NAME richards_${check} COMMAND $<TARGET_FILE:richards_checks> ${check})
   set_tests_properties(richards_${check} PROPERTIES LABELS "richards" ENVIRONMENT
                        "${GRANFLOW_MPI_ENV}" TIMEOUT 300)

@@ -18,6 +18,8 @@
 //   (1e-12) urea           urea drainage on a 2 cm grid for 10 min: the exit point never rises,
 //   mass
 //                  balance ratio within 1e-6 of 1 (urea_full: the shipped 1 cm case, 40 min)
+//   urea_picard    the 2 cm urea run with Picard for 2 min (it needs the backtracking line
+//                  search to start: the seepage faces of the saturated block)
 //   urea_steady    the steady urea case to 2 h: inflow = outflow, discharge within 2 % of
 //                  Dupuit-Charny with the capillary fringe, a seepage face above the bed
 
@@ -505,13 +507,18 @@ void steepDry() {
 }
 
 // The shipped case on 2 cm cells to 10 min (default suite), or as shipped (1 cm, 40 min).
-void urea(bool full) {
+void urea(bool full, const std::string& iteration = "newton") {
   CaseConfig config = shippedCase("urea_drainage_richards");
+  config.richards.numerics.iteration = iteration;
   if (!full) {
     config.grid.cells = {122, 20, 1};
     config.time.end = 600;
     config.output.profile_times = {60, 600};
     config.output.field_interval = 0;
+  }
+  if (iteration == "picard") {  // a guard that Picard starts and drains: the first 2 min
+    config.time.end = 120;
+    config.output.profile_times = {60, 120};
   }
   Simulation sim(PETSC_COMM_WORLD, config, scratchRun("urea"));
   sim.initialise();
@@ -525,9 +532,9 @@ void urea(bool full) {
     }
   }
   const double ratio = richardsOf(sim).massBalanceRatio();
-  report(full ? "urea (1 cm, 2400 s): exit point %.3f m, largest rise %.3g m, mass balance %.12f"
-              : "urea (2 cm, 600 s): exit point %.3f m, largest rise %.3g m, mass balance %.12f",
-         richardsOf(sim).exitPoint(), rise, ratio);
+  report(full ? "urea (1 cm, %.0f s): exit point %.3f m, largest rise %.3g m, mass balance %.12f"
+              : "urea (2 cm, %.0f s): exit point %.3f m, largest rise %.3g m, mass balance %.12f",
+         config.time.end, richardsOf(sim).exitPoint(), rise, ratio);
   sim.finish();
   expect(rise <= 0.0, "urea exit point never rises");
   expect(std::fabs(ratio - 1.0) < 1e-6, "urea mass balance within 1e-6");
@@ -609,6 +616,8 @@ int main(int argc, char** argv) {
       column3d();
     else if (check == "flux_fixed")
       fluxAndFixedPoint();
+    else if (check == "urea_picard")
+      urea(false, "picard");
     else if (check == "urea_steady")
       ureaSteady();
     else if (check == "urea_full")

@@ -379,6 +379,23 @@ void column3d() {
          "3-D column equals the 2-D column within 1e-6 m (head tolerance 1e-7 m)");
 }
 
+// Runs a 10 x 10 box to its end; the largest |h + z − level| and the mass-balance ratio.
+std::pair<double, double> hydrostaticMiss(const CaseConfig& config, const std::string& name,
+                                          double level) {
+  Simulation sim(PETSC_COMM_WORLD, config, scratchRun(name));
+  sim.initialise();
+  while (!sim.finished()) sim.step();
+  const std::vector<double> h = richardsOf(sim).allHeads();
+  double worst = 0.0;
+  for (int j = 0; j < 10; ++j)
+    for (int i = 0; i < 10; ++i)
+      worst = std::max(worst, std::fabs(h[static_cast<std::size_t>(10 * j + i)] +
+                                        sim.grid().cellCentre(1, j) - level));
+  const double ratio = richardsOf(sim).massBalanceRatio();
+  sim.finish();
+  return {worst, ratio};
+}
+
 // A dry column (h = -10 m) fed through the top by a specified flux, closed at the bottom: the
 // water stored after t equals q A t. And a closed box fed by one fixed-total-head cell reaches
 // the hydrostatic state h + z = that head everywhere, the cell's source closing the balance.
@@ -409,21 +426,23 @@ void fluxAndFixedPoint() {
   box.richards.initial_value = -1.0;
   box.richards.numerics = RichardsNumericsConfig{};
   box.richards.fixed_points.push_back(FixedPointConfig{{0.55, 0.25, 0.0}, 0.5, true});
-  Simulation sim(PETSC_COMM_WORLD, box, scratchRun("fixed_point"));
-  sim.initialise();
-  while (!sim.finished()) sim.step();
-  const std::vector<double> h = richardsOf(sim).allHeads();
-  double worst = 0.0;
-  for (int j = 0; j < 10; ++j)
-    for (int i = 0; i < 10; ++i)
-      worst = std::max(worst, std::fabs(h[static_cast<std::size_t>(10 * j + i)] +
-                                        sim.grid().cellCentre(1, j) - 0.5));
-  const double ratio = richardsOf(sim).massBalanceRatio();
+  const auto [worst, ratio] = hydrostaticMiss(box, "fixed_point", 0.5);
   report("fixed point: max |h + z - 0.5 m| = %.3g m at 2e6 s, mass balance ratio %.12f", worst,
          ratio);
   expect(worst < 1e-6, "fixed total head spreads to the hydrostatic state within 1e-6 m");
   expect(std::fabs(ratio - 1.0) < 1e-6, "fixed-point source closes the mass balance within 1e-6");
-  sim.finish();
+
+  // The same box without the fixed cell, its top held at a total head from a time series that
+  // rises from 0.2 m to 0.5 m over the first 1e5 s and then stays: the box ends at h + z = 0.5 m.
+  box.richards.fixed_points.clear();
+  RichardsBoundaryConfig& top = box.richards.boundaries[kSideZMax];
+  top.kind = RichardsBoundaryConfig::Kind::TotalHead;
+  top.series = TimeSeriesConfig{{0.0, 1e5}, {0.2, 0.5}, "test series"};
+  const auto [series_worst, series_ratio] = hydrostaticMiss(box, "series_top", 0.5);
+  report("time-series top: max |h + z - 0.5 m| = %.3g m at 2e6 s, mass balance ratio %.12f",
+         series_worst, series_ratio);
+  expect(series_worst < 1e-6, "time-series total head reaches the hydrostatic state within 1e-6 m");
+  expect(std::fabs(series_ratio - 1.0) < 1e-6, "time-series boundary: mass balance within 1e-6");
 }
 
 // Celia 2 to 50 ks with checkpoints every 10 ks, then again from the 20 ks checkpoint: the

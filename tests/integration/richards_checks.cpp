@@ -18,6 +18,8 @@
 //   (1e-12) urea           urea drainage on a 2 cm grid for 10 min: the exit point never rises,
 //   mass
 //                  balance ratio within 1e-6 of 1 (urea_full: the shipped 1 cm case, 40 min)
+//   urea_picard    the 2 cm urea run with Picard for 2 min (it needs the backtracking line
+//                  search to start: the seepage faces of the saturated block)
 //   urea_steady    the steady urea case to 2 h: inflow = outflow, discharge within 2 % of
 //                  Dupuit-Charny with the capillary fringe, a seepage face above the bed
 
@@ -377,6 +379,23 @@ void column3d() {
          "3-D column equals the 2-D column within 1e-6 m (head tolerance 1e-7 m)");
 }
 
+// Runs a 10 x 10 box to its end; the largest |h + z − level| and the mass-balance ratio.
+std::pair<double, double> hydrostaticMiss(const CaseConfig& config, const std::string& name,
+                                          double level) {
+  Simulation sim(PETSC_COMM_WORLD, config, scratchRun(name));
+  sim.initialise();
+  while (!sim.finished()) sim.step();
+  const std::vector<double> h = richardsOf(sim).allHeads();
+  double worst = 0.0;
+  for (int j = 0; j < 10; ++j)
+    for (int i = 0; i < 10; ++i)
+      worst = std::max(worst, std::fabs(h[static_cast<std::size_t>(10 * j + i)] +
+                                        sim.grid().cellCentre(1, j) - level));
+  const double ratio = richardsOf(sim).massBalanceRatio();
+  sim.finish();
+  return {worst, ratio};
+}
+
 // A dry column (h = -10 m) fed through the top by a specified flux, closed at the bottom: the
 // water stored after t equals q A t. And a closed box fed by one fixed-total-head cell reaches
 // the hydrostatic state h + z = that head everywhere, the cell's source closing the balance.
@@ -407,21 +426,23 @@ void fluxAndFixedPoint() {
   box.richards.initial_value = -1.0;
   box.richards.numerics = RichardsNumericsConfig{};
   box.richards.fixed_points.push_back(FixedPointConfig{{0.55, 0.25, 0.0}, 0.5, true});
-  Simulation sim(PETSC_COMM_WORLD, box, scratchRun("fixed_point"));
-  sim.initialise();
-  while (!sim.finished()) sim.step();
-  const std::vector<double> h = richardsOf(sim).allHeads();
-  double worst = 0.0;
-  for (int j = 0; j < 10; ++j)
-    for (int i = 0; i < 10; ++i)
-      worst = std::max(worst, std::fabs(h[static_cast<std::size_t>(10 * j + i)] +
-                                        sim.grid().cellCentre(1, j) - 0.5));
-  const double ratio = richardsOf(sim).massBalanceRatio();
+  const auto [worst, ratio] = hydrostaticMiss(box, "fixed_point", 0.5);
   report("fixed point: max |h + z - 0.5 m| = %.3g m at 2e6 s, mass balance ratio %.12f", worst,
          ratio);
   expect(worst < 1e-6, "fixed total head spreads to the hydrostatic state within 1e-6 m");
   expect(std::fabs(ratio - 1.0) < 1e-6, "fixed-point source closes the mass balance within 1e-6");
-  sim.finish();
+
+  // The same box without the fixed cell, its top held at a total head from a time series that
+  // rises from 0.2 m to 0.5 m over the first 1e5 s and then stays: the box ends at h + z = 0.5 m.
+  box.richards.fixed_points.clear();
+  RichardsBoundaryConfig& top = box.richards.boundaries[kSideZMax];
+  top.kind = RichardsBoundaryConfig::Kind::TotalHead;
+  top.series = TimeSeriesConfig{{0.0, 1e5}, {0.2, 0.5}, "test series"};
+  const auto [series_worst, series_ratio] = hydrostaticMiss(box, "series_top", 0.5);
+  report("time-series top: max |h + z - 0.5 m| = %.3g m at 2e6 s, mass balance ratio %.12f",
+         series_worst, series_ratio);
+  expect(series_worst < 1e-6, "time-series total head reaches the hydrostatic state within 1e-6 m");
+  expect(std::fabs(series_ratio - 1.0) < 1e-6, "time-series boundary: mass balance within 1e-6");
 }
 
 // Celia 2 to 50 ks with checkpoints every 10 ks, then again from the 20 ks checkpoint: the
@@ -505,13 +526,18 @@ void steepDry() {
 }
 
 // The shipped case on 2 cm cells to 10 min (default suite), or as shipped (1 cm, 40 min).
-void urea(bool full) {
+void urea(bool full, const std::string& iteration = "newton") {
   CaseConfig config = shippedCase("urea_drainage_richards");
+  config.richards.numerics.iteration = iteration;
   if (!full) {
     config.grid.cells = {122, 20, 1};
     config.time.end = 600;
     config.output.profile_times = {60, 600};
     config.output.field_interval = 0;
+  }
+  if (iteration == "picard") {  // a guard that Picard starts and drains: the first 2 min
+    config.time.end = 120;
+    config.output.profile_times = {60, 120};
   }
   Simulation sim(PETSC_COMM_WORLD, config, scratchRun("urea"));
   sim.initialise();
@@ -525,9 +551,9 @@ void urea(bool full) {
     }
   }
   const double ratio = richardsOf(sim).massBalanceRatio();
-  report(full ? "urea (1 cm, 2400 s): exit point %.3f m, largest rise %.3g m, mass balance %.12f"
-              : "urea (2 cm, 600 s): exit point %.3f m, largest rise %.3g m, mass balance %.12f",
-         richardsOf(sim).exitPoint(), rise, ratio);
+  report(full ? "urea (1 cm, %.0f s): exit point %.3f m, largest rise %.3g m, mass balance %.12f"
+              : "urea (2 cm, %.0f s): exit point %.3f m, largest rise %.3g m, mass balance %.12f",
+         config.time.end, richardsOf(sim).exitPoint(), rise, ratio);
   sim.finish();
   expect(rise <= 0.0, "urea exit point never rises");
   expect(std::fabs(ratio - 1.0) < 1e-6, "urea mass balance within 1e-6");
@@ -609,6 +635,8 @@ int main(int argc, char** argv) {
       column3d();
     else if (check == "flux_fixed")
       fluxAndFixedPoint();
+    else if (check == "urea_picard")
+      urea(false, "picard");
     else if (check == "urea_steady")
       ureaSteady();
     else if (check == "urea_full")

@@ -81,7 +81,9 @@ void runToEnd(Simulation& sim) {
 }
 
 // Column 0.1 × 1 m (5 × 50 cells), all water, open top and bottom, free-slip sides; the layer
-// 0.3 ≤ z ≤ 0.7 (b = 0.4) of porosity n and permeability k. The drive over the layer is ρ g L/b.
+// 0.3 ≤ z ≤ 0.7 (b = 0.4) of porosity n and permeability k. The open ends see the atmosphere at
+// rest (hydrostatic air, ρ_air = 1 kg/m³, projection.hpp), so the drive over the layer is
+// (ρ − ρ_air) g L/b.
 void darcyColumn(const char* label, double n, double k, double end, bool forchheimer_exact) {
   char text[1200];
   std::snprintf(text, sizeof text,
@@ -96,9 +98,9 @@ void darcyColumn(const char* label, double n, double k, double end, bool forchhe
   Simulation sim(PETSC_COMM_WORLD, parseCase(text, "darcy_column.yaml"), g_tally.run("darcy"));
   runToEnd(sim);
   const double q = -n * meanVerticalVelocity(sim, 25);  // Darcy flux, downward positive
-  const double drive = 1000.0 * 9.81 * 1.0 / 0.4;
+  const double drive = (1000.0 - 1.0) * 9.81 * 1.0 / 0.4;
   const DragCoefficients c = dragCoefficients(n, k);
-  const double darcy = k / 1.0e-3 * drive;                               // q = (k/μ) ρ g L/b
+  const double darcy = k / 1.0e-3 * drive;  // q = (k/μ) (ρ − ρ_air) g L/b
   const double forchheimer = n * steadySpeed(c, 1000.0, 1.0e-3, drive);  // eq 5.3 steady
   const double expected = forchheimer_exact ? forchheimer : darcy;
   const double error = std::abs(q - expected) / expected;

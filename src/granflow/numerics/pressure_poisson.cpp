@@ -772,6 +772,17 @@ void PressurePoisson::configurePreconditioner() {
         for (int a = 0; a < dim; ++a) n[a] /= 2;
         ++levels_;
       }
+      if (levels_ == 1 && grid_->ranks() > 1) {
+        // No axis set halves (an odd cell count): PCMG would be a single level, i.e. a redundant
+        // LU of the whole matrix rebuilt at every step. Smoothed aggregation needs no halving
+        // grid (urea drainage, 467 x 50 on 2 ranks, 107 steps: 6.5 s wall with the one-level
+        // PCMG, 2.4 s with GAMG; bench/README.md).
+        settings_.preconditioner = PressurePreconditioner::GAMG;
+        levels_ = 0;
+        GF_PETSC(PCSetType(pc, PCGAMG));
+        setOptionDefault(prefix_, "-pc_gamg_reuse_interpolation", "true");
+        return;
+      }
       GF_PETSC(PCSetType(pc, PCMG));
       GF_PETSC(PCMGSetLevels(pc, levels_, nullptr));
       GF_PETSC(PCMGSetType(pc, PC_MG_MULTIPLICATIVE));

@@ -65,7 +65,9 @@
 // Options: -<prefix>pc_smg false (use PCMG instead), -<prefix>pc_smg_smooths N,
 // -<prefix>pc_smg_coarse_cells N, -<prefix>pc_smg_red_black, -<prefix>pc_smg_odd_aggregation,
 // -<prefix>pc_smg_semi_coarsening, -<prefix>pc_mg_overcorrection. On several ranks (or a coarsest
-// grid too big for a banded factorisation) GeometricMultigrid is used instead:
+// grid too big for a banded factorisation) GeometricMultigrid is used instead (and on several
+// ranks GAMG where no axis set halves, an odd cell count, so that PCMG would be one level: a
+// redundant LU of the whole matrix at every step):
 // geometric multigrid (PCMG V-cycle) on the cell DMDA with
 //   piecewise-constant prolongation P (fine cell i <- coarse cell i/2; levels halve every axis,
 //     so their number is limited by the powers of 2 dividing every cell count: 320 x 100 -> 3

@@ -4,8 +4,8 @@
 #
 # Usage: bench/urea_drainage.sh [END_S]      (any cwd; END_S: simulated seconds, default 2400)
 #
-# The full 40 min (2400 s) is ~1e6 steps here (the water falling off the seepage face into the
-# empty zone limits Δt to a few ms), hours on a shared 2-core VM: a shorter END_S runs the same
+# The full 40 min (2400 s) is ~1.7e6 steps here (the water falling off the seepage face and
+# running along the empty zone limits Δt to ~1.4 ms), hours on a shared 2-core VM: a shorter END_S runs the same
 # case to END_S (profile times past it dropped) and the script also prints the wall time scaled
 # linearly to 2400 s (an estimate: Δt varies as the drainage slows).
 # Builds nothing: expects build/granflow (copied to a scratch folder first). Per run it prints the

@@ -9,8 +9,8 @@
 # n h^2 / (2 k) ~ 2e4, so no-slip and slip give the same flow in the medium.
 # Outputs: the clear-water level at the upstream wall (monitor residual_height, as Fig 5.11) and
 # the phreatic surface at 0.4, 1, 5, 10, 20 and 40 min (profiles/phreatic_t*.csv, Figs 5.5-5.9).
-# Cost: the water falling off the seepage face into the empty zone (~2 m/s) limits the time step
-# to a few ms, so 40 min are ~1e6 steps; see bench/urea_drainage.sh.
+# Cost: the water falling off the seepage face and running along the empty zone's bed (~3 m/s)
+# limits the time step to ~1.4 ms, so 40 min are ~1.7e6 steps, hours; see bench/README.md.
 name: urea_drainage_transient
 description: "Urea drainage (Pophet §5.4), 467 x 50 cells, to 40 min"
 grid:

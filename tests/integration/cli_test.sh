@@ -196,7 +196,7 @@ granular_sensitivity)
     expect_code 0 "$granflow" run "$1.yaml" --output "$1"
     awk -F, 'NR == 1 { for (c = 1; c <= NF; c++) if ($c == "front") fc = c } END { print $fc }' "$1/monitors.csv"
   }
-  base=$(run_variant base 's/viscosity_max: 10.0/viscosity_max: 10.0/')
+  base=$(run_variant base '')
   cap=$(run_variant cap 's/viscosity_max: 10.0/viscosity_max: 20.0/')
   floor=$(run_variant floor 's/grain_density: 1.0,/grain_density: 1.0, strain_rate_floor: 5.0e-7,/')
   coarse=$(run_variant coarse 's/cells: \[192, 112\]/cells: [96, 56]/')

@@ -86,16 +86,6 @@ std::string tankCase(int dimension, const std::string& top, double end,
   return text;
 }
 
-double maxSpeed(Simulation& sim) {
-  double worst = 0.0;
-  for (int a = 0; a < sim.grid().dimension(); ++a) {
-    const Field& u = sim.fields().get(velocityFieldName(a, sim.grid().dimension()));
-    auto v = u.readOwned();
-    forEach(u.owned(), [&](int i, int j, int k) { worst = std::max(worst, std::abs(v(i, j, k))); });
-  }
-  return sim.grid().max(worst);
-}
-
 // Pressure extrapolated to the bed from the two lowest cells of column (0, 0).
 double bedPressure(Simulation& sim) {
   const Field& p = sim.fields().get("pressure");
@@ -131,7 +121,7 @@ void hydrostatic(int dimension, const std::string& top, double heavy_viscosity =
                   diffusion);
     expect(diffusion > 0.1, line);
   }
-  const double speed = maxSpeed(sim);
+  const double speed = maxFaceSpeed(sim.fields());
   char text[200];
   std::snprintf(text, sizeof text, "%s: max |u| after %.2f s = %.2e m/s (<= 1e-8)", label.c_str(),
                 sim.time(), speed);
@@ -162,7 +152,7 @@ void stillAirOpenSide() {
   sim.initialise();
   while (!sim.finished()) sim.step();
   sim.finish();
-  const double speed = maxSpeed(sim);
+  const double speed = maxFaceSpeed(sim.fields());
   char line[200];
   std::snprintf(line, sizeof line,
                 "still air, open top and open side: max |u| after %.2f s = %.2e m/s (<= 1e-8)",
@@ -307,7 +297,7 @@ void granularGate() {
     return sim.grid().max(local);
   };
   while (sim.time() < 0.09) sim.step();  // the gate is still closed
-  const double held_speed = std::max(maxSpeed("velocity_x", -1), maxSpeed("velocity_z", -1));
+  const double held_speed = maxFaceSpeed(sim.fields());
   const double held_beyond = beyondGate();
   double max_drag = 0.0;  // upward speed of the grains touching the gate while it rises
   while (sim.time() < 0.2 - 1e-12) {

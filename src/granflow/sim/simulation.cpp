@@ -398,6 +398,7 @@ void Simulation::writeProfile(double at_time) {
 }
 
 void Simulation::writeFrameNow() {
+  solver_->prepareOutput();
   std::vector<CellArray> arrays;
   for (const std::string& name : config_.output.fields) {
     if (name == "velocity")

@@ -72,6 +72,8 @@ class Solver {
   // (an adaptive Δt, cumulative totals), by name; restoreCheckpointScalars gets them back from
   // a checkpoint before prepare().
   virtual std::map<std::string, double> checkpointScalars() const { return {}; }
+  // Called before a field frame is written: fill output-only fields that are not state.
+  virtual void prepareOutput() {}
   virtual void restoreCheckpointScalars(const std::map<std::string, double>&) {}
   // Output field names (case-file names) this solver can write.
   virtual std::vector<std::string> outputFields() const = 0;

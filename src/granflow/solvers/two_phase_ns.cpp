@@ -224,8 +224,13 @@ void TwoPhaseSolver::updateCellProperties() {
   last_property_stats_ =
       updatePhaseProperties(fields_.get("gamma"), phases_, fields_.get("density"),
                             fields_.get("viscosity"), &strain_rate, &fields_.get("pressure"));
-  // Output diagnostics of the heavy phase (eqs 4.20, 4.22): I and F = ‖τ‖ − μ p⁺.
-  auto shear = strain_rate.readOwned();
+}
+
+void TwoPhaseSolver::prepareOutput() {
+  if (!phases_.heavy_rheology) return;
+  // Output diagnostics of the heavy phase (eqs 4.20, 4.22), only when a frame is written: I and
+  // F = ‖τ‖ − μ p⁺ from the ‖D‖ of the last viscosity update and the pressure of the frame.
+  auto shear = fields_.get("strain_rate").readOwned();
   auto p = fields_.get("pressure").readOwned();
   auto g = fields_.get("gamma").readOwned();
   auto inertial = fields_.get("inertial_number").writeOwned();
@@ -440,6 +445,11 @@ void TwoPhaseSolver::applyGateDrag(double dt) {
   Field& w_field = velocity(vertical);
   auto w = w_field.writeOwned();
   const int top = grid_.cells(vertical);
+  // No viscosity floor here: η_min keeps the free surface from acting as water, but at the
+  // gate's shear rate it would be a drag well above the yield stress and fling the surface
+  // grains up with the gate.
+  Regularisation unfloored = phases_.regularisation;
+  unfloored.viscosity_min = 0.0;
   forEach(w_field.owned(), [&](int i, int j, int k) {
     const int row = vertical == 1 ? j : k;
     if (i != column || row == 0 || row == top) return;  // wall faces stay as they are
@@ -454,11 +464,6 @@ void TwoPhaseSolver::applyGateDrag(double dt) {
     // phase then carries at most its yield stress μ p along the gate (it slides against the
     // gate rather than being lifted as a block), a Newtonian one its η.
     const double wall_shear = std::abs(gate_lip_velocity_ - w(i, j, k)) / (0.5 * hx);
-    // No viscosity floor here: η_min keeps the free surface from acting as water, but at the
-    // gate's shear rate it would be a drag well above the yield stress and fling the surface
-    // grains up with the gate.
-    Regularisation unfloored = phases_.regularisation;
-    unfloored.viscosity_min = 0.0;
     double eta_heavy = phases_.eta_heavy;
     if (phases_.heavy_rheology)
       eta_heavy = effectiveViscosity(*phases_.heavy_rheology,

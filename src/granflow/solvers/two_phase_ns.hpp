@@ -57,6 +57,7 @@ class TwoPhaseSolver : public Solver {
   std::vector<std::string> stateFields() const override;
   std::vector<std::string> outputFields() const override;
   std::optional<double> monitor(const std::string& name) const override;
+  void prepareOutput() override;
 
   // The stages, public so that a user's program can drive them one by one.
   void updateProperties();  // cell ρ, η and face ρ_f from the current γ

@@ -1,26 +1,36 @@
-# Transient drainage from a porous zone of urea (dissertation §5.3-5.4, Table 5.1, Figs 5.4-5.11):
-# a channel 4.67 m long and 0.5 m high, 1 cm cells, the gate at x = 0. From upstream: the clear
-# water zone -3.24 <= x <= -2.43 (0.81 m), the porous zone of urea -2.43 <= x <= 0 (2.43 m, the
-# suGWFoam domain of §5.5; n = 0.422, K = 8.51 mm/s), both filled to 0.4 m, and the empty zone
-# 0 <= x <= 1.43 downstream. The gate at the end of the porous zone is removed at t = 0 (the run
-# simply starts without it). Boundaries (§5.4.1): no-slip walls, outlet (open) at the top and at
-# the right end. The dissertation puts a slip wall under the porous zone; one bed condition per
-# side is what the solver has, and there the Darcy drag exceeds the wall shear of the first cell by
+# Transient drainage from a porous zone of urea (dissertation §5.3-5.4, Table 5.1, Figs 5.4-5.11),
+# the production set-up: the channel of the dissertation's Fig 5.4 ending at the seepage face.
+# From upstream: the clear water zone -3.24 <= x <= -2.43 (0.81 m) and the porous zone of urea
+# -2.43 <= x <= 0 (2.43 m, the suGWFoam domain of §5.5; n = 0.422, K = 8.51 mm/s), both filled to
+# 0.4 m; 1 cm cells, 0.5 m high. The gate at the end of the porous zone (x = 0) is removed at t = 0:
+# the run starts without it. Boundaries (§5.4.1): no-slip walls, outlet (open) at the top and at
+# the right end, which here is the seepage face itself.
+#
+# Why the empty zone 0 <= x <= 1.43 of Fig 5.4 is left out: what leaves the seepage face falls
+# freely and runs off along the empty zone's bed at ~3 m/s to the outlet, supercritical, so it
+# cannot act back on the porous zone; the face sees the atmosphere in both set-ups. That run-off
+# is what limits the time step of the full channel (urea_drainage_transient_full.yaml) to ~1.4 ms
+# at 1 cm: 40 min would be ~1.7e6 steps, hours. Without it Δt is set by the nearly still
+# reservoir surface alone, so time.gravity_wave_cfl is raised to 1.25 (Δt = 40 ms; see
+# docs/case-format.md, time). The test validation_porous_truncation runs both set-ups to 10 s and
+# compares the reservoir level, the volume drained through x = 0 and the phreatic surface.
+# The dissertation puts a slip wall under the porous zone; one bed condition per side is what the
+# solver has, and there the Darcy drag exceeds the wall shear of the first cell by
 # n h^2 / (2 k) ~ 2e4, so no-slip and slip give the same flow in the medium.
-# Outputs: the clear-water level at the upstream wall (monitor residual_height, as Fig 5.11) and
-# the phreatic surface at 0.4, 1, 5, 10, 20 and 40 min (profiles/phreatic_t*.csv, Figs 5.5-5.9).
-# Cost: the water falling off the seepage face and running along the empty zone's bed (~3 m/s)
-# limits the time step to ~1.4 ms, so 40 min are ~1.7e6 steps, hours; see bench/README.md.
+# Outputs: the clear-water level at the upstream wall (monitor residual_height, as Fig 5.11), the
+# volume drained (boundary_inflow, negative), and the phreatic surface at 0.4, 1, 5, 10, 20 and
+# 40 min (profiles/phreatic_t*.csv, Figs 5.5-5.9); scripts/plot_drainage.py draws them.
 name: urea_drainage_transient
-description: "Urea drainage (Pophet §5.4), 467 x 50 cells, to 40 min"
+description: "Urea drainage (Pophet §5.4), to the seepage face, 324 x 50 cells, to 40 min"
 grid:
   origin: [-3.24, 0.0]
-  extent: [4.67, 0.5]
-  cells: [467, 50]
+  extent: [3.24, 0.5]
+  cells: [324, 50]
 time:
   end: 2400
   cfl: 0.5
-  max_dt: 0.01
+  gravity_wave_cfl: 1.25
+  max_dt: 0.1
 materials:
   water: {density: 1000, viscosity: 1.0e-3}
   air: {density: 1.0, viscosity: 1.48e-5}
@@ -41,7 +51,7 @@ boundaries:
 output:
   fields: [gamma, velocity, pressure, porous_mask]
   field_interval: 60
-  monitors: [volume, residual_height, kinetic_energy, linear_iterations]
+  monitors: [volume, residual_height, boundary_inflow, kinetic_energy, linear_iterations]
   monitor_interval: 1
   profile_times: [24, 60, 300, 600, 1200, 2400]
   checkpoint_interval: 300

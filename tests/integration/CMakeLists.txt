@@ -71,10 +71,11 @@ foreach(ranks 1 2)
                        ENVIRONMENT "${GRANFLOW_MPI_ENV}" TIMEOUT 300)
 endforeach()
 
-# Porous-medium validation (issue 5): steady urea drainage vs Dupuit-Charny, Lin (1998) dam break.
+# Porous-medium validation (issue 5): steady urea drainage vs Dupuit-Charny, Lin (1998) dam break,
+# the seepage-face domain of the transient urea case vs the full channel (about 90 s).
 add_executable(porous_validation porous_validation.cpp)
 target_link_libraries(porous_validation PRIVATE granflow granflow_warnings)
-foreach(scenario dupuit lin)
+foreach(scenario dupuit lin truncation)
   add_test(NAME validation_porous_${scenario}
            COMMAND $<TARGET_FILE:porous_validation> ${scenario} ${CMAKE_SOURCE_DIR})
   set_tests_properties(validation_porous_${scenario} PROPERTIES LABELS "validation"

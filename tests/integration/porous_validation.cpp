@@ -11,6 +11,12 @@
 //     t = 0.35, 0.75, 1.15, 1.55, 1.95 s against Lin's (1998) measured profiles
 //     (tests/data/reference/porous/, from ../shared/reference/porous/): the mean |Δz| over the
 //     measured points of each time must be <= 0.02 m.
+//   porous_validation truncation SOURCE_DIR
+//     cases/urea_drainage_transient.yaml (the channel ending at the seepage face, Δt 40 ms from
+//     time.gravity_wave_cfl 1.25) against cases/urea_drainage_transient_full.yaml (Fig 5.4's
+//     whole channel, Δt ~1.4 ms), both to t = 10 s: the water drained from x < 0 within 3 %
+//     (the Dupuit check's tolerance on the discharge), the clear-water level at the upstream
+//     wall within 1 mm and the phreatic surface over the porous zone within 1 cm (a cell).
 // Prints the numbers; exits non-zero if a check fails.
 
 #include <petscsys.h>
@@ -25,6 +31,7 @@
 #include <vector>
 
 #include "granflow/case/case_parser.hpp"
+#include "granflow/sim/diagnostics.hpp"
 #include "granflow/sim/porous_surfaces.hpp"
 #include "granflow/sim/simulation.hpp"
 #include "granflow/util/petsc_error.hpp"
@@ -34,7 +41,7 @@ using namespace granflow;
 namespace {
 
 int g_failed = 0;
-std::filesystem::path g_folder;  // the scratch run folder, removed at exit
+std::vector<std::filesystem::path> g_folders;  // the scratch run folders, removed at exit
 
 void report(bool ok, const char* text) {
   if (!ok) ++g_failed;
@@ -49,7 +56,7 @@ RunOptions quietRun(const std::string& name) {
   RunOptions options;
   options.output_folder =
       std::filesystem::temp_directory_path() / ("gf_porous_" + name + "_" + std::to_string(id));
-  g_folder = options.output_folder;
+  g_folders.push_back(options.output_folder);
   options.force = true;
   options.echo_log = false;
   options.progress = false;
@@ -180,6 +187,74 @@ void lin(const std::string& source) {
   if (next != 5) report(false, "Lin (1998): not every profile time was reached exactly");
 }
 
+// Σ n γ V over the cells upstream of x (per unit width), m².
+double poreWaterUpstream(Simulation& sim, double x_end) {
+  const Grid& grid = sim.grid();
+  auto gamma = sim.fields().get("gamma").readOwned();
+  auto porosity = sim.fields().get("porosity").readOwned();
+  double sum = 0.0;
+  forEach(grid.ownedCells(), [&](int i, int j, int k) {
+    if (grid.cellCentre(0, i) < x_end) sum += porosity(i, j, k) * gamma(i, j, k);
+  });
+  return grid.sum(sum) * grid.cellVolume();
+}
+
+struct DrainageState {
+  double drained = 0.0;  // pore water that has left x < 0, m²
+  double level = 0.0;    // clear-water level at the upstream wall, m
+  Polyline phreatic;
+  long long steps = 0;
+};
+
+DrainageState drainTo(const std::string& case_file, const std::string& name, double end) {
+  CaseConfig config = loadCase(case_file);
+  config.time.end = end;
+  config.output.fields = {"gamma"};
+  config.output.field_interval = 0.0;
+  config.output.profile_times.clear();
+  config.output.monitors = {"volume"};
+  Simulation sim(PETSC_COMM_WORLD, config, quietRun(name));
+  sim.initialise();
+  const double initial = poreWaterUpstream(sim, 0.0);
+  while (!sim.finished()) sim.step();
+  DrainageState state;
+  state.drained = initial - poreWaterUpstream(sim, 0.0);
+  state.level = residualHeight(sim.fields().get("gamma"));
+  state.phreatic = phreaticSurface(sim.fields(), 1.0, 9.81);
+  state.steps = sim.stepCount();
+  sim.finish();
+  return state;
+}
+
+void truncation(const std::string& source) {
+  const double end = 10.0;
+  const DrainageState cut =
+      drainTo(source + "/cases/urea_drainage_transient.yaml", "truncated", end);
+  const DrainageState full =
+      drainTo(source + "/cases/urea_drainage_transient_full.yaml", "full", end);
+  char line[320];
+  const double drained_error = (cut.drained - full.drained) / full.drained;
+  std::snprintf(line, sizeof line,
+                "urea drainage to %.0f s, seepage-face domain (%lld steps) vs full channel (%lld "
+                "steps): drained from x < 0 %.5e vs %.5e m^2, %+.2f %% (<= 3 %%)",
+                end, cut.steps, full.steps, cut.drained, full.drained, 100.0 * drained_error);
+  report(std::abs(drained_error) <= 0.03, line);
+  std::snprintf(line, sizeof line,
+                "clear-water level at the upstream wall: %.6f vs %.6f m, |dh| %.2e (<= 1e-3)",
+                cut.level, full.level, std::abs(cut.level - full.level));
+  report(std::abs(cut.level - full.level) <= 1e-3, line);
+  double worst = 0.0, worst_x = 0.0;
+  for (double x = -2.42; x <= -0.02; x += 0.01) {
+    const double dz = std::abs(interpolate(cut.phreatic, x) - interpolate(full.phreatic, x));
+    if (!(dz <= worst)) worst = dz, worst_x = x;
+  }
+  std::snprintf(line, sizeof line,
+                "phreatic surface over -2.42 <= x <= -0.02 m: max |dz| %.4f m at x = %.2f m (<= "
+                "0.01)",
+                worst, worst_x);
+  report(worst <= 0.01, line);
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -193,12 +268,15 @@ int main(int argc, char** argv) {
       dupuit();
     else if (scenario == "lin")
       lin(source);
+    else if (scenario == "truncation")
+      truncation(source);
     else
-      throw std::invalid_argument("usage: porous_validation dupuit|lin SOURCE_DIR");
+      throw std::invalid_argument("usage: porous_validation dupuit|lin|truncation SOURCE_DIR");
     status = g_failed == 0 ? 0 : 1;
     int rank = 0;
     MPI_Comm_rank(PETSC_COMM_WORLD, &rank);
-    if (rank == 0 && !g_folder.empty()) std::filesystem::remove_all(g_folder);
+    if (rank == 0)
+      for (const auto& folder : g_folders) std::filesystem::remove_all(folder);
   } catch (const std::exception& error) {
     std::fprintf(stderr, "porous_validation: %s\n", error.what());
     status = 1;

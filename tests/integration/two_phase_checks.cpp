@@ -396,6 +396,37 @@ void coulombSlip() {
          line);
 }
 
+// time.gravity_wave_cfl: with still water the first Δt is the gravity-wave bound C_g sqrt(h/|g|)
+// (C_g = cfl when unset), and still water stays still at C_g = 1.25 (Δt 40 ms at 1 cm).
+void gravityWaveStep() {
+  const double h = 0.01, bound = std::sqrt(h / 9.81);
+  for (const double c_g : {0.0, 1.25}) {
+    std::string text = tankCase(2, "open", 2.0);
+    text = text.replace(text.find("max_dt: 0.01"), 12, "max_dt: 1.0");
+    if (c_g > 0.0)
+      text = text.replace(text.find("cfl: 0.5"), 8, "cfl: 0.5, gravity_wave_cfl: 1.25");
+    Simulation sim(PETSC_COMM_WORLD, parseCase(text, "tank.yaml"),
+                   scratchRun(c_g > 0.0 ? "gf_gravity_wave_125" : "gf_gravity_wave_default"));
+    sim.initialise();
+    sim.step();
+    const double expected = (c_g > 0.0 ? c_g : 0.5) * bound;
+    char line[220];
+    std::snprintf(line, sizeof line,
+                  "gravity-wave step, C_g %s: first dt %.12g s vs %.12g (relative %.1e <= 1e-12)",
+                  c_g > 0.0 ? "1.25" : "unset (= cfl 0.5)", sim.time(), expected,
+                  std::abs(sim.time() - expected) / expected);
+    expect(std::abs(sim.time() - expected) <= 1e-12 * expected, line);
+    while (!sim.finished()) sim.step();
+    sim.finish();
+    const double speed = maxFaceSpeed(sim.fields());
+    std::snprintf(line, sizeof line,
+                  "gravity-wave step, C_g %s: still water after %.1f s (%lld steps), max |u| "
+                  "%.2e m/s (<= 1e-8)",
+                  c_g > 0.0 ? "1.25" : "unset", sim.time(), sim.stepCount(), speed);
+    expect(speed <= 1e-8, line);
+  }
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -413,6 +444,7 @@ int main(int argc, char** argv) {
     gateHoldsWater();
     granularGate();
     coulombSlip();
+    gravityWaveStep();
     int rank = 0;
     MPI_Comm_rank(PETSC_COMM_WORLD, &rank);
     if (rank == 0) {

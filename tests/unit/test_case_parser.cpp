@@ -101,6 +101,14 @@ TEST(CaseParser, ZalesakDiskFile) {
   EXPECT_EQ(c.solver_options.at("vof"), "-ksp_type cg -pc_type jacobi");
 }
 
+TEST(CaseParser, GravityWaveCfl) {
+  EXPECT_FALSE(parseCase(kMinimal2d, "inline.yaml").time.gravity_wave_cfl.has_value());
+  const CaseConfig c = parseCase(kMinimal2d + "  gravity_wave_cfl: 1.25\n", "inline.yaml");
+  ASSERT_TRUE(c.time.gravity_wave_cfl.has_value());
+  EXPECT_DOUBLE_EQ(*c.time.gravity_wave_cfl, 1.25);
+  EXPECT_EQ(errorFor(kMinimal2d + "  gravity_wave_cfl: 0\n").key(), "time.gravity_wave_cfl");
+}
+
 TEST(CaseParser, DamBreak3dFile) {
   const CaseConfig c = loadCase(kDataDir + "/good/dam_break_3d.yaml");
   EXPECT_EQ(c.grid.dimension, 3);

@@ -31,6 +31,9 @@ struct TimeConfig {
   double cfl = 0.5;                  // advective Courant number (0, 1]
   double max_dt = 1.0;               // s (> 0)
   std::optional<double> initial_dt;  // s; default: max_dt limited by the CFL of the initial state
+  // Δt ≤ C_g sqrt(h / |g|), the bound of the grid's shortest free-surface gravity wave; C_g in
+  // (0, 2] (the explicit interface is unstable near 2.2); unset: C_g = cfl.
+  std::optional<double> gravity_wave_cfl;
 };
 
 // A material of the heavy or light phase. Only the keys the chosen model uses are set.

@@ -169,7 +169,10 @@ GridConfig parseGrid(const Value& v) {
   return grid;
 }
 
-constexpr std::string_view kTimeKeys[] = {"end", "cfl", "max_dt", "initial_dt"};
+constexpr std::string_view kTimeKeys[] = {"end", "cfl", "max_dt", "initial_dt", "gravity_wave_cfl"};
+// The explicit interface with the implicit pressure is unstable for the grid's shortest gravity
+// wave from C_g ≈ 2.2 (docs/case-format.md, time); 2 keeps a margin.
+constexpr Range kGravityWaveCflRange{0.0, 2.0, true, false};  // (0, 2]
 
 TimeConfig parseTime(const Value& v) {
   const Map map(v);
@@ -183,6 +186,8 @@ TimeConfig parseTime(const Value& v) {
     if (*time.initial_dt > time.max_dt)
       initial_dt->fail("must be <= time.max_dt (" + formatNumber(time.max_dt) + ")");
   }
+  if (auto gravity_wave_cfl = map.find("gravity_wave_cfl"))
+    time.gravity_wave_cfl = toNumber(*gravity_wave_cfl, kGravityWaveCflRange);
   return time;
 }
 

@@ -177,7 +177,10 @@ double TwoPhaseSolver::stableDt(double cfl) const {
     g2 += gravity_[static_cast<std::size_t>(a)] * gravity_[static_cast<std::size_t>(a)];
   }
   double dt = rate > 0.0 ? cfl / rate : config_.time.max_dt;
-  if (g2 > 0.0) dt = std::min(dt, cfl * std::sqrt(h_min / std::sqrt(g2)));
+  // The interface moves explicitly under the implicit pressure: the grid's shortest gravity wave
+  // (ω² ≈ |g| (2√2 − 2) / h in 2-D) is stable while ω Δt < 2, i.e. Δt < 2.2 sqrt(h / |g|).
+  const double gravity_cfl = config_.time.gravity_wave_cfl.value_or(cfl);
+  if (g2 > 0.0) dt = std::min(dt, gravity_cfl * std::sqrt(h_min / std::sqrt(g2)));
   // A moving gate: its lip crosses at most CFL cells per step while it is in the domain.
   if (config_.gate && config_.gate->motion.kind != GateMotion::Instantaneous &&
       gate_lip_ < grid_.cells(dim - 1) * grid_.spacing(dim - 1) && config_.gate->motion.v0 > 0.0)

@@ -54,11 +54,88 @@ class GatheredFace {
   ConstFieldView view_;
 };
 
-// Prolongation from a cell-centred coarse DMDA (M / 2 cells per axis) to the fine one, as a
-// tensor product of 1-D weights: piecewise constant (fine cell i takes coarse cell i / 2) or
+// One level of the PCMG hierarchy: cell counts and, per axis, each rank's share of them.
+struct MultigridLevelLayout {
+  std::array<PetscInt, 3> n{1, 1, 1};
+  std::array<std::vector<PetscInt>, 3> counts;  // per axis, cells owned by each rank's slab
+};
+
+// The PCMG levels from the fine DMDA down: like the structured V-cycle, every axis is coarsened
+// together (floor(n / 2): the last aggregate of an odd count takes 3 cells, if odd_aggregation)
+// while the grid has more than coarse_cells cells, each axis keeps >= 2 cells and each rank
+// keeps >= 1 coarse cell per axis (coarse cell c belongs to the rank owning fine cell 2c, so
+// the prolongation is rank-local but for the aggregates that straddle a rank boundary). An
+// axis that cannot halve ends the coarsening: halving the others alone would stretch the cells
+// (point smoothing fails there) and make the one scale of the coarse operators wrong.
+std::vector<MultigridLevelLayout> multigridHierarchy(const Grid& grid, DM fine, int max_levels,
+                                                     int coarse_cells, bool odd_aggregation) {
+  const int dim = grid.dimension();
+  PetscInt procs[3] = {1, 1, 1};
+  GF_PETSC(DMDAGetInfo(fine, nullptr, nullptr, nullptr, nullptr, &procs[0], &procs[1], &procs[2],
+                       nullptr, nullptr, nullptr, nullptr, nullptr, nullptr));
+  const PetscInt* ranges[3] = {nullptr, nullptr, nullptr};
+  GF_PETSC(DMDAGetOwnershipRanges(fine, &ranges[0], &ranges[1], &ranges[2]));
+  std::vector<MultigridLevelLayout> levels(1);
+  for (int a = 0; a < dim; ++a) {
+    const auto slot = static_cast<std::size_t>(a);
+    levels[0].n[slot] = grid.cells(a);
+    levels[0].counts[slot].assign(ranges[a], ranges[a] + procs[a]);
+  }
+  for (;;) {
+    const MultigridLevelLayout& current = levels.back();
+    PetscInt total = 1;
+    for (int a = 0; a < dim; ++a) total *= current.n[static_cast<std::size_t>(a)];
+    if (total <= std::max(1, coarse_cells)) break;
+    if (max_levels > 0 && static_cast<int>(levels.size()) >= max_levels) break;
+    MultigridLevelLayout coarse;
+    bool can = true;
+    for (int a = 0; a < dim && can; ++a) {
+      const auto slot = static_cast<std::size_t>(a);
+      const PetscInt n = current.n[slot];
+      can = n >= 4 && (odd_aggregation || n % 2 == 0);
+      coarse.n[slot] = n / 2;
+      PetscInt start = 0;
+      for (const PetscInt count : current.counts[slot]) {
+        // Coarse cells c < n / 2 with 2c in [start, start + count).
+        const PetscInt first = (start + 1) / 2;
+        const PetscInt end = std::min((start + count + 1) / 2, coarse.n[slot]);
+        coarse.counts[slot].push_back(end - first);
+        can = can && end - first >= 1;
+        start += count;
+      }
+    }
+    if (!can) break;
+    levels.push_back(std::move(coarse));
+  }
+  return levels;
+}
+
+DM createCoarseDmda(const Grid& grid, const MultigridLevelLayout& layout) {
+  auto boundary = [&](int a) { return grid.periodic(a) ? DM_BOUNDARY_PERIODIC : DM_BOUNDARY_NONE; };
+  auto procs = [&](int a) {
+    return static_cast<PetscInt>(layout.counts[static_cast<std::size_t>(a)].size());
+  };
+  DM dm = nullptr;
+  if (grid.dimension() == 2) {
+    GF_PETSC(DMDACreate2d(grid.comm(), boundary(0), boundary(1), DMDA_STENCIL_STAR, layout.n[0],
+                          layout.n[1], procs(0), procs(1), 1, 1, layout.counts[0].data(),
+                          layout.counts[1].data(), &dm));
+  } else {
+    GF_PETSC(DMDACreate3d(grid.comm(), boundary(0), boundary(1), boundary(2), DMDA_STENCIL_STAR,
+                          layout.n[0], layout.n[1], layout.n[2], procs(0), procs(1), procs(2), 1, 1,
+                          layout.counts[0].data(), layout.counts[1].data(), layout.counts[2].data(),
+                          &dm));
+  }
+  GF_PETSC(DMSetUp(dm));
+  return dm;
+}
+
+// Prolongation from a cell-centred coarse DMDA (floor(M / 2) cells on a coarsened axis, M on one
+// that is not) to the fine one, as a tensor product of 1-D weights: piecewise constant (fine cell
+// i takes coarse cell min(i / 2, M_c − 1), so the last aggregate of an odd count has 3 cells) or
 // linear between coarse centres (3/4 from i / 2, 1/4 from its neighbour on i's side; at a
 // non-periodic boundary the missing neighbour is replaced by i / 2 itself, a zero-gradient
-// extrapolation).
+// extrapolation; only where the axis halves exactly, piecewise constant otherwise).
 Mat createCellInterpolation(DM coarse, DM fine, int dim, MultigridInterpolation kind) {
   std::array<PetscInt, 3> mc{1, 1, 1}, mf{1, 1, 1};
   DMBoundaryType bc[3] = {DM_BOUNDARY_NONE, DM_BOUNDARY_NONE, DM_BOUNDARY_NONE};
@@ -66,8 +143,14 @@ Mat createCellInterpolation(DM coarse, DM fine, int dim, MultigridInterpolation 
                        nullptr, nullptr, nullptr, nullptr, nullptr));
   GF_PETSC(DMDAGetInfo(fine, nullptr, &mf[0], &mf[1], &mf[2], nullptr, nullptr, nullptr, nullptr,
                        nullptr, &bc[0], &bc[1], &bc[2], nullptr));
-  for (int a = 0; a < dim; ++a)
-    if (mf[a] != 2 * mc[a]) throw std::logic_error("multigrid levels must halve every axis");
+  std::array<bool, 3> coarsened{false, false, false}, exact{true, true, true};
+  for (int a = 0; a < dim; ++a) {
+    const auto slot = static_cast<std::size_t>(a);
+    coarsened[slot] = mc[a] != mf[a];
+    exact[slot] = !coarsened[slot] || mf[a] == 2 * mc[a];
+    if (coarsened[slot] && mc[a] != mf[a] / 2)
+      throw std::logic_error("a multigrid level must halve an axis (floor) or keep it");
+  }
   PetscInt xs[3] = {0, 0, 0}, xm[3] = {1, 1, 1};
   GF_PETSC(DMDAGetCorners(fine, &xs[0], &xs[1], &xs[2], &xm[0], &xm[1], &xm[2]));
   PetscInt fine_local = 0, coarse_local = 0;
@@ -95,10 +178,15 @@ Mat createCellInterpolation(DM coarse, DM fine, int dim, MultigridInterpolation 
         std::array<std::array<PetscInt, 2>, 3> index{};
         std::array<std::array<double, 2>, 3> weight{};
         for (int a = 0; a < 3; ++a) {
-          const PetscInt parent = a < dim ? fine_index[a] / 2 : 0;
+          const auto slot = static_cast<std::size_t>(a);
+          PetscInt parent = 0;
+          if (a < dim)
+            parent = coarsened[slot] ? std::min(fine_index[a] / 2, mc[a] - 1) : fine_index[a];
           index[a] = {parent, parent};
           weight[a] = {1.0, 0.0};
-          if (a >= dim || kind != MultigridInterpolation::Linear) continue;
+          if (a >= dim || kind != MultigridInterpolation::Linear || !coarsened[slot] ||
+              !exact[slot])
+            continue;
           PetscInt other = fine_index[a] % 2 == 0 ? parent - 1 : parent + 1;
           if (bc[a] == DM_BOUNDARY_PERIODIC)
             other = (other + mc[a]) % mc[a];
@@ -767,26 +855,14 @@ void PressurePoisson::configurePreconditioner() {
   switch (settings_.preconditioner) {
     case PressurePreconditioner::StructuredMultigrid:
     case PressurePreconditioner::GeometricMultigrid: {
-      PetscInt procs[3] = {1, 1, 1};
-      GF_PETSC(DMDAGetInfo(da_, nullptr, nullptr, nullptr, nullptr, &procs[0], &procs[1], &procs[2],
-                           nullptr, nullptr, nullptr, nullptr, nullptr, nullptr));
-      // Coarsen while every cell count halves exactly and each rank keeps a point per axis.
-      std::array<int, 3> n{grid_->cells(0), grid_->cells(1), grid_->cells(2)};
-      levels_ = 1;
-      for (;;) {
-        bool can_halve = true;
-        for (int a = 0; a < dim; ++a)
-          can_halve = can_halve && n[a] % 2 == 0 && n[a] / 2 >= std::max<int>(2, procs[a]);
-        if (!can_halve) break;
-        if (settings_.multigrid_levels > 0 && levels_ >= settings_.multigrid_levels) break;
-        for (int a = 0; a < dim; ++a) n[a] /= 2;
-        ++levels_;
-      }
+      const std::vector<MultigridLevelLayout> hierarchy =
+          multigridHierarchy(*grid_, da_, settings_.multigrid_levels,
+                             settings_.multigrid_coarse_cells, settings_.multigrid_odd_aggregation);
+      levels_ = static_cast<int>(hierarchy.size());
       if (levels_ == 1 && grid_->ranks() > 1) {
-        // No axis set halves (an odd cell count): PCMG would be a single level, i.e. a redundant
-        // LU of the whole matrix rebuilt at every step. Smoothed aggregation needs no halving
-        // grid (urea drainage, 467 x 50 on 2 ranks, 107 steps: 6.5 s wall with the one-level
-        // PCMG, 2.4 s with GAMG; bench/README.md).
+        // No level can be coarsened (an axis under 4 cells, or a rank's slab under 2): PCMG
+        // would be a single level, i.e. a redundant LU of the whole matrix rebuilt at every
+        // step. Smoothed aggregation needs no coarsenable grid.
         settings_.preconditioner = PressurePreconditioner::GAMG;
         levels_ = 0;
         GF_PETSC(PCSetType(pc, PCGAMG));
@@ -804,8 +880,9 @@ void PressurePoisson::configurePreconditioner() {
         GF_PETSC(PetscObjectReference(reinterpret_cast<PetscObject>(fine)));
         interpolations_.assign(static_cast<std::size_t>(levels_), nullptr);
         for (int level = levels_ - 1; level > 0; --level) {
-          DM coarse_dm = nullptr;
-          GF_PETSC(DMCoarsen(fine, MPI_COMM_NULL, &coarse_dm));  // Q0 type: M -> M / 2
+          // hierarchy[0] is the fine grid, PCMG's level levels_ − 1.
+          DM coarse_dm =
+              createCoarseDmda(*grid_, hierarchy[static_cast<std::size_t>(levels_ - level)]);
           Mat& interpolation = interpolations_[static_cast<std::size_t>(level)];
           interpolation =
               createCellInterpolation(coarse_dm, fine, dim, settings_.multigrid_interpolation);

@@ -66,12 +66,17 @@
 // -<prefix>pc_smg_coarse_cells N, -<prefix>pc_smg_red_black, -<prefix>pc_smg_odd_aggregation,
 // -<prefix>pc_smg_semi_coarsening, -<prefix>pc_mg_overcorrection. On several ranks (or a coarsest
 // grid too big for a banded factorisation) GeometricMultigrid is used instead (and on several
-// ranks GAMG where no axis set halves, an odd cell count, so that PCMG would be one level: a
+// ranks GAMG where not even one level can be coarsened, so that PCMG would be one level: a
 // redundant LU of the whole matrix at every step):
 // geometric multigrid (PCMG V-cycle) on the cell DMDA with
-//   piecewise-constant prolongation P (fine cell i <- coarse cell i/2; levels halve every axis,
-//     so their number is limited by the powers of 2 dividing every cell count: 320 x 100 -> 3
-//     levels, coarse 80 x 25), restriction P^T;
+//   piecewise-constant prolongation P (fine cell i <- coarse cell min(i/2, n_c − 1): aggregates
+//     of 2 cells per axis, the last one of an odd count taking 3, as in the structured V-cycle;
+//     every axis coarsens together while the grid has more than multigrid_coarse_cells cells,
+//     each axis keeps >= 2 cells and each rank >= 1 coarse cell per axis: 324 x 50 on 2 ranks ->
+//     162 x 25 -> 81 x 12 -> 40 x 6), restriction P^T. (Before odd aggregation the levels had
+//     to halve exactly: 324 x 50 stopped at 162 x 25 with a 4050-cell LU every step, and odd
+//     counts such as 393 x 50 fell back to GAMG; the saturated dam break to 0.4 s on 2 ranks
+//     went from 24.5 to 19.4 s wall, its pressure solves from 4.9 to 2.9 s);
 //   coarse operators P^T A P / 2 ("overcorrection": with piecewise-constant P this is the
 //     rediscretised operator with face-averaged beta; plain Galerkin halves the coarse
 //     correction and needs 25 instead of 15 iterations); any factor > 0 keeps the V-cycle SPD

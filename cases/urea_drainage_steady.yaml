@@ -1,22 +1,24 @@
 # Steady drainage from the porous zone of urea (dissertation §5.6, Fig 5.16): the transient case
-# (urea_drainage_transient.yaml: same channel, zones, material and boundaries) with the clear
-# water held at 0.35 m (porous.held_level: after every step the clear-water zone is reset to
-# 0.35 m; monitor held_volume is the water added) until steady. The exact discharge of the
-# steady state is Dupuit-Charny's q = K (h1^2 - h2^2) / (2 L) = 2.145e-4 m^2/s (h1 = 0.35 m,
-# h2 = 0, L = 2.43 m) for the Darcy flux n u of this model; the phreatic surface is written at
-# the profile times (profiles/phreatic_t*.csv) to compare with the Dupuit parabola. The
-# verification test (tests/integration/porous_validation.cpp, "dupuit") runs the same medium
-# without the empty zone, where nothing limits the time step but the seepage.
+# (urea_drainage_transient.yaml: same channel ending at the seepage face, zones, material,
+# boundaries and time step) with the clear water held at 0.35 m (porous.held_level: after every
+# step the clear-water zone is reset to 0.35 m; monitor held_volume is the water added) until
+# steady. The exact discharge of the steady state is Dupuit-Charny's
+# q = K (h1^2 - h2^2) / (2 L) = 2.145e-4 m^2/s (h1 = 0.35 m, h2 = 0, L = 2.43 m) for the Darcy
+# flux n u of this model: the rate of held_volume, or of -boundary_inflow, once steady. The
+# phreatic surface is written at the profile times (profiles/phreatic_t*.csv) to compare with
+# the Dupuit parabola (scripts/plot_drainage.py draws them). The verification test
+# (tests/integration/porous_validation.cpp, "dupuit") runs the same set-up on 2 cm cells.
 name: urea_drainage_steady
-description: "Urea drainage, reservoir held at 0.35 m (Pophet §5.6), 467 x 50 cells"
+description: "Urea drainage, reservoir held at 0.35 m (Pophet §5.6), 324 x 50 cells"
 grid:
   origin: [-3.24, 0.0]
-  extent: [4.67, 0.5]
-  cells: [467, 50]
+  extent: [3.24, 0.5]
+  cells: [324, 50]
 time:
   end: 3600
   cfl: 0.5
-  max_dt: 0.01
+  gravity_wave_cfl: 1.25
+  max_dt: 0.1
 materials:
   water: {density: 1000, viscosity: 1.0e-3}
   air: {density: 1.0, viscosity: 1.48e-5}
@@ -38,7 +40,7 @@ boundaries:
 output:
   fields: [gamma, velocity, pressure, porous_mask]
   field_interval: 300
-  monitors: [volume, held_volume, residual_height, linear_iterations]
+  monitors: [volume, held_volume, boundary_inflow, residual_height, linear_iterations]
   monitor_interval: 10
   profile_times: [600, 1200, 1800, 2400, 3000, 3600]
   checkpoint_interval: 600

@@ -109,6 +109,24 @@ TEST(CaseParser, GravityWaveCfl) {
   EXPECT_EQ(errorFor(kMinimal2d + "  gravity_wave_cfl: 0\n").key(), "time.gravity_wave_cfl");
 }
 
+TEST(CaseParser, PressureSplittingDefault) {
+  const std::string two_phase = kMinimal2d + "solver: {type: two_phase}\n";
+  const std::string water =
+      "materials: {water: {density: 1000, viscosity: 1e-3}, air: {density: 1}}\n";
+  const std::string sand =
+      "materials: {sand: {model: constant_friction, density: 1500, friction_angle_deg: 30}, "
+      "air: {density: 1}}\nphysics: {heavy_material: sand}\n";
+  EXPECT_EQ(parseCase(two_phase + water + "physics: {heavy_material: water}\n", "w.yaml")
+                .solver.pressure_splitting,
+            "standard");
+  EXPECT_EQ(parseCase(two_phase + sand, "s.yaml").solver.pressure_splitting, "projected");
+  EXPECT_EQ(
+      parseCase(kMinimal2d + "solver: {type: two_phase, pressure_splitting: standard}\n" + sand,
+                "s.yaml")
+          .solver.pressure_splitting,
+      "standard");
+}
+
 TEST(CaseParser, DamBreak3dFile) {
   const CaseConfig c = loadCase(kDataDir + "/good/dam_break_3d.yaml");
   EXPECT_EQ(c.grid.dimension, 3);

@@ -101,7 +101,10 @@ struct SolverConfig {
   // two_phase: "standard" adds gravity after the viscous step and solves for pⁿ⁺¹; "incremental"
   // puts Δt (g − ∇pⁿ/ρ) into the predictor and solves for the increment, so a deposit below its
   // yield stress (or held by a Coulomb bed) is held exactly, at the price of the explicit
-  // transposed viscous stress, which that predictor cannot feed (solvers/two_phase_ns.hpp).
+  // transposed viscous stress, which that predictor cannot feed; "projected" adds g Δt and
+  // projects before the viscous step (solenoidal, transposed stress kept), then solves for the
+  // increment (solvers/two_phase_ns.hpp). The parser's default is projected for a non-Newtonian
+  // heavy phase without porous media, standard otherwise.
   std::string pressure_splitting = "standard";
 };
 

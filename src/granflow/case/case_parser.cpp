@@ -634,7 +634,7 @@ void readAdvectionSolver(const Map& map, int dimension, SolverConfig& solver) {
 
 constexpr std::string_view kMomentumAdvection[] = {"consistent", "velocity"};
 
-constexpr std::string_view kPressureSplitting[] = {"standard", "incremental"};
+constexpr std::string_view kPressureSplitting[] = {"standard", "incremental", "projected"};
 
 void readTwoPhaseSolver(const Map& map, int, SolverConfig& solver) {
   if (auto scheme = map.find("momentum_advection"))
@@ -791,6 +791,13 @@ CaseConfig parseDocument(const YAML::Node& root, const std::string& file) {
   if (auto solver = top.find("solver")) {
     config.solver = parseSolver(*solver, config.grid.dimension);
     checkSolverMaterials(*solver, config);
+    // Default splitting: projected for a non-Newtonian heavy phase (a yield stress must meet
+    // the weight in the same step, and the result must not depend on Δt), standard otherwise
+    // (one pressure solve per step) and with porous media (their drag belongs to one projection).
+    const auto heavy = config.materials.find(config.physics.heavy_material);
+    if (!Map(*solver).has("pressure_splitting") && heavy != config.materials.end() &&
+        heavy->second.model != "newtonian" && !top.has("porous"))
+      config.solver.pressure_splitting = "projected";
   }
   config.solver_options = parseSolverOptions(section(top, "solver_options"));
   if (auto gate = top.find("gate")) config.gate = parseGate(*gate, config.grid, config.solver);

@@ -89,6 +89,11 @@ PorousConfig parsePorous(const Value& v, const CaseConfig& config) {
   if (config.solver.type != "two_phase")
     regions->fail("porous media need solver type two_phase (solver.type is '" + config.solver.type +
                   "')");
+  // The projected splitting projects twice per step; the implicit drag belongs to one.
+  if (config.solver.pressure_splitting == "projected")
+    regions->fail(
+        "porous media need solver.pressure_splitting standard or incremental (it is "
+        "'projected')");
   for (const Value& item : toList(*regions)) porous.regions.push_back(parseMedium(item, config));
   return porous;
 }

@@ -58,6 +58,7 @@ TwoPhaseSolver::TwoPhaseSolver(const CaseConfig& config, FieldSet& fields,
   }
   divergence_ = std::make_unique<Field>(grid_, Location::cell(), "divergence");
   incremental_ = config.solver.pressure_splitting == "incremental";
+  projected_ = config.solver.pressure_splitting == "projected";
   pressure_increment_ = std::make_unique<Field>(grid_, Location::cell(), "pressure_increment");
   // The atmosphere beyond open sides: the light phase at rest, p = 0 at the top of the domain.
   atmosphere_.reference[static_cast<std::size_t>(grid_.verticalAxis())] =
@@ -407,6 +408,20 @@ void TwoPhaseSolver::advanceMomentum(const StepContext& context) {
     for (int a = 0; a < dim; ++a) u[static_cast<std::size_t>(a)] = &velocity(a);
     projectVelocity(beta, fields_.get("pressure"), u, boundaries_.sides, atmosphere_);
     for (int a = 0; a < dim; ++a) enforceWallNormalVelocity(velocity(a), a, boundaries_);
+  } else if (projected_) {
+    // Projected predictor: g Δt, then a full projection, so that the implicit viscous step acts
+    // on a solenoidal velocity (the explicit transposed stress stays) that already carries the
+    // weight no pressure balances: a heap below its yield stress meets it in the same step, as
+    // with incremental. The projection after the viscous step then solves for the increment.
+    for (int a = 0; a < dim; ++a) {
+      const double g = gravity_[static_cast<std::size_t>(a)];
+      if (g == 0.0) continue;
+      auto u = velocity(a).writeOwned();
+      forEach(velocity(a).owned(), [&](int i, int j, int k) { u(i, j, k) += context.dt * g; });
+      enforceWallNormalVelocity(velocity(a), a, boundaries_);
+    }
+    applyBlockedFaces();
+    predictor_pressure_iterations_ = solveProjection(context.dt, false);
   }
   for (int a = 0; a < dim; ++a) {
     const Field* source = momentum_source_[static_cast<std::size_t>(a)];
@@ -421,7 +436,7 @@ void TwoPhaseSolver::advanceMomentum(const StepContext& context) {
   if (phases_.heavy_rheology || phases_.eta_heavy > 0.0 || phases_.eta_light > 0.0)
     applyViscosity(context.dt);
   if (config_.gate) applyGateDrag(context.dt);
-  if (incremental_) {
+  if (gravityBeforeViscous()) {
     applyBlockedFaces();
     return;
   }
@@ -638,7 +653,7 @@ void TwoPhaseSolver::updateWallFriction(double dt) {
         };
         const double sigma = 0.5 * (wallPressure(left) + wallPressure(right));
         const double floor = phases_.regularisation.strain_rate_floor;
-        if (!incremental_) {
+        if (!gravityBeforeViscous()) {
           // Gravity is added after the viscous step, so a block that the wall holds ends every
           // step with uⁿ = g_a Δt exactly: that kick is not slip (the wall must see 0 and stay
           // no-slip). A sliding block (uⁿ well away from the kick) uses uⁿ itself.
@@ -669,23 +684,28 @@ void TwoPhaseSolver::updateWallFriction(double dt) {
 }
 
 void TwoPhaseSolver::project(const StepContext& context) {
+  const int iterations = solveProjection(context.dt, incremental_ || projected_);
+  last_pressure_iterations_ = iterations + (projected_ ? predictor_pressure_iterations_ : 0);
+}
+
+int TwoPhaseSolver::solveProjection(double dt, bool increment) {
   const int dim = grid_.dimension();
   std::array<const Field*, 3> beta{nullptr, nullptr, nullptr};
   std::array<Field*, 3> u{nullptr, nullptr, nullptr};
   std::array<const Field*, 3> u_read{nullptr, nullptr, nullptr};
-  updateProjectionCoefficients(context.dt);
+  updateProjectionCoefficients(dt);
   for (int a = 0; a < dim; ++a) {
     const auto slot = static_cast<std::size_t>(a);
     beta[slot] = beta_[slot].get();
     u[slot] = &velocity(a);
     u_read[slot] = &velocity(a);
   }
-  if (porous_) applyPorousDrag(context.dt);
+  if (porous_) applyPorousDrag(dt);
   refreshVelocityGhosts();
   // The incremental splitting solves for δp, which is 0 beyond open sides (pⁿ already holds the
   // atmosphere's value there).
   const AtmosphericPressure no_increment;
-  const AtmosphericPressure& outside = incremental_ ? no_increment : atmosphere_;
+  const AtmosphericPressure& outside = increment ? no_increment : atmosphere_;
   if (porous_) {
     // Wang et al.: ∇·(n_f β ∇p) = ∇·(n_f u*), then u = u* − β ∇p (solvers/porous_medium.hpp).
     faceDivergence(grid_, porous_->weightedFlux(u_read), *divergence_);
@@ -694,7 +714,7 @@ void TwoPhaseSolver::project(const StepContext& context) {
       auto div = divergence_->writeOwned();
       auto change = porosity_change_->readOwned();
       forEach(grid_.ownedCells(),
-              [&](int i, int j, int k) { div(i, j, k) += change(i, j, k) / context.dt; });
+              [&](int i, int j, int k) { div(i, j, k) += change(i, j, k) / dt; });
     }
     pressure_solver_->assemble(porous_->weightedCoefficient(beta), outside);
   } else {
@@ -702,16 +722,18 @@ void TwoPhaseSolver::project(const StepContext& context) {
     pressure_solver_->assemble(beta, outside);
   }
   Field& pressure = fields_.get("pressure");
-  if (incremental_) {
+  int iterations = 0;
+  if (increment) {
     GF_PETSC(VecSet(pressure_increment_->global(), 0.0));
-    last_pressure_iterations_ = pressure_solver_->solve(*divergence_, *pressure_increment_);
+    iterations = pressure_solver_->solve(*divergence_, *pressure_increment_);
     projectVelocity(beta, *pressure_increment_, u, boundaries_.sides);  // δp = 0 outside
     GF_PETSC(VecAXPY(pressure.global(), 1.0, pressure_increment_->global()));
   } else {
-    last_pressure_iterations_ = pressure_solver_->solve(*divergence_, pressure);
+    iterations = pressure_solver_->solve(*divergence_, pressure);
     projectVelocity(beta, pressure, u, boundaries_.sides, atmosphere_);
   }
   refreshVelocityGhosts();
+  return iterations;
 }
 
 std::vector<std::string> TwoPhaseSolver::outputFields() const {

@@ -25,11 +25,17 @@
 // step (implicit part only: the explicit transposed stress would need a solenoidal u*) and solves
 // the projection for δp = pⁿ⁺¹ − pⁿ: weight that no pressure balances meets the wall and yield
 // stresses in the same step (a heap or a Coulomb-held layer at rest stays exactly at rest).
+// solver.pressure_splitting: projected (the default for a non-Newtonian heavy phase) adds g Δt to
+// u* and projects it (a full solve for p) before the viscous step, which so acts on a solenoidal
+// u* that carries the weight, transposed stress included; the projection stage then solves for
+// δp. Weight and yield stress meet in the same step as with incremental, and the granular
+// results converge in Δt (docs/case-format.md, solver).
 // Δt: Σ_d |u_d| Δt / h_d ≤ CFL (the split-VOF bound; in a porous medium also with the
-// porosity-weighted Courant numbers n_f |u_d| Δt / (n_c h_d)) and Δt ≤ CFL √(h / |g|) while the
-// flow is at rest. Boundaries: no-slip, free-slip, open atmosphere (air may enter or leave; p
-// there is that of the light phase at rest, ρ_light g·(x − x_top), 0 at the top of the domain,
-// so that still air at an open vertical side stays still).
+// porosity-weighted Courant numbers n_f |u_d| Δt / (n_c h_d)) and Δt ≤ C_g √(h / |g|)
+// (time.gravity_wave_cfl, default CFL: the grid's shortest gravity wave). Boundaries: no-slip,
+// free-slip, open atmosphere (air may enter or leave; p there is that of the light phase at rest,
+// ρ_light g·(x − x_top), 0 at the top of the domain, so that still air at an open vertical side
+// stays still).
 
 #include <array>
 #include <memory>
@@ -132,11 +138,17 @@ class TwoPhaseSolver : public Solver {
   FaceFields face_density_, old_face_density_, mass_divergence_, beta_, advection_, blocked_;
   FaceFields transport_divergence_;  // porous media only: D of the momentum advection
   std::unique_ptr<Field> divergence_, pressure_increment_;
-  bool incremental_ = false;        // solver.pressure_splitting: incremental
+  bool incremental_ = false;  // solver.pressure_splitting: incremental
+  bool projected_ = false;    // solver.pressure_splitting: projected
+  // incremental and projected add g Δt before the viscous step (standard: after it).
+  bool gravityBeforeViscous() const { return incremental_ || projected_; }
+  // The projection: ∇·(β ∇p) = ∇·u*, u = u* − β ∇p, for p itself or (increment) for pⁿ⁺¹ − p.
+  int solveProjection(double dt, bool increment);
   AtmosphericPressure atmosphere_;  // p beyond open sides: hydrostatic in the light phase
   std::unique_ptr<PressurePoisson> pressure_solver_;
   std::unique_ptr<ViscousDiffusion> viscous_solver_;
   int last_pressure_iterations_ = 0, last_viscous_iterations_ = 0;
+  int predictor_pressure_iterations_ = 0;  // projected: the predictor's projection this step
   // Water-volume balance since the start of the run: volume in through the domain boundary
   // (the VOF fluxes of its faces) and added by the clipping of γ to [0, 1], in m³ (m² in 2-D).
   double boundary_inflow_ = 0.0, clipped_volume_ = 0.0;

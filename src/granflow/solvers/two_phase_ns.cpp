@@ -413,13 +413,7 @@ void TwoPhaseSolver::advanceMomentum(const StepContext& context) {
     // on a solenoidal velocity (the explicit transposed stress stays) that already carries the
     // weight no pressure balances: a heap below its yield stress meets it in the same step, as
     // with incremental. The projection after the viscous step then solves for the increment.
-    for (int a = 0; a < dim; ++a) {
-      const double g = gravity_[static_cast<std::size_t>(a)];
-      if (g == 0.0) continue;
-      auto u = velocity(a).writeOwned();
-      forEach(velocity(a).owned(), [&](int i, int j, int k) { u(i, j, k) += context.dt * g; });
-      enforceWallNormalVelocity(velocity(a), a, boundaries_);
-    }
+    addGravity(context.dt);
     applyBlockedFaces();
     predictor_pressure_iterations_ = solveProjection(context.dt, false);
   }
@@ -446,14 +440,18 @@ void TwoPhaseSolver::advanceMomentum(const StepContext& context) {
   // granular viscosity cap. The price: weight that no pressure balances, along a slope, reaches
   // the viscous stresses one step late, so a deposit at rest on a slope keeps the velocity
   // g sin θ Δt at the end of each step: a creep of order Δt.)
-  for (int a = 0; a < dim; ++a) {
+  addGravity(context.dt);
+  applyBlockedFaces();
+}
+
+void TwoPhaseSolver::addGravity(double dt) {
+  for (int a = 0; a < grid_.dimension(); ++a) {
     const double g = gravity_[static_cast<std::size_t>(a)];
     if (g == 0.0) continue;
     auto u = velocity(a).writeOwned();
-    forEach(velocity(a).owned(), [&](int i, int j, int k) { u(i, j, k) += context.dt * g; });
+    forEach(velocity(a).owned(), [&](int i, int j, int k) { u(i, j, k) += dt * g; });
     enforceWallNormalVelocity(velocity(a), a, boundaries_);
   }
-  applyBlockedFaces();
 }
 
 void TwoPhaseSolver::updateProjectionCoefficients(double dt) {

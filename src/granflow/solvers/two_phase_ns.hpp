@@ -144,6 +144,7 @@ class TwoPhaseSolver : public Solver {
   bool gravityBeforeViscous() const { return incremental_ || projected_; }
   // The projection: ∇·(β ∇p) = ∇·u*, u = u* − β ∇p, for p itself or (increment) for pⁿ⁺¹ − p.
   int solveProjection(double dt, bool increment);
+  void addGravity(double dt);       // u += g Δt on every face, wall-normal components kept 0
   AtmosphericPressure atmosphere_;  // p beyond open sides: hydrostatic in the light phase
   std::unique_ptr<PressurePoisson> pressure_solver_;
   std::unique_ptr<ViscousDiffusion> viscous_solver_;

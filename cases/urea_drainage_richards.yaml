@@ -3,8 +3,9 @@
 # parameters of Table 5.2, no flow through the bed and the top. The gate (x = 0) is removed at
 # t = 0: the downstream side is a dynamic seepage face with no tail water. The upstream side
 # faces the clear-water zone: below the reservoir level h = level - z, above it a seepage face.
-# The level series is a PLACEHOLDER (see the header of the CSV) until the porous Navier-Stokes
-# run provides one. Phreatic surfaces at 1, 10, 20, 40 min; saturation along x = -1 m.
+# The level series is that of the porous Navier-Stokes run (cases/urea_drainage_transient.yaml,
+# see the header of the CSV), as the dissertation drives this model with the reservoir level of
+# its Fig. 5.11. Phreatic surfaces at 1, 10, 20, 40 min; saturation along x = -1 m.
 name: urea_drainage_richards
 description: "Urea transient drainage, Richards (suGWFoam setup of §5.5), 243 x 40 cells"
 grid:
@@ -29,7 +30,7 @@ richards:
       specific_storage: 0.0
   initial: {total_head: 0.4}           # saturated to the top, at rest
   boundaries:
-    x_min: {type: seepage, level_file: data/urea_reservoir_level_placeholder.csv}
+    x_min: {type: seepage, level_file: data/urea_reservoir_level_ns.csv}
     x_max: seepage
     z_min: no_flow
     z_max: no_flow

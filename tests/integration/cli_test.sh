@@ -233,11 +233,13 @@ granular_sensitivity)
   ;;
 rebillout_slopes)
   # Rebillout et al. deposits (issue 4): PET, constant friction mu = 0.56, gate at 9 m/s, full
-  # reservoir, H0 = 0.2, 0.3, 0.4 m. Asserted: the volume to 1e-10. Printed, not asserted, as the
-  # issue's targets are missed: the upstream deposit slope (least-squares line through the final
-  # gamma = 0.5 profile where 0.2 H0 < h < 0.8 H0) against atan(0.56) = 29.25 +- 4 deg (21.3 deg
-  # at H0 = 0.2 m, 22.3 deg at 0.4 m), how far the front still moved over the last 0.5 s (2.3 %
-  # at H0 = 0.2 m) and the end/peak kinetic energy (target 1e-3; 3.5e-3 at H0 = 0.2 m).
+  # reservoir, H0 = 0.2, 0.3, 0.4 m, the default (projected) pressure splitting. Asserted: the
+  # volume to 1e-10 and that the flow has come to rest, the end/peak kinetic energy <= 1e-3
+  # (2.2e-4, 2.3e-4, 2.7e-4; the standard splitting's 3.5e-3 at H0 = 0.2 m missed it). Printed,
+  # not asserted, as the issue's target is missed: the upstream deposit slope (least-squares line
+  # through the final gamma = 0.5 profile where 0.2 H0 < h < 0.8 H0) against atan(0.56) =
+  # 29.25 +- 4 deg (23.4, 23.2, 23.2 deg; standard: 21.3 and 22.3 deg at H0 = 0.2 and 0.4 m), and
+  # how far the front still moved over the last 0.5 s (0.12 %, 0.03 %, 0.03 %).
   for h0 in 2 3 4; do
     expect_code 0 "$granflow" run "$source_dir/cases/rebillout_h0${h0}_gate9.yaml" --output "h0$h0"
     awk -F, -v h0="0.$h0" 'NR > 2 && $2 > 0.2 * h0 && $2 < 0.8 * h0 {
@@ -249,8 +251,8 @@ rebillout_slopes)
       NR == 2 { v0 = $vc } { d = ($vc - v0) / v0; if (d < 0) d = -d; if (d > dv) dv = d; if ($kc > peak) peak = $kc; last = $kc
         if ($1 <= 1.0) f1 = $fc; f2 = $fc }
       END { moved = (f2 - f1) / f2; if (moved < 0) moved = -moved
-        printf "volume change %.2g (<= 1e-10); not asserted: front moved %.2g over the last 0.5 s, end/peak kinetic energy %.2g\n", dv, moved, last / peak
-        exit !(dv <= 1e-10) }' "h0$h0/monitors.csv" || fail "H0 = 0.$h0 m: volume not conserved"
+        printf "volume change %.2g (<= 1e-10); end/peak kinetic energy %.2g (<= 1e-3); not asserted: front moved %.2g over the last 0.5 s\n", dv, last / peak, moved
+        exit !(dv <= 1e-10 && last <= 1e-3 * peak) }' "h0$h0/monitors.csv" || fail "H0 = 0.$h0 m: volume not conserved or not at rest"
   done
   ;;
 *)

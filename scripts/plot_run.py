@@ -15,17 +15,12 @@ import csv
 import glob
 import os
 import re
-import sys
 
 import matplotlib
 
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
-
-
-def fail(message):
-    print(f"plot_run.py: error: {message}", file=sys.stderr)
-    sys.exit(2)
+from plot_common import fail, read_xy  # noqa: E402
 
 
 def read_profiles(run):
@@ -35,14 +30,7 @@ def read_profiles(run):
         match = re.search(r"profile_t([0-9.eE+-]+)\.csv$", path)
         if not match:
             continue
-        xs, hs = [], []
-        with open(path) as f:
-            for line in f:
-                if line.startswith("#") or line.startswith("x"):
-                    continue
-                x, h = line.strip().split(",")[:2]
-                xs.append(float(x))
-                hs.append(float(h))
+        xs, hs = read_xy(path)
         profiles.append((float(match.group(1)), xs, hs))
     return sorted(profiles)
 

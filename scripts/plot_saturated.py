@@ -19,29 +19,12 @@ import csv
 import glob
 import os
 import re
-import sys
 
 import matplotlib
 
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
-
-
-def fail(message):
-    print(f"plot_saturated.py: error: {message}", file=sys.stderr)
-    sys.exit(2)
-
-
-def read_xy(path):
-    xs, ys = [], []
-    with open(path) as f:
-        for line in f:
-            if line.startswith("#") or line.startswith("x"):
-                continue
-            x, y = line.strip().split(",")[:2]
-            xs.append(float(x))
-            ys.append(float(y))
-    return xs, ys
+from plot_common import fail, read_xy  # noqa: E402
 
 
 def profile_times(run):

@@ -290,14 +290,14 @@ VolumeBalances runWithBalances(Simulation& sim) {
 }
 
 void conservation() {
-  Simulation sim(PETSC_COMM_WORLD, parseCase(damBreakCase("conservation", 35.0, 0.5, 0.3), "c"),
+  Simulation sim(PETSC_COMM_WORLD, parseCase(damBreakCase("conservation", 35.0, 0.5, 0.4), "c"),
                  scratchRun("gf_conservation"));
   const VolumeBalances b = runWithBalances(sim);
   const double front = frontPosition(sim.fields().get("gamma"));
-  // That the balances below are of a flow: the mixture left the reservoir (ten cells past the
-  // gate; 0.180 m with the projected splitting, the default for the mixture).
-  expect(front > 0.1, format("conservation: the mixture ran out to %.3f m by %.2f s (> 0.1 m)",
-                             front, sim.time()));
+  // That the balances below are of a flow: the mixture left the reservoir (0.4 s: the projected
+  // splitting, the mixture's default, reaches 0.2 m after about 0.33 s).
+  expect(front > 0.2,
+         format("conservation: the mixture ran out to %.3f m by %.2f s", front, sim.time()));
   const double mixture_error = std::abs(b.mixture - b.mixture0) / b.mixture0;
   expect(mixture_error <= 1e-10,
          format("conservation: mixture (grain) volume %.12g -> %.12g m^2 (relative %.1e <= 1e-10)",

@@ -5,6 +5,7 @@ include(GoogleTest)
 file(GLOB GRANFLOW_UNIT_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/unit/*.cpp)
 add_executable(unit_tests ${GRANFLOW_UNIT_TESTS} test_main.cpp)
 target_link_libraries(unit_tests PRIVATE granflow granflow_warnings GTest::gtest)
+target_include_directories(unit_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(unit_tests PRIVATE
   GRANFLOW_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
   GRANFLOW_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data")

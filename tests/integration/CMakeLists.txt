@@ -6,10 +6,21 @@ set(GRANFLOW_MPI_ENV
 
 add_executable(grid_ghosts grid_ghosts.cpp)
 target_link_libraries(grid_ghosts PRIVATE granflow granflow_warnings)
+target_include_directories(grid_ghosts PRIVATE ${CMAKE_SOURCE_DIR}/tests)
 foreach(ranks 1 2 4)
   add_test(NAME grid_ghosts_np${ranks}
            COMMAND ${MPIEXEC_EXECUTABLE} --oversubscribe -np ${ranks} $<TARGET_FILE:grid_ghosts>)
   set_tests_properties(grid_ghosts_np${ranks} PROPERTIES LABELS "mpi" ENVIRONMENT "${GRANFLOW_MPI_ENV}"
+                       TIMEOUT 120)
+endforeach()
+
+add_executable(pressure_ranks pressure_ranks.cpp)
+target_link_libraries(pressure_ranks PRIVATE granflow granflow_warnings)
+target_include_directories(pressure_ranks PRIVATE ${CMAKE_SOURCE_DIR}/tests)
+foreach(ranks 1 2 3 4)
+  add_test(NAME pressure_ranks_np${ranks}
+           COMMAND ${MPIEXEC_EXECUTABLE} --oversubscribe -np ${ranks} $<TARGET_FILE:pressure_ranks>)
+  set_tests_properties(pressure_ranks_np${ranks} PROPERTIES LABELS "mpi" ENVIRONMENT "${GRANFLOW_MPI_ENV}"
                        TIMEOUT 120)
 endforeach()
 

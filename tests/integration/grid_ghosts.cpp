@@ -13,22 +13,14 @@
 #include "granflow/grid/boundary_ghosts.hpp"
 #include "granflow/grid/field.hpp"
 #include "granflow/util/petsc_error.hpp"
+#include "support/collective_checks.hpp"
 
 using namespace granflow;
 
 namespace {
 
-int g_passed = 0, g_failed = 0;
-
 void expect(bool ok, const std::string& what, const Grid& grid) {
-  int local_bad = ok ? 0 : 1, bad = 0;
-  MPI_Allreduce(&local_bad, &bad, 1, MPI_INT, MPI_MAX, grid.comm());
-  if (bad) {
-    ++g_failed;
-    if (!ok) std::fprintf(stderr, "rank %d: FAILED %s\n", grid.rank(), what.c_str());
-  } else {
-    ++g_passed;
-  }
+  test_support::expectOnAllRanks(ok, what, grid.comm());
 }
 
 double code(int i, int j, int k) {
@@ -102,8 +94,9 @@ int main(int argc, char** argv) {
     MPI_Comm_rank(PETSC_COMM_WORLD, &rank);
     MPI_Comm_size(PETSC_COMM_WORLD, &size);
     if (rank == 0)
-      std::printf("grid_ghosts on %d rank(s): %d passed, %d failed\n", size, g_passed, g_failed);
-    status = g_failed == 0 ? 0 : 1;
+      std::printf("grid_ghosts on %d rank(s): %d passed, %d failed\n", size,
+                  test_support::tally().passed, test_support::tally().failed);
+    status = test_support::tally().failed == 0 ? 0 : 1;
   } catch (const std::exception& error) {
     std::fprintf(stderr, "grid_ghosts: %s\n", error.what());
     status = 1;

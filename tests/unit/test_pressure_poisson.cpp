@@ -8,13 +8,13 @@
 #include <petscsys.h>
 
 #include <cmath>
-#include <cstdint>
 #include <cstdio>
 #include <memory>
 
 #include "granflow/numerics/pressure_poisson.hpp"
 #include "granflow/numerics/projection.hpp"
 #include "granflow/util/petsc_error.hpp"
+#include "support/hashed.hpp"
 
 namespace granflow {
 namespace {
@@ -38,15 +38,7 @@ std::array<BoundaryKind, 6> walls(bool open_top) {
 
 // A reproducible number in [-1, 1] from global indices: the same on any decomposition.
 double hashed(int i, int j, int salt) {
-  std::uint64_t x = static_cast<std::uint64_t>(i) * 0x9E3779B97F4A7C15ull ^
-                    static_cast<std::uint64_t>(j) * 0xC2B2AE3D27D4EB4Full ^
-                    static_cast<std::uint64_t>(salt) * 0x165667B19E3779F9ull;
-  x ^= x >> 31;
-  x *= 0xBF58476D1CE4E5B9ull;
-  x ^= x >> 27;
-  x *= 0x94D049BB133111EBull;
-  x ^= x >> 31;
-  return static_cast<double>(x >> 11) / static_cast<double>(1ull << 52) * 2.0 - 1.0;
+  return test_support::hashed(i, j, 0, salt);
 }
 
 template <typename F>

@@ -45,9 +45,10 @@
 //   moving 1000:1 jump), GAMG 45.) In the water dam break (-log_view) the pressure KSPSolve went
 //   from ~23 to ~10 ms per step (wall, busy machine; 12.1 -> 8.9 CG iterations per step).
 //
-// StructuredMultigrid (the default on one rank; PressurePoisson::usesStructuredMultigrid()) is a
-// PCSHELL V-cycle written on the cell arrays (5-/7-point coefficients per cell), the same kind of
-// multigrid as the PCMG one below but a few plain array sweeps per level:
+// StructuredMultigrid (the default on one rank; PressurePoisson::usesStructuredMultigrid(),
+// numerics/structured_multigrid.hpp) is a PCSHELL V-cycle written on the cell arrays (5-/7-point
+// coefficients per cell), the same kind of multigrid as the PCMG one below but a few plain array
+// sweeps per level:
 //   piecewise-constant P with aggregates of 2 cells per coarsened axis, the last one of an odd
 //     count taking 3 (25 -> 12), so the grid coarsens to a tiny one: 320 x 100 -> 160 x 50 ->
 //     80 x 25 -> 40 x 12 -> 20 x 6 (coarsen while > multigrid_coarse_cells = 256 cells; an axis
@@ -64,11 +65,17 @@
 //     drops its unknown).
 // Options: -<prefix>pc_smg false (use PCMG instead), -<prefix>pc_smg_smooths N,
 // -<prefix>pc_smg_coarse_cells N, -<prefix>pc_smg_red_black, -<prefix>pc_smg_odd_aggregation,
-// -<prefix>pc_smg_semi_coarsening, -<prefix>pc_mg_overcorrection. On several ranks (or a coarsest
-// grid too big for a banded factorisation) GeometricMultigrid is used instead (and on several
-// ranks GAMG where not even one level can be coarsened, so that PCMG would be one level: a
-// redundant LU of the whole matrix at every step):
-// geometric multigrid (PCMG V-cycle) on the cell DMDA with
+// -<prefix>pc_smg_semi_coarsening, -<prefix>pc_mg_overcorrection.
+// On several ranks the default is DistributedMultigrid (numerics/distributed_multigrid.hpp;
+// usesDistributedMultigrid()): the same red-black V-cycle on each rank's block with a ghost
+// exchange after each colour, rank-local aggregation, and the level that has at most
+// multigrid_gather_cells (4096, -<prefix>pc_smg_gather_cells) cells gathered to every rank, where
+// the serial V-cycle finishes redundantly. Urea drainage (324 x 50) on 2 ranks: see
+// bench/README.md. With lexicographic smoothing asked for, a periodic axis of odd count, or a
+// coarsest grid too big for a banded factorisation, GeometricMultigrid is used instead (and on
+// several ranks GAMG where not even one level can be coarsened, so that PCMG would be one level: a
+// redundant LU of the whole matrix at every step): geometric multigrid (PCMG V-cycle) on the cell
+// DMDA with
 //   piecewise-constant prolongation P (fine cell i <- coarse cell min(i/2, n_c − 1): aggregates
 //     of 2 cells per axis, the last one of an odd count taking 3, as in the structured V-cycle;
 //     every axis coarsens together while the grid has more than multigrid_coarse_cells cells,
@@ -109,7 +116,8 @@
 namespace granflow {
 
 enum class PressurePreconditioner {
-  StructuredMultigrid,  // our own V-cycle on the cell arrays, one rank (default; PCMG on more)
+  StructuredMultigrid,  // our own V-cycle on the cell arrays (default; distributed on several
+                        // ranks)
   GeometricMultigrid,   // PCMG on the cell DMDA
   BoomerAMG,            // hypre BoomerAMG (HMIS coarsening, ext+i interpolation, P_max 4)
   GAMG,                 // PETSc smoothed aggregation
@@ -138,12 +146,14 @@ struct PressureSolverSettings {
   // -<prefix>pc_smg_semi_coarsening, -<prefix>pc_smg_red_black):
   int multigrid_smoothing_steps = 2;      // Gauss-Seidel sweeps before and after the correction
   int multigrid_coarse_cells = 256;       // coarsen while the grid has more cells than this
+  int multigrid_gather_cells = 4096;      // several ranks: gather a level this small to each
   bool multigrid_semi_coarsening = true;  // coarsen the axes that can be (false: all or none)
   bool multigrid_odd_aggregation = true;  // odd counts coarsen too (last aggregate of 3 cells)
   bool multigrid_red_black = true;        // red-black (false: lexicographic) Gauss-Seidel
 };
 
-struct StructuredMultigrid;  // pressure_poisson.cpp
+struct StructuredMultigrid;  // structured_multigrid.hpp
+class DistributedMultigrid;  // distributed_multigrid.hpp
 
 class PressurePoisson {
  public:
@@ -172,6 +182,7 @@ class PressurePoisson {
   bool hasNullSpace() const { return null_space_ != nullptr; }
   int multigridLevels() const { return levels_; }  // 0 unless a default multigrid is in use
   bool usesStructuredMultigrid() const { return structured_ != nullptr; }
+  bool usesDistributedMultigrid() const { return distributed_ != nullptr; }
   KSP ksp() const { return ksp_; }
   Mat matrix() const { return matrix_; }
 
@@ -192,7 +203,8 @@ class PressurePoisson {
   MatNullSpace null_space_ = nullptr;
   int levels_ = 0;
   bool manages_multigrid_ = false;
-  std::unique_ptr<StructuredMultigrid> structured_;  // StructuredMultigrid: levels and arrays
+  std::unique_ptr<StructuredMultigrid> structured_;    // StructuredMultigrid: levels and arrays
+  std::unique_ptr<DistributedMultigrid> distributed_;  // ... on several ranks
   std::vector<PetscInt> row_offsets_;  // serial AIJ fast path: value offsets, 1 + 2 dim per row
   PetscInt value_count_ = 0;           // ... and the number of stored values
   double overcorrection_ = 1.0;

@@ -1,0 +1,211 @@
+// MPI test of the pressure Poisson preconditioners on several ranks (numerics/
+// distributed_multigrid.hpp): for 2-D and 3-D systems with a 1000:1 coefficient jump, open and
+// closed (null space), periodic axes, and a level gathered early or late (-<prefix>
+// pc_smg_gather_cells), the default solver
+//   - uses the distributed structured multigrid on several ranks (the serial one on one),
+//   - gives the PCMG preconditioner's solution to 1e-7 relative,
+//   - converges in fewer iterations than a bound set from the serial V-cycle's count,
+//   - leaves a divergence-free velocity after the projection (1e-9 of the initial one),
+//   - is a symmetric positive preconditioner: |<Bx, y> - <x, By>| <= 1e-12 |Bx| |y| and
+//     <Bx, x> > 0 for random x, y (what CG needs; a wrong ghost exchange breaks it).
+// An odd periodic axis (no red-black colouring) falls back to PCMG and still projects.
+// Run under mpirun with 1, 2, 3 and 4 ranks. Prints "N passed, M failed"; non-zero exit on any
+// failure.
+
+#include <petscsys.h>
+
+#include <cmath>
+#include <cstdio>
+#include <string>
+
+#include "granflow/grid/field.hpp"
+#include "granflow/numerics/pressure_poisson.hpp"
+#include "granflow/numerics/projection.hpp"
+#include "granflow/util/petsc_error.hpp"
+#include "support/collective_checks.hpp"
+#include "support/hashed.hpp"
+
+using namespace granflow;
+
+namespace {
+
+void expect(bool ok, const std::string& what, const Grid& grid) {
+  test_support::expectOnAllRanks(ok, what, grid.comm());
+}
+
+using test_support::hashed;
+
+template <typename F>
+void setOwned(Field& field, F&& value) {
+  auto out = field.writeOwned();
+  forEach(field.owned(), [&](int i, int j, int k) { out(i, j, k) = value(i, j, k); });
+}
+
+double maxAbs(Vec v) {
+  PetscReal norm = 0.0;
+  GF_PETSC(VecNorm(v, NORM_INFINITY, &norm));
+  return norm;
+}
+
+struct Case {
+  std::string name;
+  int dimension = 2;
+  std::array<int, 3> cells{1, 1, 1};
+  bool periodic_x = false;
+  bool open_top = true;
+  int gather_cells = 0;     // 0: the default
+  int max_iterations = 0;   // bound on the default solver's CG iterations
+  bool distributed = true;  // expected on several ranks
+};
+
+void check(const Case& c) {
+  GridSpec spec;
+  spec.dimension = c.dimension;
+  spec.cells = c.cells;
+  spec.extent = {1.0, 0.7, c.dimension == 3 ? 0.5 : 1.0};
+  spec.periodic = {c.periodic_x, false, false};
+  Grid grid(PETSC_COMM_WORLD, spec);
+  const int dim = c.dimension;
+  std::array<BoundaryKind, 6> sides{};
+  sides.fill(BoundaryKind::NoSlipWall);
+  if (c.periodic_x)
+    sides[sideOf(0, false, dim)] = sides[sideOf(0, true, dim)] = BoundaryKind::Periodic;
+  if (c.open_top) sides[sideOf(dim - 1, true, dim)] = BoundaryKind::Open;
+
+  // beta = dt / rho_face: a block of water (1000) in air (1), plus some noise.
+  auto rho = [&](int i, int j, int k) {
+    const bool water = i < c.cells[0] / 2 && (dim == 2 ? j : k) < c.cells[dim - 1] / 2 &&
+                       (dim == 2 || j < 2 * c.cells[1] / 3);
+    return water ? 1000.0 : 1.0;
+  };
+  std::array<std::unique_ptr<Field>, 3> beta, u;
+  for (int a = 0; a < dim; ++a) {
+    const auto slot = static_cast<std::size_t>(a);
+    beta[slot] = std::make_unique<Field>(grid, Location::faceNormalTo(a), "beta");
+    u[slot] = std::make_unique<Field>(grid, Location::faceNormalTo(a), "u");
+    const int n = c.cells[slot];
+    setOwned(*beta[slot], [&](int i, int j, int k) {
+      std::array<int, 3> lo{i, j, k}, hi{i, j, k};
+      lo[slot] = c.periodic_x && a == 0 ? (lo[slot] - 1 + n) % n : std::max(lo[slot] - 1, 0);
+      hi[slot] = c.periodic_x && a == 0 ? hi[slot] % n : std::min(hi[slot], n - 1);
+      const double r = 0.5 * (rho(lo[0], lo[1], lo[2]) + rho(hi[0], hi[1], hi[2]));
+      return 1e-3 / r * (1.0 + 0.2 * hashed(i, j, k, 10 + a));
+    });
+    setOwned(*u[slot], [&](int i, int j, int k) {
+      const int index = std::array<int, 3>{i, j, k}[slot];
+      const bool wall = !(c.periodic_x && a == 0) && (index == 0 || index == n);
+      return wall ? 0.0 : hashed(i, j, k, 20 + a);
+    });
+  }
+  std::array<const Field*, 3> beta_in{nullptr, nullptr, nullptr};
+  std::array<Field*, 3> u_out{nullptr, nullptr, nullptr};
+  std::array<const Field*, 3> u_in{nullptr, nullptr, nullptr};
+  for (int a = 0; a < dim; ++a) {
+    beta_in[static_cast<std::size_t>(a)] = beta[static_cast<std::size_t>(a)].get();
+    u_out[static_cast<std::size_t>(a)] = u[static_cast<std::size_t>(a)].get();
+    u_in[static_cast<std::size_t>(a)] = u[static_cast<std::size_t>(a)].get();
+  }
+  Field div(grid, Location::cell(), "div"), p(grid, Location::cell(), "p"),
+      p_mg(grid, Location::cell(), "p_mg");
+  auto divergence = [&] {
+    for (int a = 0; a < dim; ++a) u[static_cast<std::size_t>(a)]->updateGhosts();
+    faceDivergence(grid, u_in, div);
+    return maxAbs(div.global());
+  };
+  const double initial = divergence();
+
+  const std::string prefix = "pr_" + c.name + "_";
+  if (c.gather_cells > 0)
+    GF_PETSC(PetscOptionsSetValue(nullptr, ("-" + prefix + "pc_smg_gather_cells").c_str(),
+                                  std::to_string(c.gather_cells).c_str()));
+  PressurePoisson poisson(grid, sides, prefix);
+  PressureSolverSettings pcmg_settings;
+  pcmg_settings.preconditioner = PressurePreconditioner::GeometricMultigrid;
+  PressurePoisson pcmg(grid, sides, prefix + "mg_", pcmg_settings);
+  const bool several = grid.ranks() > 1;
+  expect(poisson.usesDistributedMultigrid() == (several && c.distributed),
+         c.name + ": distributed multigrid in use on several ranks", grid);
+  expect(poisson.usesStructuredMultigrid() == !several,
+         c.name + ": serial structured multigrid on one rank", grid);
+  poisson.assemble(beta_in, 0.0);
+  pcmg.assemble(beta_in, 0.0);
+  const int iterations = poisson.solve(div, p);
+  pcmg.solve(div, p_mg);
+  const double scale = maxAbs(p_mg.global());
+  if (poisson.hasNullSpace()) {  // p is defined up to a constant
+    PetscScalar sum = 0.0, sum_mg = 0.0;
+    GF_PETSC(VecSum(p.global(), &sum));
+    GF_PETSC(VecSum(p_mg.global(), &sum_mg));
+    GF_PETSC(VecShift(p_mg.global(), (sum - sum_mg) / static_cast<double>(grid.totalCells())));
+  }
+  GF_PETSC(VecAXPY(p_mg.global(), -1.0, p.global()));
+  const double difference = maxAbs(p_mg.global()) / scale;
+  projectVelocity(beta_in, p, u_out, sides);
+  const double final_divergence = divergence();
+
+  // Symmetry and positivity of the preconditioner B (one application each).
+  PC pc = nullptr;
+  GF_PETSC(KSPGetPC(poisson.ksp(), &pc));
+  Vec x = nullptr, y = nullptr, bx = nullptr, by = nullptr;
+  GF_PETSC(VecDuplicate(p.global(), &x));
+  GF_PETSC(VecDuplicate(x, &y));
+  GF_PETSC(VecDuplicate(x, &bx));
+  GF_PETSC(VecDuplicate(x, &by));
+  {
+    Field fx(grid, Location::cell(), "x"), fy(grid, Location::cell(), "y");
+    setOwned(fx, [](int i, int j, int k) { return hashed(i, j, k, 31); });
+    setOwned(fy, [](int i, int j, int k) { return hashed(i, j, k, 32); });
+    GF_PETSC(VecCopy(fx.global(), x));
+    GF_PETSC(VecCopy(fy.global(), y));
+  }
+  GF_PETSC(PCApply(pc, x, bx));
+  GF_PETSC(PCApply(pc, y, by));
+  PetscScalar bxy = 0.0, xby = 0.0, bxx = 0.0;
+  PetscReal nbx = 0.0, ny = 0.0;
+  GF_PETSC(VecDot(bx, y, &bxy));
+  GF_PETSC(VecDot(x, by, &xby));
+  GF_PETSC(VecDot(bx, x, &bxx));
+  GF_PETSC(VecNorm(bx, NORM_2, &nbx));
+  GF_PETSC(VecNorm(y, NORM_2, &ny));
+  for (Vec* v : {&x, &y, &bx, &by}) GF_PETSC(VecDestroy(v));
+  const double asymmetry = std::abs(bxy - xby) / (nbx * ny);
+
+  if (grid.rank() == 0)
+    std::printf(
+        "%s on %d rank(s): %d levels, %d CG iterations, |p - p_PCMG| / |p| = %.2e, "
+        "divergence %.2e -> %.2e, asymmetry %.2e, <Bx, x> = %.3e\n",
+        c.name.c_str(), grid.ranks(), poisson.multigridLevels(), iterations, difference, initial,
+        final_divergence, asymmetry, bxx);
+  expect(difference <= 1e-7, c.name + ": same solution as PCMG", grid);
+  expect(iterations > 0 && iterations <= c.max_iterations, c.name + ": iterations", grid);
+  expect(final_divergence <= 1e-9 * initial, c.name + ": projection divergence-free", grid);
+  expect(asymmetry <= 1e-12, c.name + ": symmetric preconditioner", grid);
+  expect(bxx > 0.0, c.name + ": positive preconditioner", grid);
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  if (PetscInitialize(&argc, &argv, nullptr, nullptr) != 0) return 1;
+  usePetscExceptions();
+  int status = 0;
+  try {
+    // Iteration bounds: the serial V-cycle's count on the case plus a margin for the rank-local
+    // aggregation (measured: see the printed counts).
+    check({"open2d", 2, {96, 60, 1}, false, true, 0, 14, true});
+    check({"open2d_deep", 2, {96, 60, 1}, false, true, 100, 14, true});
+    check({"closed_periodic2d", 2, {64, 30, 1}, true, false, 100, 16, true});
+    check({"open3d", 3, {24, 18, 12}, false, true, 200, 14, true});
+    check({"odd_periodic2d", 2, {45, 27, 1}, true, false, 100, 40, false});
+    int failed = test_support::tally().failed;
+    int rank = 0;
+    MPI_Comm_rank(PETSC_COMM_WORLD, &rank);
+    if (rank == 0) std::printf("%d passed, %d failed\n", test_support::tally().passed, failed);
+    status = failed > 0 ? 1 : 0;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "error: %s\n", e.what());
+    status = 2;
+  }
+  PetscFinalize();
+  return status;
+}

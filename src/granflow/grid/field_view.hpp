@@ -48,6 +48,16 @@ class BasicFieldView {
                static_cast<std::size_t>(box_.size[0]) +
            static_cast<std::size_t>(i - box_.lo[0]);
   }
+  // Elements between neighbours along `axis`: 1 along x, a row along the second axis, a plane
+  // along the third. Hot stencils take offset() once per point and reach its neighbours by
+  // adding strides, instead of recomputing the offset for every read.
+  std::ptrdiff_t stride(int axis) const {
+    if (axis == 0) return 1;
+    const auto row = static_cast<std::ptrdiff_t>(box_.size[0]);
+    return axis == 1 ? row : row * static_cast<std::ptrdiff_t>(box_.size[1]);
+  }
+  // The element at (i, j, k), as a pointer to step from along the strides.
+  T* pointer(int i, int j, int k = 0) const { return data_ + offset(i, j, k); }
 
  private:
   T* data_ = nullptr;
@@ -75,6 +85,33 @@ inline void forEach(const IndexBox& box, F&& f) {
   for (int k = box.lo[2]; k < box.hi(2); ++k)
     for (int j = box.lo[1]; j < box.hi(1); ++j)
       for (int i = box.lo[0]; i < box.hi(0); ++i) f(i, j, k);
+}
+
+// Calls f(j, k) for every x row of the box: a kernel sets its pointers at (box.lo[0], j, k) once
+// per row and walks the row with a counter.
+template <typename F>
+inline void forEachRow(const IndexBox& box, F&& f) {
+  for (int k = box.lo[2]; k < box.hi(2); ++k)
+    for (int j = box.lo[1]; j < box.hi(1); ++j) f(j, k);
+}
+
+// Calls f.template operator()<Dim, Axis>() with the run-time dimension (2 or 3) and axis as
+// compile-time constants, so that a stencil's loops over the axes unroll and its `b == Axis`
+// branches fold away. Write f as a template lambda: []<int Dim, int Axis>() { ... }.
+template <typename F>
+inline void withDimensionAndAxis(int dimension, int axis, F&& f) {
+  if (dimension == 2) {
+    if (axis == 0)
+      f.template operator()<2, 0>();
+    else
+      f.template operator()<2, 1>();
+  } else if (axis == 0) {
+    f.template operator()<3, 0>();
+  } else if (axis == 1) {
+    f.template operator()<3, 1>();
+  } else {
+    f.template operator()<3, 2>();
+  }
 }
 
 }  // namespace granflow

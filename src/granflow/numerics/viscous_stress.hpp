@@ -9,6 +9,7 @@
 // solve otherwise. Reads velocities and η two layers around the owned faces (ghosts filled).
 
 #include <array>
+#include <limits>
 
 #include "granflow/grid/field_view.hpp"
 
@@ -17,6 +18,13 @@ namespace granflow {
 void viscousForce(int dimension, int axis, const std::array<double, 3>& spacing,
                   const IndexBox& faces, const std::array<ConstFieldView, 3>& velocity,
                   ConstFieldView eta, FieldView force);
+// The same with `inverse_eta` = inverseViscosity(eta) (same storage as eta) given: a caller that
+// evaluates every component of a step takes the reciprocals once instead of 4 per edge.
+void viscousForce(int dimension, int axis, const std::array<double, 3>& spacing,
+                  const IndexBox& faces, const std::array<ConstFieldView, 3>& velocity,
+                  ConstFieldView eta, ConstFieldView inverse_eta, FieldView force);
+// inverse = inverseForHarmonicMean(eta) over eta's whole storage (ghosts included).
+void inverseViscosity(ConstFieldView eta, FieldView inverse);
 
 // max over `faces` of Δt · max(η of the two cells) / ρ_f · Σ_b 4 / h_b²: forward Euler on the
 // full stress is stable for values below ~1.
@@ -28,6 +36,14 @@ double viscousDiffusionNumber(int dimension, int axis, const std::array<double, 
 inline double harmonicMean4(double a, double b, double c, double d) {
   if (a <= 0.0 || b <= 0.0 || c <= 0.0 || d <= 0.0) return 0.0;
   return 4.0 / (1.0 / a + 1.0 / b + 1.0 / c + 1.0 / d);
+}
+// 1/η for harmonicMean4FromInverses: +inf for η <= 0, whose mean is then 4/inf = 0.
+inline double inverseForHarmonicMean(double eta) {
+  return eta <= 0.0 ? std::numeric_limits<double>::infinity() : 1.0 / eta;
+}
+// harmonicMean4 from the four inverseForHarmonicMean values, the same bits for finite η.
+inline double harmonicMean4FromInverses(double a, double b, double c, double d) {
+  return 4.0 / (a + b + c + d);
 }
 
 }  // namespace granflow

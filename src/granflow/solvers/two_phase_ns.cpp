@@ -60,6 +60,7 @@ TwoPhaseSolver::TwoPhaseSolver(const CaseConfig& config, FieldSet& fields,
   incremental_ = config.solver.pressure_splitting == "incremental";
   projected_ = config.solver.pressure_splitting == "projected";
   pressure_increment_ = std::make_unique<Field>(grid_, Location::cell(), "pressure_increment");
+  inverse_viscosity_ = std::make_unique<Field>(grid_, Location::cell(), "inverse_viscosity");
   // The atmosphere beyond open sides: the light phase at rest, p = 0 at the top of the domain.
   atmosphere_.reference[static_cast<std::size_t>(grid_.verticalAxis())] =
       grid_.faceCoordinate(grid_.verticalAxis(), grid_.cells(grid_.verticalAxis()));
@@ -562,10 +563,16 @@ void TwoPhaseSolver::applyViscosity(double dt) {
     {
       const GhostedVelocity u(fields_);
       auto eta_view = eta.readGhosted();
+      {
+        auto inverse = inverse_viscosity_->writeGhosted();
+        inverseViscosity(eta_view.view(), inverse.view());
+      }
+      auto inverse = inverse_viscosity_->readGhosted();
       for (int a = 0; a < dim; ++a) {
         Field& force = *advection_[static_cast<std::size_t>(a)];
         auto out = force.writeOwned();
-        viscousForce(dim, a, spacing, force.owned(), u.views(), eta_view.view(), out.view());
+        viscousForce(dim, a, spacing, force.owned(), u.views(), eta_view.view(), inverse.view(),
+                     out.view());
       }
     }
     for (int a = 0; a < dim; ++a) {

@@ -138,8 +138,9 @@ class TwoPhaseSolver : public Solver {
   FaceFields face_density_, old_face_density_, mass_divergence_, beta_, advection_, blocked_;
   FaceFields transport_divergence_;  // porous media only: D of the momentum advection
   std::unique_ptr<Field> divergence_, pressure_increment_;
-  bool incremental_ = false;  // solver.pressure_splitting: incremental
-  bool projected_ = false;    // solver.pressure_splitting: projected
+  std::unique_ptr<Field> inverse_viscosity_;  // 1/η with ghosts, for the explicit viscous force
+  bool incremental_ = false;                  // solver.pressure_splitting: incremental
+  bool projected_ = false;                    // solver.pressure_splitting: projected
   // incremental and projected add g Δt before the viscous step (standard: after it).
   bool gravityBeforeViscous() const { return incremental_ || projected_; }
   // The projection: ∇·(β ∇p) = ∇·u*, u = u* − β ∇p, for p itself or (increment) for pⁿ⁺¹ − p.

@@ -4,39 +4,74 @@
 
 namespace granflow {
 
+namespace {
+
+// Pointers set once per x row and stepped by each view's strides; the arithmetic is the
+// per-index form's, in its order (the same bits).
+template <int Dim, int Axis>
+void faceSpeedRows(const IndexBox& faces, const std::array<ConstFieldView, 3>& u, FieldView speed) {
+  std::array<std::ptrdiff_t, 3> along_b{}, along_a{};  // of u_b
+  for (int b = 0; b < Dim; ++b) {
+    along_b[b] = u[b].stride(b);
+    along_a[b] = u[b].stride(Axis);
+  }
+  const int i0 = faces.lo[0], count = faces.size[0];
+  forEachRow(faces, [&](int j, int k) {
+    const double* own_row = u[Axis].pointer(i0, j, k);
+    std::array<const double*, 3> ub_row{};
+    for (int b = 0; b < Dim; ++b) ub_row[b] = u[b].pointer(i0, j, k);
+    double* speed_row = speed.pointer(i0, j, k);
+    for (int n = 0; n < count; ++n) {
+      const double own = own_row[n];
+      double sum = own * own;
+      for (int b = 0; b < Dim; ++b) {
+        if (b == Axis) continue;
+        const double* face = ub_row[b] + n;  // u_b at the face's index; face[-left] one cell back
+        const std::ptrdiff_t left = along_a[b], up = along_b[b];
+        const double mean = 0.25 * (face[-left] + face[up - left] + face[0] + face[up]);
+        sum += mean * mean;
+      }
+      speed_row[n] = std::sqrt(sum);
+    }
+  });
+}
+
+template <int Axis>
+void cellToFaceMeanRows(int cells, bool periodic, const IndexBox& faces, ConstFieldView cell,
+                        FieldView face) {
+  const std::ptrdiff_t back = cell.stride(Axis);  // the left cell from the right one
+  const int i0 = faces.lo[0], count = faces.size[0];
+  forEachRow(faces, [&](int j, int k) {
+    const double* right = cell.pointer(i0, j, k);
+    double* out = face.pointer(i0, j, k);
+    for (int n = 0; n < count; ++n) {
+      const int index = Axis == 0 ? i0 + n : (Axis == 1 ? j : k);
+      if (!periodic && index == 0)
+        out[n] = right[n];
+      else if (!periodic && index == cells)
+        out[n] = right[n - back];
+      else
+        out[n] = 0.5 * (right[n - back] + right[n]);
+    }
+  });
+}
+
+}  // namespace
+
 void faceSpeed(int dimension, int axis, const IndexBox& faces,
                const std::array<ConstFieldView, 3>& u, FieldView speed) {
-  forEach(faces, [&](int i, int j, int k) {
-    const GridIndex face{i, j, k};
-    const double own = at(u[static_cast<std::size_t>(axis)], face);
-    double sum = own * own;
-    const GridIndex left = shifted(face, axis, -1);
-    for (int b = 0; b < dimension; ++b) {
-      if (b == axis) continue;
-      const ConstFieldView& ub = u[static_cast<std::size_t>(b)];
-      const double mean = 0.25 * (at(ub, left) + at(ub, shifted(left, b, 1)) + at(ub, face) +
-                                  at(ub, shifted(face, b, 1)));
-      sum += mean * mean;
-    }
-    at(speed, face) = std::sqrt(sum);
-  });
+  withDimensionAndAxis(dimension, axis,
+                       [&]<int Dim, int Axis>() { faceSpeedRows<Dim, Axis>(faces, u, speed); });
 }
 
 void cellToFaceMean(int axis, int cells, bool periodic, const IndexBox& faces, ConstFieldView cell,
                     FieldView face) {
-  forEach(faces, [&](int i, int j, int k) {
-    const GridIndex right{i, j, k};
-    const GridIndex left = shifted(right, axis, -1);
-    const int index = right[static_cast<std::size_t>(axis)];
-    double value = 0.0;
-    if (!periodic && index == 0)
-      value = at(cell, right);
-    else if (!periodic && index == cells)
-      value = at(cell, left);
-    else
-      value = 0.5 * (at(cell, left) + at(cell, right));
-    face(i, j, k) = value;
-  });
+  if (axis == 0)
+    cellToFaceMeanRows<0>(cells, periodic, faces, cell, face);
+  else if (axis == 1)
+    cellToFaceMeanRows<1>(cells, periodic, faces, cell, face);
+  else
+    cellToFaceMeanRows<2>(cells, periodic, faces, cell, face);
 }
 
 void scaleByImplicitSink(const IndexBox& faces, double dt, ConstFieldView rate, FieldView u,

@@ -76,13 +76,19 @@ void cellToFaceMean(int axis, int cells, bool periodic, const IndexBox& faces, C
 
 void scaleByImplicitSink(const IndexBox& faces, double dt, ConstFieldView rate, FieldView u,
                          FieldView beta) {
-  forEach(faces, [&](int i, int j, int k) {
-    const double a = rate(i, j, k);
-    // No medium: untouched, bit for bit. β = 0: a blocked face (a gate) keeps its velocity.
-    if (a == 0.0 || beta(i, j, k) == 0.0) return;
-    const double factor = 1.0 / (1.0 + dt * a);
-    u(i, j, k) *= factor;
-    beta(i, j, k) *= factor;
+  const int i0 = faces.lo[0], count = faces.size[0];
+  forEachRow(faces, [&](int j, int k) {
+    const double* a_row = rate.pointer(i0, j, k);
+    double* u_row = u.pointer(i0, j, k);
+    double* beta_row = beta.pointer(i0, j, k);
+    for (int n = 0; n < count; ++n) {
+      const double a = a_row[n];
+      // No medium: untouched, bit for bit. β = 0: a blocked face (a gate) keeps its velocity.
+      if (a == 0.0 || beta_row[n] == 0.0) continue;
+      const double factor = 1.0 / (1.0 + dt * a);
+      u_row[n] *= factor;
+      beta_row[n] *= factor;
+    }
   });
 }
 

@@ -74,13 +74,18 @@ void enforceWallNormalVelocity(Field& component, int axis, const VelocityBoundar
   if (grid.periodic(axis)) return;
   const int cells = grid.cells(axis);
   auto access = component.writeOwned();
-  forEach(component.owned(), [&](int i, int j, int k) {
-    const std::array<int, 3> index{i, j, k};
-    const int n = index[axis];
-    if (n != 0 && n != cells) return;
-    const int side = sideOf(axis, n == cells, grid.dimension());
-    if (isWall(boundaries.sides[static_cast<std::size_t>(side)])) access(i, j, k) = 0.0;
-  });
+  // Only the owned boundary layers, face 0 and face `cells`, of the owned faces.
+  const IndexBox& owned = component.owned();
+  for (const bool high : {false, true}) {
+    const int n = high ? cells : 0;
+    if (n < owned.lo[axis] || n >= owned.hi(axis)) continue;
+    if (!isWall(boundaries.sides[static_cast<std::size_t>(sideOf(axis, high, grid.dimension()))]))
+      continue;
+    IndexBox layer = owned;
+    layer.lo[axis] = n;
+    layer.size[axis] = 1;
+    forEach(layer, [&](int i, int j, int k) { access(i, j, k) = 0.0; });
+  }
 }
 
 }  // namespace granflow

@@ -49,16 +49,27 @@ GhostedVelocity::GhostedVelocity(const FieldSet& fields) {
 double courantRate(const FieldSet& fields) {
   const Grid& grid = fields.grid();
   const GhostedVelocity u(fields);
+  const int dim = grid.dimension();
+  std::array<double, 3> h{};
+  std::array<std::ptrdiff_t, 3> up{};  // the high face from the low one, along a
+  for (int a = 0; a < dim; ++a) {
+    h[a] = grid.spacing(a);
+    up[a] = u[a].stride(a);
+  }
+  const IndexBox& cells = grid.ownedCells();
+  const int i0 = cells.lo[0], count = cells.size[0];
   double rate = 0.0;
-  forEach(grid.ownedCells(), [&](int i, int j, int k) {
-    double sum = 0.0;
-    for (int a = 0; a < grid.dimension(); ++a) {
-      std::array<int, 3> up{i, j, k};
-      up[static_cast<std::size_t>(a)] += 1;
-      sum +=
-          std::max(std::abs(u[a](i, j, k)), std::abs(u[a](up[0], up[1], up[2]))) / grid.spacing(a);
+  forEachRow(cells, [&](int j, int k) {
+    std::array<const double*, 3> row{};  // the low faces of the row's first cell
+    for (int a = 0; a < dim; ++a) row[a] = u[a].pointer(i0, j, k);
+    for (int i = 0; i < count; ++i) {
+      double sum = 0.0;
+      for (int a = 0; a < dim; ++a) {
+        const double* v = row[a] + i;
+        sum += std::max(std::abs(v[0]), std::abs(v[up[a]])) / h[a];
+      }
+      rate = std::max(rate, sum);
     }
-    rate = std::max(rate, sum);
   });
   return grid.max(rate);
 }

@@ -161,19 +161,33 @@ double PorousMedium::porousCourantRate() const {
       face_porosity_[0]->readGhosted(),
       face_porosity_[grid_.dimension() > 1 ? 1 : 0]->readGhosted(),
       face_porosity_[grid_.dimension() > 2 ? 2 : 0]->readGhosted()};
+  const int dim = grid_.dimension();
+  std::array<double, 3> h{};
+  std::array<std::ptrdiff_t, 3> n_up{}, u_up{};  // the high face from the low one, along a
+  for (int a = 0; a < dim; ++a) {
+    h[a] = grid_.spacing(a);
+    n_up[a] = n_face[a].view().stride(a);
+    u_up[a] = u[a].stride(a);
+  }
+  const IndexBox& cells = grid_.ownedCells();
+  const int i0 = cells.lo[0], count = cells.size[0];
   double rate = 0.0;
-  forEach(grid_.ownedCells(), [&](int i, int j, int k) {
-    double sum = 0.0;
-    for (int a = 0; a < grid_.dimension(); ++a) {
-      const auto slot = static_cast<std::size_t>(a);
-      const ConstFieldView n = n_face[slot].view();
-      const GridIndex low{i, j, k};
-      const GridIndex high = shifted(low, a, 1);
-      sum +=
-          std::max(std::abs(at(n, low) * at(u[a], low)), std::abs(at(n, high) * at(u[a], high))) /
-          grid_.spacing(a);
+  forEachRow(cells, [&](int j, int k) {
+    // Pointers at the row's first cell (its low faces), stepped along the row.
+    std::array<const double*, 3> n_row{}, u_row{};
+    for (int a = 0; a < dim; ++a) {
+      n_row[a] = n_face[a].view().pointer(i0, j, k);
+      u_row[a] = u[a].pointer(i0, j, k);
     }
-    rate = std::max(rate, sum / n_cell(i, j, k));
+    const double* cell_row = n_cell.view().pointer(i0, j, k);
+    for (int i = 0; i < count; ++i) {
+      double sum = 0.0;
+      for (int a = 0; a < dim; ++a) {
+        const double *n = n_row[a] + i, *v = u_row[a] + i;
+        sum += std::max(std::abs(n[0] * v[0]), std::abs(n[n_up[a]] * v[u_up[a]])) / h[a];
+      }
+      rate = std::max(rate, sum / cell_row[i]);
+    }
   });
   return grid_.max(rate);
 }
@@ -261,10 +275,13 @@ void PorousMedium::prepareStep(Field& viscosity) {
     auto static_quadratic = static_quadratic_[slot]->readOwned();
     cellToFaceMean(a, grid_.cells(a), grid_.periodic(a), faces, eta.view(), linear.view());
     faceSpeed(dim, a, faces, u.views(), quadratic.view());
-    forEach(faces, [&](int i, int j, int k) {
-      linear(i, j, k) *= static_linear(i, j, k);
-      quadratic(i, j, k) *= static_quadratic(i, j, k);
-    });
+    // Owned face fields of one location share their layout: one flat loop.
+    double *l = linear.view().data(), *q = quadratic.view().data();
+    const double *l0 = static_linear.view().data(), *q0 = static_quadratic.view().data();
+    for (std::size_t p = 0; p < faces.count(); ++p) {
+      l[p] *= l0[p];
+      q[p] *= q0[p];
+    }
   }
 }
 
@@ -280,11 +297,15 @@ void PorousMedium::applyImplicitDrag(double dt, const std::array<const Field*, 3
       auto linear = linear_[slot]->readOwned();
       auto quadratic = quadratic_[slot]->readOwned();
       auto rho = face_density[slot]->readOwned();
-      forEach(faces, [&](int i, int j, int k) {
+      // Owned face fields of one location share their layout: one flat loop.
+      double* r = rate.view().data();
+      const double *l = linear.view().data(), *q = quadratic.view().data();
+      const double* density = rho.view().data();
+      for (std::size_t p = 0; p < faces.count(); ++p) {
         // a = (η d + ½ ρ |u| f)/ρ, the two parts prepared at the start of the step.
-        rate(i, j, k) = linear(i, j, k) / rho(i, j, k) + quadratic(i, j, k);
-        max_rate = std::max(max_rate, rate(i, j, k));
-      });
+        r[p] = l[p] / density[p] + q[p];
+        max_rate = std::max(max_rate, r[p]);
+      }
     }
     auto rate = scratch_[slot]->readOwned();
     auto velocity = u[slot]->writeOwned();

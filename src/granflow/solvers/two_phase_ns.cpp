@@ -6,6 +6,7 @@
 
 #include "granflow/grid/boundary_ghosts.hpp"
 #include "granflow/numerics/momentum_advection.hpp"
+#include "granflow/numerics/porous_drag.hpp"
 #include "granflow/numerics/projection.hpp"
 #include "granflow/numerics/strain_rate.hpp"
 #include "granflow/numerics/viscous_stress.hpp"
@@ -309,22 +310,15 @@ void TwoPhaseSolver::computeFaceDensities(FaceFields& target) {
   extrapolateBoundaryGhosts(gamma);
   auto g = gamma.readGhosted();
   for (int a = 0; a < dim; ++a) {
-    const auto slot = static_cast<std::size_t>(a);
-    Field& rho_f = *target[slot];
+    Field& rho_f = *target[static_cast<std::size_t>(a)];
     auto rho = rho_f.writeOwned();
-    const int last = grid_.cells(a);
-    forEach(rho_f.owned(), [&](int i, int j, int k) {
-      std::array<int, 3> left{i, j, k}, right{i, j, k};
-      left[slot] -= 1;
-      // A boundary face sees only its inside cell (the ghost mirrors it anyway).
-      if (!grid_.periodic(a)) {
-        if (right[slot] == last) right = left;
-        if (left[slot] < 0) left = right;
-      }
-      const double gamma_face =
-          0.5 * (g(left[0], left[1], left[2]) + g(right[0], right[1], right[2]));
-      rho(i, j, k) = mixtureDensity(gamma_face, phases_.rho_heavy, phases_.rho_light);
-    });
+    // γ at the faces, the mean of the two cells (a boundary face takes its inside cell, which
+    // its mirrored ghost would give anyway), then ρ(γ) in place.
+    cellToFaceMean(a, grid_.cells(a), grid_.periodic(a), rho_f.owned(), g.view(), rho.view());
+    double* values = rho.view().data();
+    const std::size_t count = rho_f.owned().count();
+    for (std::size_t p = 0; p < count; ++p)
+      values[p] = mixtureDensity(values[p], phases_.rho_heavy, phases_.rho_light);
   }
 }
 

@@ -17,11 +17,17 @@ double vanLeerInterfaceValue(double m2, double m1, double p1, double p2, double 
 
 namespace {
 
-// The fluxes through the faces of component a's control volume at face f, along every axis b:
-// calls flux(b, transport velocity, reconstruction of q and optionally of rho) for the + and -
-// sides and sums (F+ - F-)/h_b for each of the two outputs. Each view is read through a pointer
-// set once per x row and its strides; the arithmetic is that of the per-index form, in the same
-// order, so the results are the same bits.
+// Through one side of a control volume: the transport velocity U and the fluxes U ρ̃ and
+// U ρ̃ ũ (U ũ without density).
+struct SideFlux {
+  double transport = 0.0, mass = 0.0, momentum = 0.0;
+};
+
+// The fluxes through the faces of component a's control volume at face f, along every axis b,
+// for the + and - sides, summed as (F+ - F-)/h_b into each output. Each view is read through a
+// pointer set once per x row and its strides. Along x, a face's - side is the previous face's +
+// side, computed from the same values in the same order: it is carried over, not recomputed.
+// The arithmetic is that of the per-index form, in the same order (the same bits).
 template <int Dim, int Axis, bool kWithDensity>
 void advectiveFluxDivergence(const std::array<double, 3>& spacing, const IndexBox& faces,
                              const std::array<ConstFieldView, 3>& velocity, ConstFieldView rho,
@@ -46,35 +52,43 @@ void advectiveFluxDivergence(const std::array<double, 3>& spacing, const IndexBo
     double* momentum_row = momentum.pointer(i0, j, k);
     double* mass_row = kWithDensity ? mass.pointer(i0, j, k) : nullptr;
     double* dilatation_row = with_dilatation ? dilatation.pointer(i0, j, k) : nullptr;
-    for (int n = 0; n < count; ++n) {
+    // The side of face n's control volume along b: + (plus) or -.
+    auto side = [&](int n, int b, bool plus) {
       const double* qf = q_row + n;  // q at f; qf[s * m] is q at f + m e_b
+      const std::ptrdiff_t s = q_step[b];
+      SideFlux flux;
+      if (b == Axis) {
+        flux.transport = plus ? 0.5 * (qf[0] + qf[s]) : 0.5 * (qf[-s] + qf[0]);
+      } else {
+        const double* ub = ub_row[b] + n;  // u_b at f
+        const std::ptrdiff_t up = ub_step[b], back = ub_back[b];
+        flux.transport = plus ? 0.5 * (ub[up - back] + ub[up]) : 0.5 * (ub[-back] + ub[0]);
+      }
+      const double u = flux.transport;
+      const double q_side = plus ? vanLeerInterfaceValue(qf[-s], qf[0], qf[s], qf[2 * s], u)
+                                 : vanLeerInterfaceValue(qf[-2 * s], qf[-s], qf[0], qf[s], u);
+      if constexpr (kWithDensity) {
+        const double* rf = rho_row + n;
+        const std::ptrdiff_t r = rho_step[b];
+        const double rho_side = plus ? (u >= 0.0 ? rf[0] : rf[r]) : (u >= 0.0 ? rf[-r] : rf[0]);
+        flux.mass = u * rho_side;
+        flux.momentum = flux.mass * q_side;
+      } else {
+        flux.momentum = u * q_side;
+      }
+      return flux;
+    };
+    SideFlux carried;  // the + side along x of face n - 1
+    for (int n = 0; n < count; ++n) {
       double mass_sum = 0.0, momentum_sum = 0.0, dilatation_sum = 0.0;
       for (int b = 0; b < Dim; ++b) {
-        const std::ptrdiff_t s = q_step[b];
-        double u_plus, u_minus;
-        if (b == Axis) {
-          u_plus = 0.5 * (qf[0] + qf[s]);
-          u_minus = 0.5 * (qf[-s] + qf[0]);
-        } else {
-          const double* ub = ub_row[b] + n;  // u_b at f
-          const std::ptrdiff_t up = ub_step[b], back = ub_back[b];
-          u_plus = 0.5 * (ub[up - back] + ub[up]);
-          u_minus = 0.5 * (ub[-back] + ub[0]);
-        }
-        const double q_plus = vanLeerInterfaceValue(qf[-s], qf[0], qf[s], qf[2 * s], u_plus);
-        const double q_minus = vanLeerInterfaceValue(qf[-2 * s], qf[-s], qf[0], qf[s], u_minus);
+        const SideFlux plus = side(n, b, true);
+        const SideFlux minus = b == 0 && n > 0 ? carried : side(n, b, false);
+        if (b == 0) carried = plus;
         const double h = spacing[b];
-        dilatation_sum += (u_plus - u_minus) / h;
-        if constexpr (kWithDensity) {
-          const double* rf = rho_row + n;
-          const std::ptrdiff_t r = rho_step[b];
-          const double r_plus = u_plus >= 0.0 ? rf[0] : rf[r];
-          const double r_minus = u_minus >= 0.0 ? rf[-r] : rf[0];
-          mass_sum += (u_plus * r_plus - u_minus * r_minus) / h;
-          momentum_sum += (u_plus * r_plus * q_plus - u_minus * r_minus * q_minus) / h;
-        } else {
-          momentum_sum += (u_plus * q_plus - u_minus * q_minus) / h;
-        }
+        dilatation_sum += (plus.transport - minus.transport) / h;
+        if constexpr (kWithDensity) mass_sum += (plus.mass - minus.mass) / h;
+        momentum_sum += (plus.momentum - minus.momentum) / h;
       }
       if constexpr (kWithDensity) mass_row[n] = mass_sum;
       if (with_dilatation) dilatation_row[n] = dilatation_sum;

@@ -201,11 +201,12 @@ bool PorousMedium::mediumChanged() {
   medium_snapshot_.resize(names.size() * owned.count());
   for (const std::string& name : names) {
     auto values = fields_.get(name).readOwned();
-    forEach(owned, [&](int i, int j, int k) {
+    const double* data = values.view().data();  // owned storage: x fastest, as forEach
+    for (std::size_t p = 0; p < owned.count(); ++p) {
       double& kept = medium_snapshot_[at_value++];
-      if (kept != values(i, j, k)) changed = true;
-      kept = values(i, j, k);
-    });
+      if (kept != data[p]) changed = true;
+      kept = data[p];
+    }
   }
   // Every rank recomputes when any rank's medium changed (the face means read neighbours).
   return grid_.max(changed ? 1.0 : 0.0) > 0.0;

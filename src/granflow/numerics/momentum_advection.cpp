@@ -17,54 +17,83 @@ double vanLeerInterfaceValue(double m2, double m1, double p1, double p2, double 
 
 namespace {
 
-// The fluxes through the faces of component a's control volume at face f, along every axis b:
-// calls flux(b, transport velocity, reconstruction of q and optionally of rho) for the + and -
-// sides and sums (F+ - F-)/h_b for each of the two outputs.
-template <bool kWithDensity>
-void advectiveFluxDivergence(int dimension, int axis, const std::array<double, 3>& spacing,
-                             const IndexBox& faces, const std::array<ConstFieldView, 3>& velocity,
-                             ConstFieldView rho, FieldView mass, FieldView momentum,
-                             FieldView dilatation = FieldView()) {
-  const ConstFieldView& q = velocity[static_cast<std::size_t>(axis)];
-  auto at = [](const ConstFieldView& v, std::array<int, 3> p) { return v(p[0], p[1], p[2]); };
-  auto shift = [](std::array<int, 3> p, int b, int by) {
-    p[static_cast<std::size_t>(b)] += by;
-    return p;
-  };
-  forEach(faces, [&](int i, int j, int k) {
-    const std::array<int, 3> f{i, j, k};
-    double mass_sum = 0.0, momentum_sum = 0.0, dilatation_sum = 0.0;
-    for (int b = 0; b < dimension; ++b) {
-      const ConstFieldView& ub = velocity[static_cast<std::size_t>(b)];
-      double u_plus, u_minus;
-      if (b == axis) {
-        u_plus = 0.5 * (at(q, f) + at(q, shift(f, b, 1)));
-        u_minus = 0.5 * (at(q, shift(f, b, -1)) + at(q, f));
+// Through one side of a control volume: the transport velocity U and the fluxes U ρ̃ and
+// U ρ̃ ũ (U ũ without density).
+struct SideFlux {
+  double transport = 0.0, mass = 0.0, momentum = 0.0;
+};
+
+// The fluxes through the faces of component a's control volume at face f, along every axis b,
+// for the + and - sides, summed as (F+ - F-)/h_b into each output. Each view is read through a
+// pointer set once per x row and its strides. Along x, a face's - side is the previous face's +
+// side, computed from the same values in the same order: it is carried over, not recomputed.
+// The arithmetic is that of the per-index form, in the same order (the same bits).
+template <int Dim, int Axis, bool kWithDensity>
+void advectiveFluxDivergence(const std::array<double, 3>& spacing, const IndexBox& faces,
+                             const std::array<ConstFieldView, 3>& velocity, ConstFieldView rho,
+                             FieldView mass, FieldView momentum, FieldView dilatation) {
+  const ConstFieldView& q = velocity[Axis];
+  // Strides along b: of q (and of rho, which may have its own storage); of u_b along b and
+  // along a (the face "back" of f, f - e_a, in u_b's storage).
+  std::array<std::ptrdiff_t, 3> q_step{}, rho_step{}, ub_step{}, ub_back{};
+  for (int b = 0; b < Dim; ++b) {
+    q_step[b] = q.stride(b);
+    if constexpr (kWithDensity) rho_step[b] = rho.stride(b);
+    ub_step[b] = velocity[b].stride(b);
+    ub_back[b] = velocity[b].stride(Axis);
+  }
+  const bool with_dilatation = dilatation.data() != nullptr;
+  const int i0 = faces.lo[0], count = faces.size[0];
+  forEachRow(faces, [&](int j, int k) {
+    const double* q_row = q.pointer(i0, j, k);
+    const double* rho_row = kWithDensity ? rho.pointer(i0, j, k) : nullptr;
+    std::array<const double*, 3> ub_row{};
+    for (int b = 0; b < Dim; ++b) ub_row[b] = velocity[b].pointer(i0, j, k);
+    double* momentum_row = momentum.pointer(i0, j, k);
+    double* mass_row = kWithDensity ? mass.pointer(i0, j, k) : nullptr;
+    double* dilatation_row = with_dilatation ? dilatation.pointer(i0, j, k) : nullptr;
+    // The side of face n's control volume along b: + (plus) or -.
+    auto side = [&](int n, int b, bool plus) {
+      const double* qf = q_row + n;  // q at f; qf[s * m] is q at f + m e_b
+      const std::ptrdiff_t s = q_step[b];
+      SideFlux flux;
+      if (b == Axis) {
+        flux.transport = plus ? 0.5 * (qf[0] + qf[s]) : 0.5 * (qf[-s] + qf[0]);
       } else {
-        const auto back = shift(f, axis, -1);
-        u_plus = 0.5 * (at(ub, shift(back, b, 1)) + at(ub, shift(f, b, 1)));
-        u_minus = 0.5 * (at(ub, back) + at(ub, f));
+        const double* ub = ub_row[b] + n;  // u_b at f
+        const std::ptrdiff_t up = ub_step[b], back = ub_back[b];
+        flux.transport = plus ? 0.5 * (ub[up - back] + ub[up]) : 0.5 * (ub[-back] + ub[0]);
       }
-      const auto m2 = shift(f, b, -2), m1 = shift(f, b, -1), p1 = shift(f, b, 1),
-                 p2 = shift(f, b, 2);
-      const double q_plus =
-          vanLeerInterfaceValue(at(q, m1), at(q, f), at(q, p1), at(q, p2), u_plus);
-      const double q_minus =
-          vanLeerInterfaceValue(at(q, m2), at(q, m1), at(q, f), at(q, p1), u_minus);
-      const double h = spacing[static_cast<std::size_t>(b)];
-      dilatation_sum += (u_plus - u_minus) / h;
+      const double u = flux.transport;
+      const double q_side = plus ? vanLeerInterfaceValue(qf[-s], qf[0], qf[s], qf[2 * s], u)
+                                 : vanLeerInterfaceValue(qf[-2 * s], qf[-s], qf[0], qf[s], u);
       if constexpr (kWithDensity) {
-        const double r_plus = u_plus >= 0.0 ? at(rho, f) : at(rho, p1);
-        const double r_minus = u_minus >= 0.0 ? at(rho, m1) : at(rho, f);
-        mass_sum += (u_plus * r_plus - u_minus * r_minus) / h;
-        momentum_sum += (u_plus * r_plus * q_plus - u_minus * r_minus * q_minus) / h;
+        const double* rf = rho_row + n;
+        const std::ptrdiff_t r = rho_step[b];
+        const double rho_side = plus ? (u >= 0.0 ? rf[0] : rf[r]) : (u >= 0.0 ? rf[-r] : rf[0]);
+        flux.mass = u * rho_side;
+        flux.momentum = flux.mass * q_side;
       } else {
-        momentum_sum += (u_plus * q_plus - u_minus * q_minus) / h;
+        flux.momentum = u * q_side;
       }
+      return flux;
+    };
+    SideFlux carried;  // the + side along x of face n - 1
+    for (int n = 0; n < count; ++n) {
+      double mass_sum = 0.0, momentum_sum = 0.0, dilatation_sum = 0.0;
+      for (int b = 0; b < Dim; ++b) {
+        const SideFlux plus = side(n, b, true);
+        const SideFlux minus = b == 0 && n > 0 ? carried : side(n, b, false);
+        if (b == 0) carried = plus;
+        const double h = spacing[b];
+        dilatation_sum += (plus.transport - minus.transport) / h;
+        if constexpr (kWithDensity) mass_sum += (plus.mass - minus.mass) / h;
+        momentum_sum += (plus.momentum - minus.momentum) / h;
+      }
+      if constexpr (kWithDensity) mass_row[n] = mass_sum;
+      if (with_dilatation) dilatation_row[n] = dilatation_sum;
+      momentum_row[n] = momentum_sum;
     }
-    if constexpr (kWithDensity) mass(i, j, k) = mass_sum;
-    if (dilatation.data()) dilatation(i, j, k) = dilatation_sum;
-    momentum(i, j, k) = momentum_sum;
   });
 }
 
@@ -73,8 +102,10 @@ void advectiveFluxDivergence(int dimension, int axis, const std::array<double, 3
 void momentumAdvection(int dimension, int axis, const std::array<double, 3>& spacing,
                        const IndexBox& faces, const std::array<ConstFieldView, 3>& velocity,
                        FieldView advection) {
-  advectiveFluxDivergence<false>(dimension, axis, spacing, faces, velocity, ConstFieldView(),
-                                 FieldView(), advection);
+  withDimensionAndAxis(dimension, axis, [&]<int Dim, int Axis>() {
+    advectiveFluxDivergence<Dim, Axis, false>(spacing, faces, velocity, ConstFieldView(),
+                                              FieldView(), advection, FieldView());
+  });
 }
 
 void massConsistentMomentumAdvection(int dimension, int axis, const std::array<double, 3>& spacing,
@@ -83,8 +114,11 @@ void massConsistentMomentumAdvection(int dimension, int axis, const std::array<d
                                      ConstFieldView face_density, FieldView mass_divergence,
                                      FieldView momentum_divergence,
                                      FieldView transport_divergence) {
-  advectiveFluxDivergence<true>(dimension, axis, spacing, faces, velocity, face_density,
-                                mass_divergence, momentum_divergence, transport_divergence);
+  withDimensionAndAxis(dimension, axis, [&]<int Dim, int Axis>() {
+    advectiveFluxDivergence<Dim, Axis, true>(spacing, faces, velocity, face_density,
+                                             mass_divergence, momentum_divergence,
+                                             transport_divergence);
+  });
 }
 
 }  // namespace granflow

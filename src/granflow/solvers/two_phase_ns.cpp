@@ -6,6 +6,7 @@
 
 #include "granflow/grid/boundary_ghosts.hpp"
 #include "granflow/numerics/momentum_advection.hpp"
+#include "granflow/numerics/porous_drag.hpp"
 #include "granflow/numerics/projection.hpp"
 #include "granflow/numerics/strain_rate.hpp"
 #include "granflow/numerics/viscous_stress.hpp"
@@ -60,6 +61,7 @@ TwoPhaseSolver::TwoPhaseSolver(const CaseConfig& config, FieldSet& fields,
   incremental_ = config.solver.pressure_splitting == "incremental";
   projected_ = config.solver.pressure_splitting == "projected";
   pressure_increment_ = std::make_unique<Field>(grid_, Location::cell(), "pressure_increment");
+  inverse_viscosity_ = std::make_unique<Field>(grid_, Location::cell(), "inverse_viscosity");
   // The atmosphere beyond open sides: the light phase at rest, p = 0 at the top of the domain.
   atmosphere_.reference[static_cast<std::size_t>(grid_.verticalAxis())] =
       grid_.faceCoordinate(grid_.verticalAxis(), grid_.cells(grid_.verticalAxis()));
@@ -308,22 +310,15 @@ void TwoPhaseSolver::computeFaceDensities(FaceFields& target) {
   extrapolateBoundaryGhosts(gamma);
   auto g = gamma.readGhosted();
   for (int a = 0; a < dim; ++a) {
-    const auto slot = static_cast<std::size_t>(a);
-    Field& rho_f = *target[slot];
+    Field& rho_f = *target[static_cast<std::size_t>(a)];
     auto rho = rho_f.writeOwned();
-    const int last = grid_.cells(a);
-    forEach(rho_f.owned(), [&](int i, int j, int k) {
-      std::array<int, 3> left{i, j, k}, right{i, j, k};
-      left[slot] -= 1;
-      // A boundary face sees only its inside cell (the ghost mirrors it anyway).
-      if (!grid_.periodic(a)) {
-        if (right[slot] == last) right = left;
-        if (left[slot] < 0) left = right;
-      }
-      const double gamma_face =
-          0.5 * (g(left[0], left[1], left[2]) + g(right[0], right[1], right[2]));
-      rho(i, j, k) = mixtureDensity(gamma_face, phases_.rho_heavy, phases_.rho_light);
-    });
+    // γ at the faces, the mean of the two cells (a boundary face takes its inside cell, which
+    // its mirrored ghost would give anyway), then ρ(γ) in place.
+    cellToFaceMean(a, grid_.cells(a), grid_.periodic(a), rho_f.owned(), g.view(), rho.view());
+    double* values = rho.view().data();
+    const std::size_t count = rho_f.owned().count();
+    for (std::size_t p = 0; p < count; ++p)
+      values[p] = mixtureDensity(values[p], phases_.rho_heavy, phases_.rho_light);
   }
 }
 
@@ -562,10 +557,16 @@ void TwoPhaseSolver::applyViscosity(double dt) {
     {
       const GhostedVelocity u(fields_);
       auto eta_view = eta.readGhosted();
+      {
+        auto inverse = inverse_viscosity_->writeGhosted();
+        inverseViscosity(eta_view.view(), inverse.view());
+      }
+      auto inverse = inverse_viscosity_->readGhosted();
       for (int a = 0; a < dim; ++a) {
         Field& force = *advection_[static_cast<std::size_t>(a)];
         auto out = force.writeOwned();
-        viscousForce(dim, a, spacing, force.owned(), u.views(), eta_view.view(), out.view());
+        viscousForce(dim, a, spacing, force.owned(), u.views(), eta_view.view(), inverse.view(),
+                     out.view());
       }
     }
     for (int a = 0; a < dim; ++a) {

@@ -3,7 +3,8 @@
 // closed (null space), periodic axes, and a level gathered early or late (-<prefix>
 // pc_smg_gather_cells), the default solver
 //   - uses the distributed structured multigrid on several ranks (the serial one on one),
-//   - gives the PCMG preconditioner's solution to 1e-7 relative,
+//   - has the same operator as PCMG's assembled matrix (1e-14; it is matrix-free on several
+//     ranks) and gives the PCMG preconditioner's solution to 1e-7 relative,
 //   - converges in fewer iterations than a bound set from the serial V-cycle's count,
 //   - leaves a divergence-free velocity after the projection (1e-9 of the initial one),
 //   - is a symmetric positive preconditioner: |<Bx, y> - <x, By>| <= 1e-12 |Bx| |y| and
@@ -158,6 +159,13 @@ void check(const Case& c) {
     GF_PETSC(VecCopy(fx.global(), x));
     GF_PETSC(VecCopy(fy.global(), y));
   }
+  // The solver's operator (matrix-free with the distributed multigrid) is PCMG's AIJ matrix.
+  GF_PETSC(MatMult(poisson.matrix(), x, bx));
+  GF_PETSC(MatMult(pcmg.matrix(), x, by));
+  PetscReal product_norm = 0.0;
+  GF_PETSC(VecNorm(by, NORM_INFINITY, &product_norm));
+  GF_PETSC(VecAXPY(bx, -1.0, by));
+  const double operator_difference = maxAbs(bx) / product_norm;
   GF_PETSC(PCApply(pc, x, bx));
   GF_PETSC(PCApply(pc, y, by));
   PetscScalar bxy = 0.0, xby = 0.0, bxx = 0.0;
@@ -173,9 +181,10 @@ void check(const Case& c) {
   if (grid.rank() == 0)
     std::printf(
         "%s on %d rank(s): %d levels, %d CG iterations, |p - p_PCMG| / |p| = %.2e, "
-        "divergence %.2e -> %.2e, asymmetry %.2e, <Bx, x> = %.3e\n",
+        "divergence %.2e -> %.2e, asymmetry %.2e, <Bx, x> = %.3e, |Ax - A_PCMG x| %.1e\n",
         c.name.c_str(), grid.ranks(), poisson.multigridLevels(), iterations, difference, initial,
-        final_divergence, asymmetry, bxx);
+        final_divergence, asymmetry, bxx, operator_difference);
+  expect(operator_difference <= 1e-14, c.name + ": same operator as PCMG's matrix", grid);
   expect(difference <= 1e-7, c.name + ": same solution as PCMG", grid);
   expect(iterations > 0 && iterations <= c.max_iterations, c.name + ": iterations", grid);
   expect(final_divergence <= 1e-9 * initial, c.name + ": projection divergence-free", grid);

@@ -91,13 +91,15 @@ DistributedMultigrid::DistributedMultigrid(MPI_Comm comm, int dimension,
     levels_.push_back(std::move(coarse));
   }
   for (Level& level : levels_) allocate(level);
-  for (std::size_t l = 0; l + 1 < levels_.size(); ++l) buildHalo(levels_[l]);
+  // Every smoothed level exchanges ghosts, and the fine one also for the matrix-free product.
+  for (std::size_t l = 0; l + 1 < levels_.size() || l == 0; ++l) buildHalo(levels_[l]);
   const Level& f = levels_.front();
   for (std::size_t a = 0; a < static_cast<std::size_t>(dim_); ++a) {
     fine_w_[a].assign(f.owned(), 0.0);
     fine_e_[a].assign(f.owned(), 0.0);
   }
   fine_iso_.assign(f.owned(), 0.0);
+  product_.assign(f.padded, 0.0);
   const int serial_levels =
       max_levels > 0 ? std::max(1, max_levels - distributedLevelCount() + 1) : 0;
   buildGather(coarse_cells, serial_levels);
@@ -284,9 +286,30 @@ void DistributedMultigrid::updateFineLevel() {
     fine.iso[cell] = fine_iso_[q];
     ++q;
   });
-  if (!fine.halo) return;  // one level: the coarsest solve gathers the owned values
   for (std::size_t a = 0; a < static_cast<std::size_t>(dim_); ++a) exchange(fine, fine.w[a]);
   computeDiagonal(fine);
+}
+
+void DistributedMultigrid::multiply(const double* in, double* out) {
+  const Level& fine = levels_.front();
+  std::vector<double>& x = product_;
+  std::size_t q = 0;
+  forOwned(fine,
+           [&](std::ptrdiff_t c, int, int, int) { x[static_cast<std::size_t>(c)] = in[q++]; });
+  exchange(fine, x);
+  const double* w0 = fine.w[0].data();
+  const double* w1 = fine.w[1].data();
+  const double* w2 = dim_ > 2 ? fine.w[2].data() : nullptr;
+  const double* d = fine.diag.data();
+  const double* v = x.data();
+  const std::ptrdiff_t sy = fine.stride[1], sz = fine.stride[2];
+  q = 0;
+  forOwned(fine, [&](std::ptrdiff_t c, int, int, int) {
+    double s = d[c] * v[c] - (w0[c] * v[c - 1] + w0[c + 1] * v[c + 1] + w1[c] * v[c - sy] +
+                              w1[c + sy] * v[c + sy]);
+    if (w2) s -= w2[c] * v[c - sz] + w2[c + sz] * v[c + sz];
+    out[q++] = s;
+  });
 }
 
 void DistributedMultigrid::setup(double overcorrection) {

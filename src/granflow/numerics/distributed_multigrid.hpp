@@ -23,7 +23,16 @@
 //   - once a level has at most gather_cells cells it is gathered to every rank (a PetscSF
 //     all-gather) and StructuredMultigrid's serial V-cycle (down to its banded Cholesky) runs on
 //     it redundantly: on a coarse level a ghost exchange (a few microseconds of latency each,
-//     8 per level and V-cycle) costs more than the sweeps it serves (measured below).
+//     8 per level and V-cycle) costs more than the sweeps it serves, and on a large gathered
+//     level the redundant work costs more than the exchanges it saves;
+//   - the operator itself is matrix-free (multiply(): the fine level's coefficients and one
+//     exchange), so no parallel matrix is assembled.
+// Measured on the urea drainage (324 x 50, 120 s simulated, 3009 steps, 2 ranks of the 2-core
+// VM, wall s, same session): PCMG 23.0-25.0; this V-cycle with the AIJ matrix (MatSetValues-
+// Stencil) 16.0-17.6; matrix-free, gathering at <= 4096 cells (162 x 25) 12.2, at <= 1024
+// (80 x 12, the default) 11.0-11.4, at <= 256 11.0-11.5; serial (structured) 13.8-18.0. The CG
+// iterations are those of the serial V-cycle (7.3 per solve): with even slab counts the rank-
+// local pairs are the global ones and the V-cycle is the serial one.
 // The V-cycle stays symmetric (black-then-red after the correction, the adjoint of the red-then-
 // black before it; restriction = P^T), so CG can use it. Needs a proper 2-colouring: no periodic
 // axis with an odd cell count on any level (properColouring()); the caller falls back to PCMG.
@@ -71,6 +80,10 @@ class DistributedMultigrid {
 
   // Collective: out = B in, B the V-cycle from a zero guess (owned values, owned order).
   void apply(const double* in, double* out);
+  // Collective: out = A in, the fine operator (matrix-free: one ghost exchange), so that the
+  // solver needs no assembled parallel matrix (MatSetValuesStencil cost about as much as the
+  // V-cycles on the urea drainage on 2 ranks).
+  void multiply(const double* in, double* out);
 
  private:
   struct Level {
@@ -117,6 +130,7 @@ class DistributedMultigrid {
   std::vector<Level> levels_;  // [0]: the fine grid
   std::array<std::vector<double>, 3> fine_w_, fine_e_;
   std::vector<double> fine_iso_;
+  std::vector<double> product_;  // padded fine-level copy of multiply()'s input
   // The gathered level: the all-gather (rank-block order), the natural index of each gathered
   // value, and the serial V-cycle on the whole of it.
   PetscSF gather_ = nullptr;

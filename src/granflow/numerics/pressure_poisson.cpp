@@ -242,6 +242,21 @@ PetscErrorCode applyMultigrid(PC pc, Vec x, Vec y) {
   PetscCall(VecRestoreArrayRead(x, &in));
   return 0;
 }
+
+// MATSHELL product of the distributed multigrid's fine operator: y = A x.
+PetscErrorCode multiplyDistributed(Mat a, Vec x, Vec y) {
+  void* context = nullptr;
+  PetscCall(MatShellGetContext(a, &context));
+  auto* mg = static_cast<DistributedMultigrid*>(context);
+  const PetscScalar* in = nullptr;
+  PetscScalar* out = nullptr;
+  PetscCall(VecGetArrayRead(x, &in));
+  PetscCall(VecGetArray(y, &out));
+  mg->multiply(in, out);
+  PetscCall(VecRestoreArray(y, &out));
+  PetscCall(VecRestoreArrayRead(x, &in));
+  return 0;
+}
 }  // namespace
 
 PressurePoisson::PressurePoisson(const Grid& grid, std::array<BoundaryKind, 6> sides,
@@ -313,6 +328,10 @@ PressurePoisson::PressurePoisson(const Grid& grid, std::array<BoundaryKind, 6> s
   if (!is_shell) {
     structured_.reset();
     distributed_.reset();
+    if (operator_) {  // another preconditioner needs the assembled matrix
+      GF_PETSC(KSPSetOperators(ksp_, matrix_, matrix_));
+      GF_PETSC(MatDestroy(&operator_));
+    }
   }
   manages_multigrid_ =
       (settings_.preconditioner == PressurePreconditioner::GeometricMultigrid && is_mg) ||
@@ -329,6 +348,7 @@ PressurePoisson::~PressurePoisson() {
   if (null_space_) MatNullSpaceDestroy(&null_space_);
   if (boundary_rhs_) VecDestroy(&boundary_rhs_);
   if (rhs_) VecDestroy(&rhs_);
+  if (operator_) MatDestroy(&operator_);
   if (matrix_) MatDestroy(&matrix_);
   if (da_) DMDestroy(&da_);
 }
@@ -414,6 +434,20 @@ void PressurePoisson::configurePreconditioner() {
         GF_PETSC(PCShellSetContext(pc, distributed_.get()));
         GF_PETSC(PCShellSetApply(pc, applyMultigrid<DistributedMultigrid>));
         GF_PETSC(PCShellSetName(pc, "granflow distributed structured multigrid V-cycle"));
+        // The operator too is the multigrid's fine level, matrix-free.
+        Vec v = nullptr;
+        PetscInt local = 0, global = 0;
+        GF_PETSC(DMGetGlobalVector(da_, &v));
+        GF_PETSC(VecGetLocalSize(v, &local));
+        GF_PETSC(VecGetSize(v, &global));
+        GF_PETSC(DMRestoreGlobalVector(da_, &v));
+        GF_PETSC(MatCreateShell(grid_->comm(), local, local, global, global, distributed_.get(),
+                                &operator_));
+        GF_PETSC(MatShellSetOperation(operator_, MATOP_MULT,
+                                      reinterpret_cast<void (*)(void)>(multiplyDistributed)));
+        GF_PETSC(MatSetOption(operator_, MAT_SYMMETRIC, PETSC_TRUE));
+        if (null_space_) GF_PETSC(MatSetNullSpace(operator_, null_space_));
+        GF_PETSC(KSPSetOperators(ksp_, operator_, operator_));
         return;
       }
     }
@@ -625,7 +659,7 @@ void PressurePoisson::assemble(const std::array<const Field*, 3>& beta,
   if (direct) {
     GF_PETSC(MatSeqAIJGetArray(matrix_, &values));
     std::fill(values, values + value_count_, 0.0);
-  } else {
+  } else if (!operator_) {
     GF_PETSC(MatZeroEntries(matrix_));
   }
   StructuredMultigrid::Level* fine = structured_ ? &structured_->levels[0] : nullptr;
@@ -789,6 +823,7 @@ void PressurePoisson::assemble(const std::array<const Field*, 3>& beta,
         values[slot[0]] += diagonal_entry;
         return;
       }
+      if (operator_) return;  // matrix-free: the multigrid's fine level is the operator
       columns[0] = row;
       entries[0] = diagonal_entry;
       const PetscErrorCode code =
@@ -800,8 +835,10 @@ void PressurePoisson::assemble(const std::array<const Field*, 3>& beta,
   }
   if (direct) GF_PETSC(MatSeqAIJRestoreArray(matrix_, &values));
   GF_PETSC(VecRestoreArray(boundary_rhs_, &boundary_data));
-  GF_PETSC(MatAssemblyBegin(matrix_, MAT_FINAL_ASSEMBLY));
-  GF_PETSC(MatAssemblyEnd(matrix_, MAT_FINAL_ASSEMBLY));
+  if (!operator_) {
+    GF_PETSC(MatAssemblyBegin(matrix_, MAT_FINAL_ASSEMBLY));
+    GF_PETSC(MatAssemblyEnd(matrix_, MAT_FINAL_ASSEMBLY));
+  }
   assembled_ = true;
   last_assembly_s_ = secondsSince(start);
 }

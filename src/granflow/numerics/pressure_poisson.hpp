@@ -69,7 +69,7 @@
 // On several ranks the default is DistributedMultigrid (numerics/distributed_multigrid.hpp;
 // usesDistributedMultigrid()): the same red-black V-cycle on each rank's block with a ghost
 // exchange after each colour, rank-local aggregation, and the level that has at most
-// multigrid_gather_cells (4096, -<prefix>pc_smg_gather_cells) cells gathered to every rank, where
+// multigrid_gather_cells (1024, -<prefix>pc_smg_gather_cells) cells gathered to every rank, where
 // the serial V-cycle finishes redundantly. Urea drainage (324 x 50) on 2 ranks: see
 // bench/README.md. With lexicographic smoothing asked for, a periodic axis of odd count, or a
 // coarsest grid too big for a banded factorisation, GeometricMultigrid is used instead (and on
@@ -92,7 +92,8 @@
 //     (rank-local in parallel);
 //   an LU coarse solve (redundant on every rank in parallel; shifted when singular).
 // Assembly on one rank writes the AIJ value array directly (slots found once in the DMDA's
-// pattern; 2.5 -> 0.4 ms), in parallel it goes through MatSetValuesStencil.
+// pattern; 2.5 -> 0.4 ms), in parallel it goes through MatSetValuesStencil, except with the
+// distributed multigrid, whose fine level is the operator (matrix-free, a MATSHELL: matrix()).
 // The preconditioner is rebuilt whenever the matrix changed (structured: ~0.2 ms; PCMG: two sparse
 // triple products and the coarse LU). -<prefix>pc_rebuild_interval N reuses any preconditioner for
 // up to N solves (a lagged SPD preconditioner keeps CG correct; structured: the fine level always
@@ -146,7 +147,7 @@ struct PressureSolverSettings {
   // -<prefix>pc_smg_semi_coarsening, -<prefix>pc_smg_red_black):
   int multigrid_smoothing_steps = 2;      // Gauss-Seidel sweeps before and after the correction
   int multigrid_coarse_cells = 256;       // coarsen while the grid has more cells than this
-  int multigrid_gather_cells = 4096;      // several ranks: gather a level this small to each
+  int multigrid_gather_cells = 1024;      // several ranks: gather a level this small to each
   bool multigrid_semi_coarsening = true;  // coarsen the axes that can be (false: all or none)
   bool multigrid_odd_aggregation = true;  // odd counts coarsen too (last aggregate of 3 cells)
   bool multigrid_red_black = true;        // red-black (false: lexicographic) Gauss-Seidel
@@ -184,7 +185,9 @@ class PressurePoisson {
   bool usesStructuredMultigrid() const { return structured_ != nullptr; }
   bool usesDistributedMultigrid() const { return distributed_ != nullptr; }
   KSP ksp() const { return ksp_; }
-  Mat matrix() const { return matrix_; }
+  // The operator of the solve: the assembled AIJ matrix, or with the distributed multigrid a
+  // MATSHELL whose product is the multigrid's fine level (the AIJ one is then left empty).
+  Mat matrix() const { return operator_ ? operator_ : matrix_; }
 
  private:
   void setGamgDefaults();  // option defaults of smoothed aggregation (under the prefix)
@@ -197,6 +200,7 @@ class PressurePoisson {
   PressureSolverSettings settings_;
   DM da_ = nullptr;  // star stencil, width 1, the cell DMDA's ownership ranges
   Mat matrix_ = nullptr;
+  Mat operator_ = nullptr;      // matrix-free operator of the distributed multigrid, if in use
   Vec rhs_ = nullptr;           // b of the current solve
   Vec boundary_rhs_ = nullptr;  // open-side terms from the last assembly
   KSP ksp_ = nullptr;

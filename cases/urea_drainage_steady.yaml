@@ -46,3 +46,6 @@ output:
   checkpoint_interval: 600
 solver:
   type: two_phase
+  # Tens of thousands of steps: the default 1e-10 lets the water balance drift to 5e-10 of the
+  # volume over 40 min (the residual divergence of each solve); 1e-12 keeps it under 1e-10.
+  pressure_tolerance: 1.0e-12

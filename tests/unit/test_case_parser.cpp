@@ -109,6 +109,18 @@ TEST(CaseParser, GravityWaveCfl) {
   EXPECT_EQ(errorFor(kMinimal2d + "  gravity_wave_cfl: 0\n").key(), "time.gravity_wave_cfl");
 }
 
+TEST(CaseParser, PressureTolerance) {
+  const std::string two_phase = kMinimal2d +
+                                "materials: {water: {density: 1000, viscosity: 1e-3}, air: "
+                                "{density: 1}}\nphysics: {heavy_material: water}\n"
+                                "solver: {type: two_phase";
+  EXPECT_DOUBLE_EQ(parseCase(two_phase + "}\n", "d.yaml").solver.pressure_tolerance, 1e-10);
+  EXPECT_DOUBLE_EQ(
+      parseCase(two_phase + ", pressure_tolerance: 1.0e-12}\n", "t.yaml").solver.pressure_tolerance,
+      1e-12);
+  EXPECT_EQ(errorFor(two_phase + ", pressure_tolerance: 0}\n").key(), "solver.pressure_tolerance");
+}
+
 TEST(CaseParser, PressureSplittingDefault) {
   const std::string two_phase = kMinimal2d + "solver: {type: two_phase}\n";
   const std::string water =

@@ -106,6 +106,10 @@ struct SolverConfig {
   // increment (solvers/two_phase_ns.hpp). The parser's default is projected for a non-Newtonian
   // heavy phase without porous media, standard otherwise.
   std::string pressure_splitting = "standard";
+  // Relative tolerance of the pressure CG, ||b - A p||_2 <= tol ||b||_2 (pressure_poisson.hpp).
+  // The divergence left behind is the residual, so the phase volumes drift by about tol per
+  // solve: long quasi-static runs (tens of thousands of steps) need a tighter one.
+  double pressure_tolerance = 1e-10;
 };
 
 struct PhysicsConfig {

@@ -635,16 +635,20 @@ void readAdvectionSolver(const Map& map, int dimension, SolverConfig& solver) {
 constexpr std::string_view kMomentumAdvection[] = {"consistent", "velocity"};
 
 constexpr std::string_view kPressureSplitting[] = {"standard", "incremental", "projected"};
+constexpr Range kPressureToleranceRange{1e-15, 1e-6, false, false};  // [1e-15, 1e-6]
 
 void readTwoPhaseSolver(const Map& map, int, SolverConfig& solver) {
   if (auto scheme = map.find("momentum_advection"))
     solver.momentum_advection = toChoice(*scheme, kMomentumAdvection);
   if (auto splitting = map.find("pressure_splitting"))
     solver.pressure_splitting = toChoice(*splitting, kPressureSplitting);
+  if (auto tolerance = map.find("pressure_tolerance"))
+    solver.pressure_tolerance = toNumber(*tolerance, kPressureToleranceRange);
 }
 
 constexpr std::string_view kAdvectionKeys[] = {"type", "advection_scheme", "velocity"};
-constexpr std::string_view kTwoPhaseKeys[] = {"type", "momentum_advection", "pressure_splitting"};
+constexpr std::string_view kTwoPhaseKeys[] = {"type", "momentum_advection", "pressure_splitting",
+                                              "pressure_tolerance"};
 constexpr std::string_view kRichardsSolverKeys[] = {"type"};  // the rest: richards section
 void readRichardsSolver(const Map&, int, SolverConfig&) {}
 // One line per solver type; its reader handles the keys beyond "type".

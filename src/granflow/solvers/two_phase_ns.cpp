@@ -73,8 +73,10 @@ TwoPhaseSolver::TwoPhaseSolver(const CaseConfig& config, FieldSet& fields,
   if (config.gate)
     gate_face_ =
         static_cast<int>(std::lround((config.gate->position - grid_.origin(0)) / grid_.spacing(0)));
-  pressure_solver_ =
-      std::make_unique<PressurePoisson>(grid_, boundaries_.sides, options_prefix + "ns_");
+  PressureSolverSettings pressure_settings;
+  pressure_settings.rtol = config.solver.pressure_tolerance;
+  pressure_solver_ = std::make_unique<PressurePoisson>(grid_, boundaries_.sides,
+                                                       options_prefix + "ns_", pressure_settings);
   viscous_solver_ =
       std::make_unique<ViscousDiffusion>(grid_, boundaries_.sides, options_prefix + "viscous_");
   // Granular η = μ p/‖D‖: edge viscosities as mean stress over mean ‖D‖ (viscous_diffusion.hpp).

@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <numeric>
-#include <stdexcept>
 
 #include "granflow/numerics/structured_multigrid.hpp"
 #include "granflow/util/petsc_error.hpp"

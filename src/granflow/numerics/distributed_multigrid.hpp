@@ -34,8 +34,10 @@
 // iterations are those of the serial V-cycle (7.3 per solve): with even slab counts the rank-
 // local pairs are the global ones and the V-cycle is the serial one.
 // The V-cycle stays symmetric (black-then-red after the correction, the adjoint of the red-then-
-// black before it; restriction = P^T), so CG can use it. Needs a proper 2-colouring: no periodic
-// axis with an odd cell count on any level (properColouring()); the caller falls back to PCMG.
+// black before it; restriction = P^T), so CG can use it. Needs a proper 2-colouring: a level
+// whose periodic axis would have an odd count is not made (the level above is gathered and the
+// serial V-cycle smooths it lexicographically); if the fine grid itself has one
+// (properColouring() false), the caller falls back to PCMG.
 
 #include <petscsf.h>
 

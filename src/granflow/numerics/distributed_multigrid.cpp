@@ -20,6 +20,25 @@ PetscInt sumBefore(const std::vector<PetscInt>& counts, int slab) {
   return std::accumulate(counts.begin(), counts.begin() + slab, PetscInt{0});
 }
 
+// A level's off-diagonal part: sum_a (w_a[c] x_{c-e_a} + w_a[c+e_a] x_{c+e_a}) on the padded
+// arrays, the one sum the sweeps, the restriction and the product share.
+struct Couplings {
+  const double *w0, *w1, *w2;  // w2 null in 2-D
+  std::ptrdiff_t sy, sz;
+  Couplings(const std::array<std::vector<double>, 3>& w,
+            const std::array<std::ptrdiff_t, 3>& stride, int dim)
+      : w0(w[0].data()),
+        w1(w[1].data()),
+        w2(dim > 2 ? w[2].data() : nullptr),
+        sy(stride[1]),
+        sz(stride[2]) {}
+  double operator()(const double* x, std::ptrdiff_t c) const {
+    double s = w0[c] * x[c - 1] + w0[c + 1] * x[c + 1] + w1[c] * x[c - sy] + w1[c + sy] * x[c + sy];
+    if (w2) s += w2[c] * x[c - sz] + w2[c + sz] * x[c + sz];
+    return s;
+  }
+};
+
 }  // namespace
 
 DistributedMultigrid::DistributedMultigrid(MPI_Comm comm, int dimension,
@@ -296,19 +315,12 @@ void DistributedMultigrid::multiply(const double* in, double* out) {
   forOwned(fine,
            [&](std::ptrdiff_t c, int, int, int) { x[static_cast<std::size_t>(c)] = in[q++]; });
   exchange(fine, x);
-  const double* w0 = fine.w[0].data();
-  const double* w1 = fine.w[1].data();
-  const double* w2 = dim_ > 2 ? fine.w[2].data() : nullptr;
+  const Couplings off_diagonal(fine.w, fine.stride, dim_);
   const double* d = fine.diag.data();
   const double* v = x.data();
-  const std::ptrdiff_t sy = fine.stride[1], sz = fine.stride[2];
   q = 0;
-  forOwned(fine, [&](std::ptrdiff_t c, int, int, int) {
-    double s = d[c] * v[c] - (w0[c] * v[c - 1] + w0[c + 1] * v[c + 1] + w1[c] * v[c - sy] +
-                              w1[c + sy] * v[c + sy]);
-    if (w2) s -= w2[c] * v[c - sz] + w2[c + sz] * v[c + sz];
-    out[q++] = s;
-  });
+  forOwned(fine,
+           [&](std::ptrdiff_t c, int, int, int) { out[q++] = d[c] * v[c] - off_diagonal(v, c); });
 }
 
 void DistributedMultigrid::setup(double overcorrection) {
@@ -326,7 +338,7 @@ void DistributedMultigrid::setup(double overcorrection) {
       const int own[3] = {fine.parent[0][static_cast<std::size_t>(i)],
                           fine.parent[1][static_cast<std::size_t>(j)],
                           fine.parent[2][static_cast<std::size_t>(k)]};
-      const auto target = static_cast<std::size_t>(coarse.index(own[0], own[1], own[2]));
+      const std::size_t target = fine.parentIn(coarse, i, j, k);
       for (std::size_t a = 0; a < static_cast<std::size_t>(dim_); ++a) {
         // A face between two aggregates couples them (the first cell's low neighbour is
         // another rank's or the boundary); one inside an aggregate cancels.
@@ -356,52 +368,41 @@ void DistributedMultigrid::setup(double overcorrection) {
   // The gathered level's operator on every rank, in natural order, and its serial levels.
   const Level& c = levels_.back();
   StructuredMultigrid::Level& whole = coarsest_->levels.front();
-  auto gather = [&](const std::vector<double>& values, std::vector<double>& target) {
-    std::size_t q = 0;
-    forOwned(c, [&](std::ptrdiff_t cell, int, int, int) {
-      send_[q++] = values[static_cast<std::size_t>(cell)];
-    });
-    GF_PETSC(PetscSFBcastBegin(gather_, MPIU_SCALAR, send_.data(), gathered_.data(), MPI_REPLACE));
-    GF_PETSC(PetscSFBcastEnd(gather_, MPIU_SCALAR, send_.data(), gathered_.data(), MPI_REPLACE));
-    for (std::size_t g = 0; g < gathered_.size(); ++g)
-      target[natural_of_gathered_[g]] = gathered_[g];
-  };
   for (std::size_t a = 0; a < static_cast<std::size_t>(dim_); ++a) {
-    gather(c.w[a], whole.w[a]);
-    gather(c.e[a], whole.e[a]);
+    gatherToAll(c.w[a], whole.w[a]);
+    gatherToAll(c.e[a], whole.e[a]);
   }
-  gather(c.iso, whole.iso);
+  gatherToAll(c.iso, whole.iso);
   coarsest_->computeDiagonal(whole);
   coarsest_->setup(overcorrection);
 }
 
+// The gathered level's owned values (padded array) on every rank, in natural order.
+void DistributedMultigrid::gatherToAll(const std::vector<double>& values,
+                                       std::vector<double>& natural) {
+  std::size_t q = 0;
+  forOwned(levels_.back(), [&](std::ptrdiff_t cell, int, int, int) {
+    send_[q++] = values[static_cast<std::size_t>(cell)];
+  });
+  GF_PETSC(PetscSFBcastBegin(gather_, MPIU_SCALAR, send_.data(), gathered_.data(), MPI_REPLACE));
+  GF_PETSC(PetscSFBcastEnd(gather_, MPIU_SCALAR, send_.data(), gathered_.data(), MPI_REPLACE));
+  for (std::size_t g = 0; g < gathered_.size(); ++g)
+    natural[natural_of_gathered_[g]] = gathered_[g];
+}
+
 void DistributedMultigrid::relaxColour(Level& level, int colour) const {
-  const double* w0 = level.w[0].data();
-  const double* w1 = level.w[1].data();
-  const double* w2 = dim_ > 2 ? level.w[2].data() : nullptr;
+  const Couplings off_diagonal(level.w, level.stride, dim_);
   const double* inv = level.inv_diag.data();
   const double* b = level.b.data();
   double* x = level.x.data();
-  const std::ptrdiff_t sy = level.stride[1], sz = level.stride[2];
-  forColour(level, colour, [&](std::ptrdiff_t c, int, int, int) {
-    double s =
-        b[c] + w0[c] * x[c - 1] + w0[c + 1] * x[c + 1] + w1[c] * x[c - sy] + w1[c + sy] * x[c + sy];
-    if (w2) s += w2[c] * x[c - sz] + w2[c + sz] * x[c + sz];
-    x[c] = s * inv[c];
-  });
+  forColour(level, colour,
+            [&](std::ptrdiff_t c, int, int, int) { x[c] = (b[c] + off_diagonal(x, c)) * inv[c]; });
 }
 
 void DistributedMultigrid::solveCoarsest() {
   Level& c = levels_.back();
   StructuredMultigrid::Level& whole = coarsest_->levels.front();
-  std::size_t q = 0;
-  forOwned(c, [&](std::ptrdiff_t cell, int, int, int) {
-    send_[q++] = c.b[static_cast<std::size_t>(cell)];
-  });
-  GF_PETSC(PetscSFBcastBegin(gather_, MPIU_SCALAR, send_.data(), gathered_.data(), MPI_REPLACE));
-  GF_PETSC(PetscSFBcastEnd(gather_, MPIU_SCALAR, send_.data(), gathered_.data(), MPI_REPLACE));
-  for (std::size_t g = 0; g < gathered_.size(); ++g)
-    whole.b[natural_of_gathered_[g]] = gathered_[g];
+  gatherToAll(c.b, whole.b);
   coarsest_->cycle(0);
   const auto nx = static_cast<std::size_t>(c.global[0]), ny = static_cast<std::size_t>(c.global[1]);
   forOwned(c, [&](std::ptrdiff_t cell, int i, int j, int k) {
@@ -437,24 +438,14 @@ void DistributedMultigrid::cycle(std::size_t l) {
     exchange(level, level.x);
   }
   std::fill(coarse.b.begin(), coarse.b.end(), 0.0);
+  const Couplings off_diagonal(level.w, level.stride, dim_);
   const double* d = level.diag.data();
-  const double* w0 = level.w[0].data();
-  const double* w1 = level.w[1].data();
-  const double* w2 = dim_ > 2 ? level.w[2].data() : nullptr;
-  const std::ptrdiff_t sy = level.stride[1], sz = level.stride[2];
   forColour(level, 0, [&](std::ptrdiff_t c, int i, int j, int k) {
-    double r = b[c] - d[c] * x[c] + w0[c] * x[c - 1] + w0[c + 1] * x[c + 1] + w1[c] * x[c - sy] +
-               w1[c + sy] * x[c + sy];
-    if (w2) r += w2[c] * x[c - sz] + w2[c + sz] * x[c + sz];
-    coarse.b[static_cast<std::size_t>(coarse.index(
-        level.parent[0][static_cast<std::size_t>(i)], level.parent[1][static_cast<std::size_t>(j)],
-        level.parent[2][static_cast<std::size_t>(k)]))] += r;
+    coarse.b[level.parentIn(coarse, i, j, k)] += b[c] - d[c] * x[c] + off_diagonal(x, c);
   });
   cycle(l + 1);
   forOwned(level, [&](std::ptrdiff_t c, int i, int j, int k) {
-    x[c] += coarse.x[static_cast<std::size_t>(coarse.index(
-        level.parent[0][static_cast<std::size_t>(i)], level.parent[1][static_cast<std::size_t>(j)],
-        level.parent[2][static_cast<std::size_t>(k)]))];
+    x[c] += coarse.x[level.parentIn(coarse, i, j, k)];
   });
   exchange(level, level.x);
   for (int s = 0; s < smooths_; ++s) {

@@ -108,12 +108,19 @@ class DistributedMultigrid {
     std::ptrdiff_t index(int i, int j, int k) const {
       return (i + 1) * stride[0] + (j + 1) * stride[1] + (stride[2] ? (k + 1) * stride[2] : 0);
     }
+    // Padded index, on the next level, of the aggregate holding local cell (i, j, k).
+    std::size_t parentIn(const Level& coarse, int i, int j, int k) const {
+      return static_cast<std::size_t>(coarse.index(parent[0][static_cast<std::size_t>(i)],
+                                                   parent[1][static_cast<std::size_t>(j)],
+                                                   parent[2][static_cast<std::size_t>(k)]));
+    }
   };
 
   void allocate(Level& level);
   void buildHalo(Level& level);
   void buildGather(int coarse_cells, int max_levels);
   void exchange(const Level& level, std::vector<double>& values) const;
+  void gatherToAll(const std::vector<double>& values, std::vector<double>& natural);
   void computeDiagonal(Level& level) const;
   template <typename F>
   void forOwned(const Level& level, F&& f) const;

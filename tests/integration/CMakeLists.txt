@@ -14,14 +14,17 @@ foreach(ranks 1 2 4)
                        TIMEOUT 120)
 endforeach()
 
-add_executable(pressure_ranks pressure_ranks.cpp)
-target_link_libraries(pressure_ranks PRIVATE granflow granflow_warnings)
-target_include_directories(pressure_ranks PRIVATE ${CMAKE_SOURCE_DIR}/tests)
-foreach(ranks 1 2 3 4)
-  add_test(NAME pressure_ranks_np${ranks}
-           COMMAND ${MPIEXEC_EXECUTABLE} --oversubscribe -np ${ranks} $<TARGET_FILE:pressure_ranks>)
-  set_tests_properties(pressure_ranks_np${ranks} PROPERTIES LABELS "mpi" ENVIRONMENT "${GRANFLOW_MPI_ENV}"
-                       TIMEOUT 120)
+# The structured multigrid preconditioners on 1-4 ranks: pressure and implicit viscous solves.
+foreach(program pressure_ranks viscous_ranks)
+  add_executable(${program} ${program}.cpp)
+  target_link_libraries(${program} PRIVATE granflow granflow_warnings)
+  target_include_directories(${program} PRIVATE ${CMAKE_SOURCE_DIR}/tests)
+  foreach(ranks 1 2 3 4)
+    add_test(NAME ${program}_np${ranks}
+             COMMAND ${MPIEXEC_EXECUTABLE} --oversubscribe -np ${ranks} $<TARGET_FILE:${program}>)
+    set_tests_properties(${program}_np${ranks} PROPERTIES LABELS "mpi" ENVIRONMENT "${GRANFLOW_MPI_ENV}"
+                         TIMEOUT 120)
+  endforeach()
 endforeach()
 
 add_executable(vtk_compare ${CMAKE_SOURCE_DIR}/tests/tools/vtk_compare.cpp)

@@ -23,30 +23,16 @@
 #include "granflow/numerics/pressure_poisson.hpp"
 #include "granflow/numerics/projection.hpp"
 #include "granflow/util/petsc_error.hpp"
-#include "support/collective_checks.hpp"
-#include "support/hashed.hpp"
+#include "support/solver_checks.hpp"
 
 using namespace granflow;
 
 namespace {
 
-void expect(bool ok, const std::string& what, const Grid& grid) {
-  test_support::expectOnAllRanks(ok, what, grid.comm());
-}
-
+using test_support::expect;
 using test_support::hashed;
-
-template <typename F>
-void setOwned(Field& field, F&& value) {
-  auto out = field.writeOwned();
-  forEach(field.owned(), [&](int i, int j, int k) { out(i, j, k) = value(i, j, k); });
-}
-
-double maxAbs(Vec v) {
-  PetscReal norm = 0.0;
-  GF_PETSC(VecNorm(v, NORM_INFINITY, &norm));
-  return norm;
-}
+using test_support::maxAbs;
+using test_support::setOwned;
 
 struct Case {
   std::string name;
@@ -144,39 +130,23 @@ void check(const Case& c) {
   projectVelocity(beta_in, p, u_out, sides);
   const double final_divergence = divergence();
 
-  // Symmetry and positivity of the preconditioner B (one application each).
+  // The solver's operator (matrix-free with the distributed multigrid) is PCMG's AIJ matrix.
+  Field fx(grid, Location::cell(), "x");
+  setOwned(fx, [](int i, int j, int k) { return hashed(i, j, k, 31); });
+  Vec ax = nullptr, ax_mg = nullptr;
+  GF_PETSC(VecDuplicate(fx.global(), &ax));
+  GF_PETSC(VecDuplicate(fx.global(), &ax_mg));
+  GF_PETSC(MatMult(poisson.matrix(), fx.global(), ax));
+  GF_PETSC(MatMult(pcmg.matrix(), fx.global(), ax_mg));
+  const double product_norm = maxAbs(ax_mg);
+  GF_PETSC(VecAXPY(ax, -1.0, ax_mg));
+  const double operator_difference = maxAbs(ax) / product_norm;
+  GF_PETSC(VecDestroy(&ax));
+  GF_PETSC(VecDestroy(&ax_mg));
+  // Symmetry and positivity of the preconditioner B.
   PC pc = nullptr;
   GF_PETSC(KSPGetPC(poisson.ksp(), &pc));
-  Vec x = nullptr, y = nullptr, bx = nullptr, by = nullptr;
-  GF_PETSC(VecDuplicate(p.global(), &x));
-  GF_PETSC(VecDuplicate(x, &y));
-  GF_PETSC(VecDuplicate(x, &bx));
-  GF_PETSC(VecDuplicate(x, &by));
-  {
-    Field fx(grid, Location::cell(), "x"), fy(grid, Location::cell(), "y");
-    setOwned(fx, [](int i, int j, int k) { return hashed(i, j, k, 31); });
-    setOwned(fy, [](int i, int j, int k) { return hashed(i, j, k, 32); });
-    GF_PETSC(VecCopy(fx.global(), x));
-    GF_PETSC(VecCopy(fy.global(), y));
-  }
-  // The solver's operator (matrix-free with the distributed multigrid) is PCMG's AIJ matrix.
-  GF_PETSC(MatMult(poisson.matrix(), x, bx));
-  GF_PETSC(MatMult(pcmg.matrix(), x, by));
-  PetscReal product_norm = 0.0;
-  GF_PETSC(VecNorm(by, NORM_INFINITY, &product_norm));
-  GF_PETSC(VecAXPY(bx, -1.0, by));
-  const double operator_difference = maxAbs(bx) / product_norm;
-  GF_PETSC(PCApply(pc, x, bx));
-  GF_PETSC(PCApply(pc, y, by));
-  PetscScalar bxy = 0.0, xby = 0.0, bxx = 0.0;
-  PetscReal nbx = 0.0, ny = 0.0;
-  GF_PETSC(VecDot(bx, y, &bxy));
-  GF_PETSC(VecDot(x, by, &xby));
-  GF_PETSC(VecDot(bx, x, &bxx));
-  GF_PETSC(VecNorm(bx, NORM_2, &nbx));
-  GF_PETSC(VecNorm(y, NORM_2, &ny));
-  for (Vec* v : {&x, &y, &bx, &by}) GF_PETSC(VecDestroy(v));
-  const double asymmetry = std::abs(bxy - xby) / (nbx * ny);
+  const auto [asymmetry, bxx] = test_support::preconditionerProperties(pc, grid, Location::cell());
 
   if (grid.rank() == 0)
     std::printf(

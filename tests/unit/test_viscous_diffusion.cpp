@@ -497,7 +497,7 @@ TEST(ViscousDiffusion, FailedSolveThrowsDivergenceError) {
   GF_PETSC(PetscOptionsSetValue(nullptr, "-viscousfail_ksp_rtol", "1e-14"));
   GridSpec spec;
   spec.dimension = 2;
-  spec.cells = {8, 8, 1};
+  spec.cells = {32, 32, 1};  // above the V-cycle's direct coarse solve (<= 256 cells)
   ViscousFlow flow(spec);
   flow.eta.fill(1.0);
   setField(*flow.u[0],

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "granflow/numerics/distributed_multigrid.hpp"
+#include "granflow/numerics/multigrid_shell.hpp"
 #include "granflow/numerics/projection.hpp"
 #include "granflow/numerics/structured_multigrid.hpp"
 #include "granflow/util/divergence_error.hpp"
@@ -224,25 +225,6 @@ Mat createCellInterpolation(DM coarse, DM fine, int dim, MultigridInterpolation 
   return p;
 }
 
-}  // namespace
-
-namespace {
-// PCSHELL apply of our V-cycles (StructuredMultigrid, DistributedMultigrid): y = B x.
-template <typename Multigrid>
-PetscErrorCode applyMultigrid(PC pc, Vec x, Vec y) {
-  void* context = nullptr;
-  PetscCall(PCShellGetContext(pc, &context));
-  auto* mg = static_cast<Multigrid*>(context);
-  const PetscScalar* in = nullptr;
-  PetscScalar* out = nullptr;
-  PetscCall(VecGetArrayRead(x, &in));
-  PetscCall(VecGetArray(y, &out));
-  mg->apply(in, out);
-  PetscCall(VecRestoreArray(y, &out));
-  PetscCall(VecRestoreArrayRead(x, &in));
-  return 0;
-}
-
 // MATSHELL product of the distributed multigrid's fine operator: y = A x.
 PetscErrorCode multiplyDistributed(Mat a, Vec x, Vec y) {
   void* context = nullptr;
@@ -411,7 +393,7 @@ void PressurePoisson::configurePreconditioner() {
         structured_ = std::move(mg);
         GF_PETSC(PCSetType(pc, PCSHELL));
         GF_PETSC(PCShellSetContext(pc, structured_.get()));
-        GF_PETSC(PCShellSetApply(pc, applyMultigrid<StructuredMultigrid>));
+        GF_PETSC(PCShellSetApply(pc, applyMultigridShell<StructuredMultigrid>));
         GF_PETSC(PCShellSetName(pc, "granflow structured multigrid V-cycle"));
         return;
       }
@@ -432,7 +414,7 @@ void PressurePoisson::configurePreconditioner() {
         distributed_ = std::move(mg);
         GF_PETSC(PCSetType(pc, PCSHELL));
         GF_PETSC(PCShellSetContext(pc, distributed_.get()));
-        GF_PETSC(PCShellSetApply(pc, applyMultigrid<DistributedMultigrid>));
+        GF_PETSC(PCShellSetApply(pc, applyMultigridShell<DistributedMultigrid>));
         GF_PETSC(PCShellSetName(pc, "granflow distributed structured multigrid V-cycle"));
         // The operator too is the multigrid's fine level, matrix-free.
         Vec v = nullptr;

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 namespace granflow {
 namespace {
@@ -46,13 +47,6 @@ void checkInputs(int dimension, const std::array<double, 3>& spacing, const Inde
   }
 }
 
-// D_ab at the edge n (between the cells n − {0, e_a, e_b, e_a + e_b}), as in viscous_stress.cpp.
-inline double edgeShear(const ConstFieldView& ua, const ConstFieldView& ub, int a, int b, double ha,
-                        double hb, const Index& n) {
-  return 0.5 * ((at(ua, n) - at(ua, shifted(n, b, -1))) / hb +
-                (at(ub, n) - at(ub, shifted(n, a, -1))) / ha);
-}
-
 }  // namespace
 
 void strainRateNorm(int dimension, const std::array<double, 3>& spacing, const IndexBox& cells,
@@ -73,6 +67,41 @@ void strainRateNorm(int dimension, const std::array<double, 3>& spacing, const I
         std::min(std::min(at(g, n), at(g, na)), std::min(at(g, nb), at(g, shifted(na, b, -1))));
     return std::max(0.0, 2.0 * smallest - 1.0);
   };
+  if (cells.count() == 0) return;
+  // Each edge bounds four cells: its D_ab (and weight) is computed once per pair (a, b) into a
+  // scratch array over the edges of `cells` (one more than the cells along a and b), which the
+  // cell loop reads. Same arithmetic, in the same order, as evaluating them per cell.
+  struct EdgeArrays {
+    IndexBox box;
+    std::vector<double> shear, weight;
+  };
+  thread_local std::array<EdgeArrays, 3> edges;  // slot 3 - a - b; reused between calls
+  for (int a = 0; a < dimension; ++a)
+    for (int b = a + 1; b < dimension; ++b) {
+      EdgeArrays& e = edges[static_cast<std::size_t>(3 - a - b)];
+      e.box = cells;
+      e.box.size[static_cast<std::size_t>(a)] += 1;
+      e.box.size[static_cast<std::size_t>(b)] += 1;
+      e.shear.resize(e.box.count());
+      e.weight.resize(heavy_fraction ? e.box.count() : 0);
+      const FieldView shear(e.shear.data(), e.box), weight(e.weight.data(), e.box);
+      const ConstFieldView &ua = velocity[static_cast<std::size_t>(a)],
+                           &ub = velocity[static_cast<std::size_t>(b)];
+      const double ha = spacing[static_cast<std::size_t>(a)],
+                   hb = spacing[static_cast<std::size_t>(b)];
+      const std::ptrdiff_t ua_b = ua.stride(b), ub_a = ub.stride(a);
+      const int i0 = e.box.lo[0], count = e.box.size[0];
+      forEachRow(e.box, [&](int j, int k) {
+        const double* pa = ua.pointer(i0, j, k);
+        const double* pb = ub.pointer(i0, j, k);
+        double* out = shear.pointer(i0, j, k);
+        for (int n = 0; n < count; ++n)
+          out[n] = 0.5 * ((pa[n] - pa[n - ua_b]) / hb + (pb[n] - pb[n - ub_a]) / ha);
+        if (!heavy_fraction) return;
+        double* w = weight.pointer(i0, j, k);
+        for (int n = 0; n < count; ++n) w[n] = edgeWeight(a, b, {i0 + n, j, k});
+      });
+    }
   forEach(cells, [&](int i, int j, int k) {
     const Index c{i, j, k};
     double normal = 0.0;  // Σ_a D_aa²
@@ -84,20 +113,17 @@ void strainRateNorm(int dimension, const std::array<double, 3>& spacing, const I
       const double d_aa = (at(ua, shifted(c, a, 1)) - at(ua, c)) / ha;
       normal += d_aa * d_aa;
       for (int b = a + 1; b < dimension; ++b) {
-        const auto sb = static_cast<std::size_t>(b);
-        const ConstFieldView& ub = velocity[sb];
-        const double hb = spacing[sb];
-        const double d00 = edgeShear(ua, ub, a, b, ha, hb, c);
-        const double d10 = edgeShear(ua, ub, a, b, ha, hb, shifted(c, a, 1));
-        const double d01 = edgeShear(ua, ub, a, b, ha, hb, shifted(c, b, 1));
-        const double d11 = edgeShear(ua, ub, a, b, ha, hb, shifted(shifted(c, a, 1), b, 1));
+        const EdgeArrays& e = edges[static_cast<std::size_t>(3 - a - b)];
+        const ConstFieldView edge(e.shear.data(), e.box);
+        const std::ptrdiff_t ea = edge.stride(a), eb = edge.stride(b);
+        const double* d = edge.pointer(i, j, k);
+        const double d00 = d[0], d10 = d[ea], d01 = d[eb], d11 = d[ea + eb];
         if (!heavy_fraction) {
           shear += 0.25 * (d00 * d00 + d10 * d10 + d01 * d01 + d11 * d11);
           continue;
         }
-        const double w00 = edgeWeight(a, b, c), w10 = edgeWeight(a, b, shifted(c, a, 1));
-        const double w01 = edgeWeight(a, b, shifted(c, b, 1));
-        const double w11 = edgeWeight(a, b, shifted(shifted(c, a, 1), b, 1));
+        const double* w = e.weight.data() + (d - e.shear.data());
+        const double w00 = w[0], w10 = w[ea], w01 = w[eb], w11 = w[ea + eb];
         const double weights = w00 + w10 + w01 + w11;
         shear +=
             weights > 0.0

@@ -8,6 +8,8 @@
 #include <vector>
 
 #include "granflow/grid/boundary_ghosts.hpp"
+#include "granflow/numerics/multigrid_shell.hpp"
+#include "granflow/numerics/structured_multigrid.hpp"
 #include "granflow/util/divergence_error.hpp"
 #include "granflow/util/petsc_error.hpp"
 
@@ -42,19 +44,6 @@ std::string componentName(int axis, int dimension) {
   static const char* const names2[] = {"u_x", "u_z"};
   static const char* const names3[] = {"u_x", "u_y", "u_z"};
   return dimension == 2 ? names2[axis] : names3[axis];
-}
-
-double value(const ConstFieldView& v, const Index& at) {
-  return v(at[0], at[1], at[2]);
-}
-
-MatStencil stencilAt(const Index& at) {
-  MatStencil s{};
-  s.i = at[0];
-  s.j = at[1];
-  s.k = at[2];
-  s.c = 0;
-  return s;
 }
 
 // PETSc log event (-log_view): ghost filling and assembly of the operators and right-hand sides.
@@ -96,6 +85,10 @@ ViscousDiffusion::ViscousDiffusion(const Grid& grid, std::array<BoundaryKind, 6>
   user_chose_pc_ = flag == PETSC_TRUE;
   GF_PETSC(PetscHasExternalPackage("hypre", &flag));
   have_hypre_ = flag == PETSC_TRUE;
+  PetscReal overcorrection = multigrid_overcorrection_;
+  GF_PETSC(PetscOptionsGetReal(nullptr, prefix_.c_str(), "-pc_smg_overcorrection", &overcorrection,
+                               nullptr));
+  multigrid_overcorrection_ = overcorrection;
 
   for (int a = 0; a < dim; ++a) {
     Component& c = components_[static_cast<std::size_t>(a)];
@@ -121,6 +114,8 @@ ViscousDiffusion::ViscousDiffusion(const Grid& grid, std::array<BoundaryKind, 6>
     }
     GF_PETSC(DMSetUp(c.dm));
     GF_PETSC(DMCreateMatrix(c.dm, &c.matrix));
+    setPattern(a);
+    createMultigrid(a);
     GF_PETSC(DMCreateGlobalVector(c.dm, &c.rhs));
 
     GF_PETSC(KSPCreate(grid.comm(), &c.ksp));
@@ -137,6 +132,9 @@ ViscousDiffusion::ViscousDiffusion(const Grid& grid, std::array<BoundaryKind, 6>
     GF_PETSC(KSPGetPC(c.ksp, &pc));
     GF_PETSC(PCSetType(pc, PCJACOBI));
     GF_PETSC(KSPSetFromOptions(c.ksp));
+    PetscInt max_iterations = 0;
+    GF_PETSC(KSPGetTolerances(c.ksp, nullptr, nullptr, nullptr, &max_iterations));
+    max_iterations_ = static_cast<int>(max_iterations);  // the same for every component
 
     u_star_[static_cast<std::size_t>(a)] =
         std::make_unique<Field>(grid, where, "viscous_u_star_" + componentName(a, dim));
@@ -211,196 +209,372 @@ void ViscousDiffusion::fillVelocityGhosts(int component) {
   });
 }
 
-double ViscousDiffusion::assemble(int a, double dt, bool explicit_transpose, const Field* rho) {
+void ViscousDiffusion::setPattern(int a) {
   const Grid& grid = *grid_;
   const int dim = grid.dimension();
-  const auto sa = static_cast<std::size_t>(a);
-  Component& comp = components_[sa];
+  Component& comp = components_[static_cast<std::size_t>(a)];
   const Location where = Location::faceNormalTo(a);
-  Index points{1, 1, 1};
-  // Grid constants in locals: the row loop writes through pointers, which would make the compiler
-  // reload them from the Grid on every use.
-  std::array<bool, 3> periodic{false, false, false};
-  std::array<double, 3> spacing{1, 1, 1}, inverse_h2{1, 1, 1};
-  for (int s = 0; s < dim; ++s) {
-    const auto ss = static_cast<std::size_t>(s);
-    points[ss] = grid.points(where, s);
-    periodic[ss] = grid.periodic(s);
-    spacing[ss] = grid.spacing(s);
-    inverse_h2[ss] = 1.0 / (spacing[ss] * spacing[ss]);
-  }
+  PetscInt gx = 0, gy = 0, gz = 0, gm = 1, gn = 1, gp = 1;
+  GF_PETSC(DMDAGetGhostCorners(comp.dm, &gx, &gy, &gz, &gm, &gn, &gp));
+  auto local = [&](const Index& f) {
+    return static_cast<PetscInt>(((f[2] - gz) * gn + (f[1] - gy)) * gm + (f[0] - gx));
+  };
+  std::vector<PetscInt> rows, columns;
+  const std::size_t per_row = static_cast<std::size_t>(2 * dim + 1);
+  rows.reserve(grid.owned(where).count() * per_row);
+  columns.reserve(rows.capacity());
+  // The order of the values in assemble(): per row the diagonal, then the neighbours by axis,
+  // low side first, leaving out those beyond a non-periodic side.
+  forEach(grid.owned(where), [&](int i, int j, int k) {
+    const Index f{i, j, k};
+    rows.push_back(local(f));
+    columns.push_back(local(f));
+    for (int b = 0; b < dim; ++b)
+      for (int side : {-1, 1}) {
+        const Index neighbour = shifted(f, b, side);
+        const int n = neighbour[static_cast<std::size_t>(b)];
+        if (!grid.periodic(b) && (n < 0 || n >= grid.points(where, b))) continue;
+        rows.push_back(local(f));
+        columns.push_back(local(neighbour));
+      }
+  });
+  comp.values.assign(rows.size(), 0.0);
+  GF_PETSC(MatSetPreallocationCOOLocal(comp.matrix, static_cast<PetscCount>(rows.size()),
+                                       rows.data(), columns.data()));
+}
 
-  auto eta_access = eta_.readGhosted();
-  const ConstFieldView eta = eta_access.view();
+void ViscousDiffusion::computeEdgeViscosities() {
+  const Grid& grid = *grid_;
+  const int dim = grid.dimension();
   auto inverse_access = inverse_eta_.readGhosted();
-  const ConstFieldView inverse_eta = inverse_access.view();
+  const ConstFieldView inverse = inverse_access.view();
   std::optional<Field::Access<const double>> weight_access, stress_access;
   if (strain_rate_) {
     weight_access.emplace(weight_->readGhosted());
     stress_access.emplace(stress_->readGhosted());
   }
-  std::vector<Field::Access<const double>> u_access;
-  u_access.reserve(3);
-  for (int b = 0; b < dim; ++b)
-    u_access.push_back(u_star_[static_cast<std::size_t>(b)]->readGhosted());
-  const ConstFieldView u = u_access[sa].view();
+  for (int a = 0; a < dim; ++a)
+    for (int b = a + 1; b < dim; ++b) {
+      EdgeViscosity& edge = edges_[static_cast<std::size_t>(3 - a - b)];
+      edge.box = grid.ownedCells();
+      edge.box.size[static_cast<std::size_t>(a)] += 1;
+      edge.box.size[static_cast<std::size_t>(b)] += 1;
+      edge.values.resize(edge.box.count());
+      const FieldView out(edge.values.data(), edge.box);
+      // The cells c00 = n - e_a - e_b, c10 = c00 + e_a, c01 = c00 + e_b, c11 = n, in this order.
+      const std::ptrdiff_t ia = inverse.stride(a), ib = inverse.stride(b);
+      const int i0 = edge.box.lo[0], count = edge.box.size[0];
+      forEachRow(edge.box, [&](int j, int k) {
+        const double* r = inverse.pointer(i0, j, k);
+        double* e = out.pointer(i0, j, k);
+        for (int n = 0; n < count; ++n)
+          e[n] = harmonicMean4(r[n - ia - ib], r[n - ib], r[n - ia], r[n]);
+        if (!weight_access) return;
+        // Mean stress over mean strain rate (see the header) where the harmonic mean is not 0.
+        const double* s = weight_access->view().pointer(i0, j, k);
+        const double* t = stress_access->view().pointer(i0, j, k);
+        const std::ptrdiff_t sa = weight_access->view().stride(a);
+        const std::ptrdiff_t sb = weight_access->view().stride(b);
+        for (int n = 0; n < count; ++n) {
+          if (e[n] == 0.0) continue;
+          const double rate = s[n - sa - sb] + s[n - sb] + s[n - sa] + s[n];
+          if (!(rate > 0.0)) continue;
+          e[n] = (t[n - sa - sb] + t[n - sb] + t[n - sa] + t[n]) / rate;
+        }
+      });
+    }
+}
+
+template <int Dim, int Axis>
+double ViscousDiffusion::assemble(double dt, bool explicit_transpose, const Field& rho) {
+  const Grid& grid = *grid_;
+  Component& comp = components_[Axis];
+  const Location where = Location::faceNormalTo(Axis);
+  const IndexBox faces = grid.owned(where);
+  // Grid constants in locals: the row loop writes through pointers, which would make the compiler
+  // reload them from the Grid on every use.
+  std::array<int, 3> points{1, 1, 1};
+  std::array<bool, 3> periodic{false, false, false};
+  std::array<double, 3> spacing{1, 1, 1}, inverse_h2{1, 1, 1};
+  for (int s = 0; s < Dim; ++s) {
+    points[s] = grid.points(where, s);
+    periodic[s] = grid.periodic(s);
+    spacing[s] = grid.spacing(s);
+    inverse_h2[s] = 1.0 / (spacing[s] * spacing[s]);
+  }
+  // Sides by (axis, high): no-slip or not, the wall velocity's component Axis, the friction cap.
+  std::array<std::array<bool, 2>, 3> no_slip{};
+  std::array<std::array<double, 2>, 3> wall_speed{};
+  std::array<std::array<std::optional<Field::Access<const double>>, 2>, 3> caps;
+  for (int b = 0; b < Dim; ++b)
+    for (int high = 0; high < 2; ++high) {
+      const auto side = static_cast<std::size_t>(sideOf(b, high == 1, Dim));
+      no_slip[b][high] = sides_[side] == BoundaryKind::NoSlipWall;
+      wall_speed[b][high] = wall_velocity_[side][Axis];
+      if (const Field* cap = wall_viscosity_cap_[side][Axis])
+        caps[b][high].emplace(cap->readOwned());
+    }
+  // Boundary faces of this component that are Dirichlet (walls normal to Axis).
+  const bool wall_low = !periodic[Axis] && isWall(sides_[sideOf(Axis, false, Dim)]);
+  const bool wall_high = !periodic[Axis] && isWall(sides_[sideOf(Axis, true, Dim)]);
+  auto wallFace = [&](int index) {
+    return (wall_low && index == 0) || (wall_high && index == points[Axis] - 1);
+  };
+
+  auto eta_access = eta_.readGhosted();
+  const ConstFieldView eta = eta_access.view();
+  std::array<std::optional<Field::Access<const double>>, 3> u_access;
+  for (int b = 0; b < Dim; ++b) u_access[b].emplace(u_star_[b]->readGhosted());
+  const ConstFieldView u = u_access[Axis]->view();
   std::optional<Field::Access<const double>> mask_access;
-  if (has_mask_[sa]) mask_access.emplace(blocked_mask_[sa]->readGhosted());
-  auto rho_access = rho->readOwned();
+  if (has_mask_[Axis]) mask_access.emplace(blocked_mask_[Axis]->readGhosted());
+  auto rho_access = rho.readOwned();
   const ConstFieldView rho_f = rho_access.view();
+  std::array<ConstFieldView, 3> edge{};
+  for (int b = 0; b < Dim; ++b)
+    if (b != Axis) edge[b] = edges_[static_cast<std::size_t>(3 - Axis - b)].view();
 
-  // Whether face f of this component (inside the domain) is Dirichlet: a wall's boundary face or
-  // a blocked face.
-  const BoundaryKind low_kind = sides_[static_cast<std::size_t>(sideOf(a, false, dim))];
-  const BoundaryKind high_kind = sides_[static_cast<std::size_t>(sideOf(a, true, dim))];
-  auto fixed = [&](const Index& f) {
-    if (!periodic[sa]) {
-      if (f[sa] == 0 && isWall(low_kind)) return true;
-      if (f[sa] == points[sa] - 1 && isWall(high_kind)) return true;
-    }
-    return mask_access && value(mask_access->view(), f) > 0.5;
-  };
-  // Viscosity at the edge between face f and its neighbour on `side` (+-1) along b != a: the
-  // harmonic mean of the cells (a: f_a - 1, f_a) x (b: e - 1, e), e the edge's face index along b.
-  // The cells are read in one fixed order, so both faces sharing an edge get the same bits.
-  auto edgeViscosity = [&](int b, const Index& f, int side) {
-    const auto sb = static_cast<std::size_t>(b);
-    Index c00 = f;
-    c00[sb] = f[sb] + (side > 0 ? 1 : 0) - 1;
-    c00[sa] -= 1;
-    Index c10 = c00, c01 = c00, c11 = c00;
-    c10[sa] += 1;
-    c01[sb] += 1;
-    c11[sa] += 1;
-    c11[sb] += 1;
-    const double harmonic = harmonicMean4(value(inverse_eta, c00), value(inverse_eta, c10),
-                                          value(inverse_eta, c01), value(inverse_eta, c11));
-    if (!weight_access || harmonic == 0.0) return harmonic;
-    // Mean stress over mean strain rate (see the header).
-    const ConstFieldView s = weight_access->view(), t = stress_access->view();
-    const double rate = value(s, c00) + value(s, c10) + value(s, c01) + value(s, c11);
-    if (!(rate > 0.0)) return harmonic;
-    return (value(t, c00) + value(t, c10) + value(t, c01) + value(t, c11)) / rate;
-  };
-  // Explicit transposed part sum_b d_b(eta d_a u*_b) at face f (eq 4.14); edge[b][side] holds the
-  // edge viscosities of the row (b != a).
-  auto transposed = [&](const Index& f, const std::array<std::array<double, 2>, 3>& edge) {
-    const double ha = spacing[sa];
-    Index cell_low = f, face_low = f, face_high = f;
-    cell_low[sa] -= 1;
-    face_low[sa] -= 1;
-    face_high[sa] += 1;
-    double t = (value(eta, f) * (value(u, face_high) - value(u, f)) -
-                value(eta, cell_low) * (value(u, f) - value(u, face_low))) /
-               (ha * ha);
-    for (int b = 0; b < dim; ++b) {
-      if (b == a) continue;
-      const auto sb = static_cast<std::size_t>(b);
-      const ConstFieldView ub = u_access[sb].view();
-      for (int side : {-1, 1}) {
-        Index high_cell = f;  // u_b at (a: cell f_a, b: the edge's face)
-        high_cell[sb] += side > 0 ? 1 : 0;
-        Index low_cell = high_cell;
-        low_cell[sa] -= 1;
-        const double gradient = (value(ub, high_cell) - value(ub, low_cell)) / ha;
-        t += side * edge[sb][side > 0 ? 1 : 0] * gradient / spacing[sb];
-      }
-    }
-    return t;
-  };
-
-  // Friction caps of the wall edges of this component, by side.
-  std::array<std::optional<Field::Access<const double>>, 6> wall_caps;
-  for (std::size_t s = 0; s < 6; ++s)
-    if (const Field* cap = wall_viscosity_cap_[s][sa]) wall_caps[s].emplace(cap->readOwned());
+  std::array<std::ptrdiff_t, 3> su{}, se{}, sedge{}, smask{}, sub_b{}, sub_a{};
+  for (int b = 0; b < Dim; ++b) {
+    su[b] = u.stride(b);
+    se[b] = eta.stride(b);
+    if (mask_access) smask[b] = mask_access->view().stride(b);
+    if (b == Axis) continue;
+    sedge[b] = edge[b].stride(b);
+    sub_b[b] = u_access[b]->view().stride(b);
+    sub_a[b] = u_access[b]->view().stride(Axis);
+  }
+  const double ha = spacing[Axis];
 
   PetscScalar* rhs_data = nullptr;
   GF_PETSC(VecGetArray(comp.rhs, &rhs_data));
-  const FieldView rhs(rhs_data, grid.owned(where));
-  GF_PETSC(MatZeroEntries(comp.matrix));
+  const FieldView rhs(rhs_data, faces);
+  PetscScalar* v = comp.values.data();
   double max_diffusion_number = 0.0;
-  forEach(grid.owned(where), [&](int i, int j, int k) {
-    const Index f{i, j, k};
-    const MatStencil row = stencilAt(f);
-    if (fixed(f)) {
-      const PetscScalar one = 1.0;
-      GF_PETSC(MatSetValuesStencil(comp.matrix, 1, &row, 1, &row, &one, ADD_VALUES));
-      rhs(i, j, k) = value(u, f);
-      return;
+  const int i0 = faces.lo[0], count = faces.size[0];
+  forEachRow(faces, [&](int j, int k) {
+    const double* u_row = u.pointer(i0, j, k);
+    const double* eta_row = eta.pointer(i0, j, k);
+    const double* rho_row = rho_f.pointer(i0, j, k);
+    const double* mask_row = mask_access ? mask_access->view().pointer(i0, j, k) : nullptr;
+    std::array<const double*, 3> edge_row{}, ub_row{};
+    for (int b = 0; b < Dim; ++b) {
+      if (b == Axis) continue;
+      edge_row[b] = edge[b].pointer(i0, j, k);
+      ub_row[b] = u_access[b]->view().pointer(i0, j, k);
     }
-    const double mass = value(rho_f, f) / dt;
-    double diagonal = mass;
-    double right = mass * value(u, f);
-    std::array<MatStencil, 7> columns{};
-    std::array<PetscScalar, 7> entries{};
-    std::array<std::array<double, 2>, 3> edge{};
-    int count = 1;
-    columns[0] = row;
-    for (int b = 0; b < dim; ++b) {
-      const auto sb = static_cast<std::size_t>(b);
-      for (int side : {-1, 1}) {
-        Index neighbour = f;
-        neighbour[sb] += side;
-        double coupling = 0.0;
-        if (b == a) {
-          Index cell = f;
-          cell[sa] += side > 0 ? 0 : -1;
-          coupling = value(eta, cell) * inverse_h2[sb];
-        } else {
-          edge[sb][side > 0 ? 1 : 0] = edgeViscosity(b, f, side);
-          coupling = edge[sb][side > 0 ? 1 : 0] * inverse_h2[sb];
-        }
-        const bool outside = !periodic[sb] && (neighbour[sb] < 0 || neighbour[sb] >= points[sb]);
-        if (outside) {
-          // b == a: an open side's boundary face, ghost = itself, no flux. b != a: tangential
-          // ghost = -inside + 2 U_wall (no-slip) or +inside (no flux).
-          if (b == a) continue;
-          const int wall_side = sideOf(b, side > 0, dim);
-          if (sides_[static_cast<std::size_t>(wall_side)] == BoundaryKind::NoSlipWall) {
-            if (wall_caps[static_cast<std::size_t>(wall_side)])
-              coupling = std::min(coupling,
-                                  value(wall_caps[static_cast<std::size_t>(wall_side)]->view(), f) *
-                                      inverse_h2[sb]);
-            diagonal += 2.0 * coupling;
-            right += 2.0 * coupling * wall_velocity_[static_cast<std::size_t>(wall_side)][sa];
+    double* rhs_row = rhs.pointer(i0, j, k);
+    for (int n = 0; n < count; ++n) {
+      const Index f{i0 + n, j, k};
+      const double* up = u_row + n;
+      if (wallFace(f[Axis]) || (mask_row && mask_row[n] > 0.5)) {
+        // Dirichlet: identity row, zero couplings, the value kept.
+        *v++ = 1.0;
+        for (int b = 0; b < Dim; ++b)
+          for (int side : {-1, 1}) {
+            const int nb = f[b] + side;
+            if (periodic[b] || (nb >= 0 && nb < points[b])) *v++ = 0.0;
           }
-          continue;
-        }
-        diagonal += coupling;
-        if (fixed(neighbour)) {
-          right += coupling * value(u, neighbour);
-        } else {
-          columns[static_cast<std::size_t>(count)] = stencilAt(neighbour);
-          entries[static_cast<std::size_t>(count)] = -coupling;
-          ++count;
-        }
+        rhs_row[n] = up[0];
+        continue;
       }
+      const double mass = rho_row[n] / dt;
+      double diagonal = mass;
+      double right = mass * up[0];
+      PetscScalar* diagonal_slot = v++;
+      std::array<std::array<double, 2>, 3> edge_eta{};
+      for (int b = 0; b < Dim; ++b)
+        for (int side : {-1, 1}) {
+          const int high = side > 0 ? 1 : 0;
+          double coupling = 0.0;
+          if (b == Axis) {
+            coupling = eta_row[n - (high ? 0 : se[Axis])] * inverse_h2[b];
+          } else {
+            edge_eta[b][high] = edge_row[b][n + (high ? sedge[b] : 0)];
+            coupling = edge_eta[b][high] * inverse_h2[b];
+          }
+          const int nb = f[b] + side;
+          if (!periodic[b] && (nb < 0 || nb >= points[b])) {
+            // b == Axis: an open side's boundary face, ghost = itself, no flux. b != Axis:
+            // tangential ghost = -inside + 2 U_wall (no-slip) or +inside (no flux).
+            if (b == Axis || !no_slip[b][high]) continue;
+            if (caps[b][high])
+              coupling =
+                  std::min(coupling, caps[b][high]->view()(f[0], f[1], f[2]) * inverse_h2[b]);
+            diagonal += 2.0 * coupling;
+            right += 2.0 * coupling * wall_speed[b][high];
+            continue;
+          }
+          diagonal += coupling;
+          const std::ptrdiff_t to = side * su[b];
+          const bool neighbour_fixed =
+              (b == Axis && wallFace(nb)) || (mask_row && mask_row[n + side * smask[b]] > 0.5);
+          if (neighbour_fixed) {
+            right += coupling * up[to];
+            *v++ = 0.0;
+          } else {
+            *v++ = -coupling;
+          }
+        }
+      *diagonal_slot = diagonal;
+      if (explicit_transpose) {
+        // Explicit transposed part sum_b d_b(eta d_a u*_b) at the face (eq 4.14).
+        const double* cell = eta_row + n;  // the cell on the + side; cell[-se] the - side
+        double t = (cell[0] * (up[su[Axis]] - up[0]) - cell[-se[Axis]] * (up[0] - up[-su[Axis]])) /
+                   (ha * ha);
+        for (int b = 0; b < Dim; ++b) {
+          if (b == Axis) continue;
+          const double* ub = ub_row[b] + n;  // u_b at (Axis: cell f, b: face f)
+          for (int side : {-1, 1}) {
+            const double* high_cell = ub + (side > 0 ? sub_b[b] : 0);
+            const double gradient = (high_cell[0] - high_cell[-sub_a[b]]) / ha;
+            t += side * edge_eta[b][side > 0 ? 1 : 0] * gradient / spacing[b];
+          }
+        }
+        right += t;
+      }
+      rhs_row[n] = right;
+      max_diffusion_number = std::max(max_diffusion_number, (diagonal - mass) / mass);
     }
-    entries[0] = diagonal;
-    if (explicit_transpose) right += transposed(f, edge);
-    GF_PETSC(MatSetValuesStencil(comp.matrix, 1, &row, count, columns.data(), entries.data(),
-                                 ADD_VALUES));
-    rhs(i, j, k) = right;
-    max_diffusion_number = std::max(max_diffusion_number, (diagonal - mass) / mass);
   });
   GF_PETSC(VecRestoreArray(comp.rhs, &rhs_data));
-  GF_PETSC(MatAssemblyBegin(comp.matrix, MAT_FINAL_ASSEMBLY));
-  GF_PETSC(MatAssemblyEnd(comp.matrix, MAT_FINAL_ASSEMBLY));
+  if (v != comp.values.data() + comp.values.size())
+    throw std::logic_error("ViscousDiffusion: the assembled entries do not match the pattern");
+  GF_PETSC(MatSetValuesCOO(comp.matrix, comp.values.data(), INSERT_VALUES));
   return max_diffusion_number;
+}
+
+void ViscousDiffusion::createMultigrid(int a) {
+  PetscBool use = PETSC_TRUE;  // -<prefix>pc_smg false: BoomerAMG (or GAMG) instead
+  GF_PETSC(PetscOptionsGetBool(nullptr, prefix_.c_str(), "-pc_smg", &use, nullptr));
+  if (!use) return;
+  const Grid& grid = *grid_;
+  const int dim = grid.dimension();
+  Component& comp = components_[static_cast<std::size_t>(a)];
+  const Location where = Location::faceNormalTo(a);
+  std::array<int, 3> points{1, 1, 1};
+  std::array<bool, 3> periodic{false, false, false};
+  for (int s = 0; s < dim; ++s) {
+    points[static_cast<std::size_t>(s)] = grid.points(where, s);
+    periodic[static_cast<std::size_t>(s)] = grid.periodic(s);
+  }
+  PetscInt smooths = 2, coarse_cells = 256, gather_cells = 1024;
+  GF_PETSC(PetscOptionsGetInt(nullptr, prefix_.c_str(), "-pc_smg_smooths", &smooths, nullptr));
+  GF_PETSC(
+      PetscOptionsGetInt(nullptr, prefix_.c_str(), "-pc_smg_coarse_cells", &coarse_cells, nullptr));
+  GF_PETSC(
+      PetscOptionsGetInt(nullptr, prefix_.c_str(), "-pc_smg_gather_cells", &gather_cells, nullptr));
+  // A coarsest grid too large for the banded Cholesky keeps the algebraic multigrid.
+  constexpr std::size_t kMaxCoarseSolveCost = 50'000'000;
+  if (grid.ranks() == 1) {
+    auto mg = std::make_unique<StructuredMultigrid>(points, dim, periodic, 0,
+                                                    static_cast<int>(coarse_cells), true, true);
+    mg->smooths = std::max<int>(1, static_cast<int>(smooths));
+    mg->red_black = true;
+    if (mg->coarseSolveCost() <= kMaxCoarseSolveCost) comp.multigrid = std::move(mg);
+    return;
+  }
+  PetscInt procs[3] = {1, 1, 1};
+  GF_PETSC(DMDAGetInfo(comp.dm, nullptr, nullptr, nullptr, nullptr, &procs[0], &procs[1], &procs[2],
+                       nullptr, nullptr, nullptr, nullptr, nullptr, nullptr));
+  const PetscInt* ranges[3] = {nullptr, nullptr, nullptr};
+  GF_PETSC(DMDAGetOwnershipRanges(comp.dm, &ranges[0], &ranges[1], &ranges[2]));
+  std::array<std::vector<PetscInt>, 3> slabs;
+  for (int s = 0; s < dim; ++s)
+    slabs[static_cast<std::size_t>(s)].assign(ranges[s], ranges[s] + procs[s]);
+  auto mg = std::make_unique<DistributedMultigrid>(
+      grid.comm(), dim, points, slabs, periodic, 0, static_cast<int>(gather_cells),
+      static_cast<int>(coarse_cells), static_cast<int>(smooths));
+  if (mg->properColouring() && mg->coarseSolveCost() <= kMaxCoarseSolveCost)
+    comp.distributed = std::move(mg);
 }
 
 void ViscousDiffusion::choosePreconditioner(int a, double diffusion_number) {
   if (user_chose_pc_) return;
+  Component& comp = components_[static_cast<std::size_t>(a)];
+  const bool multigrid = comp.multigrid || comp.distributed;
+  const Preconditioner wanted = diffusion_number <= kJacobiDiffusionNumber ? Preconditioner::Jacobi
+                                : multigrid && comp.multigrid_holdoff == 0
+                                    ? Preconditioner::Multigrid
+                                    : Preconditioner::Amg;
+  if (wanted == comp.kind) return;  // the constructor set Jacobi
+  comp.kind = wanted;
   PC pc = nullptr;
-  GF_PETSC(KSPGetPC(components_[static_cast<std::size_t>(a)].ksp, &pc));
-  const bool jacobi = diffusion_number <= kJacobiDiffusionNumber;
-  const char* wanted = jacobi ? PCJACOBI : (have_hypre_ ? PCHYPRE : PCGAMG);
-  PCType current = nullptr;
-  GF_PETSC(PCGetType(pc, &current));
-  if (current && std::strcmp(current, wanted) == 0) return;
-  GF_PETSC(PCSetType(pc, wanted));
-  if (std::strcmp(wanted, PCHYPRE) == 0) GF_PETSC(PCHYPRESetType(pc, "boomeramg"));
+  GF_PETSC(KSPGetPC(comp.ksp, &pc));
+  switch (wanted) {
+    case Preconditioner::Jacobi:
+      GF_PETSC(PCSetType(pc, PCJACOBI));
+      break;
+    case Preconditioner::Multigrid:
+      GF_PETSC(PCSetType(pc, PCSHELL));
+      if (comp.multigrid) {
+        GF_PETSC(PCShellSetContext(pc, comp.multigrid.get()));
+        GF_PETSC(PCShellSetApply(pc, applyMultigridShell<StructuredMultigrid>));
+        GF_PETSC(PCShellSetName(pc, "granflow structured multigrid V-cycle"));
+      } else {
+        GF_PETSC(PCShellSetContext(pc, comp.distributed.get()));
+        GF_PETSC(PCShellSetApply(pc, applyMultigridShell<DistributedMultigrid>));
+        GF_PETSC(PCShellSetName(pc, "granflow distributed structured multigrid V-cycle"));
+      }
+      return;
+    case Preconditioner::Amg:
+      GF_PETSC(PCSetType(pc, have_hypre_ ? PCHYPRE : PCGAMG));
+      if (have_hypre_) GF_PETSC(PCHYPRESetType(pc, "boomeramg"));
+      break;
+  }
   GF_PETSC(PCSetFromOptions(pc));
+}
+
+void ViscousDiffusion::setupMultigrid(int a) {
+  const Grid& grid = *grid_;
+  const int dim = grid.dimension();
+  Component& comp = components_[static_cast<std::size_t>(a)];
+  // The fine level's arrays, in the owned order of the face grid (i fastest), as both V-cycles
+  // number it: per axis the coupling to the low neighbour, and the rest of the diagonal (the
+  // mass term, the wall and Dirichlet-neighbour terms, the identity of a Dirichlet row).
+  std::array<double*, 3> coupling{nullptr, nullptr, nullptr};
+  double* identity = nullptr;
+  if (comp.multigrid) {
+    StructuredMultigrid::Level& fine = comp.multigrid->levels[0];
+    for (int b = 0; b < dim; ++b)
+      coupling[static_cast<std::size_t>(b)] = fine.w[static_cast<std::size_t>(b)].data();
+    identity = fine.iso.data();
+  } else {
+    comp.distributed->clearFineCoefficients();
+    for (int b = 0; b < dim; ++b)
+      coupling[static_cast<std::size_t>(b)] = comp.distributed->fineCoupling(b);
+    identity = comp.distributed->fineIdentity();
+  }
+  const Location where = Location::faceNormalTo(a);
+  std::array<int, 3> points{1, 1, 1};
+  for (int s = 0; s < dim; ++s) points[static_cast<std::size_t>(s)] = grid.points(where, s);
+  // The entries in the pattern's order (setPattern): the diagonal, then the neighbours.
+  const PetscScalar* v = comp.values.data();
+  std::size_t c = 0;
+  forEach(grid.owned(where), [&](int i, int j, int k) {
+    const Index f{i, j, k};
+    double rest = *v++;
+    for (int b = 0; b < dim; ++b) {
+      const auto sb = static_cast<std::size_t>(b);
+      coupling[sb][c] = 0.0;
+      for (int side : {-1, 1}) {
+        const int nb = f[sb] + side;
+        if (!grid.periodic(b) && (nb < 0 || nb >= points[sb])) continue;
+        const double w = -*v++;
+        rest -= w;
+        if (side < 0) coupling[sb][c] = w;
+      }
+    }
+    identity[c] = rest;
+    ++c;
+  });
+  if (comp.multigrid) {
+    comp.multigrid->computeDiagonal(comp.multigrid->levels[0]);
+    comp.multigrid->setup(multigrid_overcorrection_);
+  } else {
+    comp.distributed->updateFineLevel();
+    comp.distributed->setup(multigrid_overcorrection_);
+  }
 }
 
 int ViscousDiffusion::solve(double dt, const Field& eta_cells,
@@ -453,10 +627,13 @@ int ViscousDiffusion::solve(double dt, const Field& eta_cells,
     }
   }
 
+  computeEdgeViscosities();
   double diffusion_number = 0.0;
   for (int a = 0; a < dim; ++a)
-    diffusion_number = std::max(diffusion_number, assemble(a, dt, explicit_transpose,
-                                                           rho_faces[static_cast<std::size_t>(a)]));
+    withDimensionAndAxis(dim, a, [&]<int Dim, int Axis>() {
+      diffusion_number =
+          std::max(diffusion_number, assemble<Dim, Axis>(dt, explicit_transpose, *rho_faces[Axis]));
+    });
   GF_PETSC(PetscLogEventEnd(assemblyEvent(), nullptr, nullptr, nullptr, nullptr));
   last_diffusion_number_ = grid.max(diffusion_number);
 
@@ -464,14 +641,28 @@ int ViscousDiffusion::solve(double dt, const Field& eta_cells,
   for (int a = 0; a < dim; ++a) {
     const auto sa = static_cast<std::size_t>(a);
     Component& comp = components_[sa];
-    choosePreconditioner(a, last_diffusion_number_);
-    GF_PETSC(KSPSetOperators(comp.ksp, comp.matrix, comp.matrix));
-    GF_PETSC(KSPSolve(comp.ksp, comp.rhs, velocity[sa]->global()));
     KSPConvergedReason reason = KSP_CONVERGED_ITERATING;
     PetscInt iterations = 0;
-    GF_PETSC(KSPGetConvergedReason(comp.ksp, &reason));
-    GF_PETSC(KSPGetIterationNumber(comp.ksp, &iterations));
-    total_iterations += static_cast<int>(iterations);
+    for (;;) {
+      choosePreconditioner(a, last_diffusion_number_);
+      const bool multigrid = !user_chose_pc_ && comp.kind == Preconditioner::Multigrid;
+      if (multigrid) setupMultigrid(a);
+      GF_PETSC(KSPSetTolerances(
+          comp.ksp, PETSC_DEFAULT, PETSC_DEFAULT, PETSC_DEFAULT,
+          multigrid ? std::min(max_iterations_, kMultigridMaxIterations) : max_iterations_));
+      GF_PETSC(KSPSetOperators(comp.ksp, comp.matrix, comp.matrix));
+      GF_PETSC(KSPSolve(comp.ksp, comp.rhs, velocity[sa]->global()));
+      GF_PETSC(KSPGetConvergedReason(comp.ksp, &reason));
+      GF_PETSC(KSPGetIterationNumber(comp.ksp, &iterations));
+      total_iterations += static_cast<int>(iterations);
+      if (reason >= 0 || !multigrid) break;
+      // The V-cycle failed this operator: BoomerAMG from u* again, and for the next
+      // kMultigridHoldoffSolves solves of this component.
+      comp.multigrid_holdoff = kMultigridHoldoffSolves;
+      ++multigrid_fallbacks_;
+      velocity[sa]->copyFrom(*u_star_[sa]);
+    }
+    if (comp.multigrid_holdoff > 0 && comp.kind == Preconditioner::Amg) --comp.multigrid_holdoff;
     if (reason < 0)
       throw DivergenceError("viscous solve for " + componentName(a, dim) +
                             " did not converge: KSP reason " + KSPConvergedReasons[reason] + " (" +

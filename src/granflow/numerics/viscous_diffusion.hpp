@@ -48,23 +48,51 @@
 //   the gate through the usual edge viscosity, as if the gate were not there; only the normal
 //   velocity through the gate is held. The explicit part reads blocked faces' fixed values.
 //
+// Assembly: the sparsity pattern (the full star stencil of every row, explicit zeros where a row
+// is Dirichlet or a coupling goes to the right-hand side) is given to PETSc once in coordinate
+// form (MatSetPreallocationCOOLocal); each step fills the values in the same order and hands
+// them over with one MatSetValuesCOO. The edge viscosities are computed once per step into an
+// edge array per axis pair, shared by the two components that use them; the row loops walk
+// strided pointers (MatSetValuesStencil and per-index reads had cost as much as the CG solves).
+//
 // Preconditioner (default CG; -<prefix>ksp_type / -<prefix>pc_type etc. override it): chosen per
 // solve from the diffusion number D = max over unknown faces of (sum of off-diagonal couplings) /
-// (rho_f/dt) ~ 2 sum_b eta dt / (rho h_b^2). D <= kJacobiDiffusionNumber: point Jacobi (no setup;
-// a handful of CG iterations when D << 1, growing like sqrt(D)); above it, hypre BoomerAMG (GAMG
-// if PETSc lacks hypre), robust for eta from 1e-5 to 1e5 Pa s side by side (~10 iterations).
+// (rho_f/dt) ~ 2 sum_b eta dt / (rho h_b^2).
+//   D <= kJacobiDiffusionNumber: point Jacobi (no setup; a handful of CG iterations when D << 1,
+//     growing like sqrt(D)).
+//   Above it: the structured multigrid V-cycle of the pressure solve (numerics/
+//     structured_multigrid.hpp on one rank, distributed_multigrid.hpp on several) on the
+//     component's face grid, filled from the assembled entries (couplings to the low neighbours;
+//     the mass term, the wall terms, the couplings to Dirichlet neighbours and the identity rows
+//     as the cell's own diagonal part): piecewise-constant aggregation, red-black Gauss-Seidel
+//     V(2,2), overcorrection 2 (-<prefix>pc_smg_overcorrection, _smooths, _coarse_cells,
+//     _gather_cells). Its setup is a few array sweeps, where BoomerAMG's costs about six of its
+//     own V-cycles per component and step. Rebillout H0 = 0.4 m (600 x 67), serial, to 0.25 s:
+//     momentum stage 21.4 s with BoomerAMG (13.5 CG iterations per solve), 10.3 s with the
+//     V-cycle (22 per solve); to 1.5 s the whole run 100 s -> 49 s (bench/README.md).
+//   Where the V-cycle fails (no convergence in kMultigridMaxIterations: e.g. a viscosity that
+//     jumps by 6 decades from cell to cell, which piecewise-constant aggregation cannot follow)
+//     the solve is redone from u* with hypre BoomerAMG (GAMG if PETSc lacks hypre), robust for
+//     eta from 1e-5 to 1e5 Pa s side by side (~10 iterations), which then serves that component
+//     for kMultigridHoldoffSolves solves; multigridFallbacks() counts these (the manifest's
+//     viscous_multigrid_fallbacks). BoomerAMG is also used where the V-cycle does not apply (an
+//     odd periodic axis on several ranks, a coarsest grid too big for its banded Cholesky) and
+//     with -<prefix>pc_smg false.
 // An explicit -<prefix>pc_type switches the adaptive choice off. Tolerance: rtol 1e-10 (relative to
 // the preconditioned right-hand side; the initial guess is u*).
-
+//
 #include <petscksp.h>
 
 #include <array>
 #include <memory>
 #include <string>
+#include <vector>
 
 #include "granflow/case/case_config.hpp"
 #include "granflow/grid/field.hpp"
 #include "granflow/grid/grid.hpp"
+#include "granflow/numerics/distributed_multigrid.hpp"
+#include "granflow/numerics/structured_multigrid.hpp"
 
 namespace granflow {
 
@@ -73,6 +101,10 @@ class ViscousDiffusion {
   // Up to this diffusion number Jacobi-CG is faster than BoomerAMG-CG (measured: see
   // viscous_diffusion.cpp).
   static constexpr double kJacobiDiffusionNumber = 3000.0;
+  // A V-cycle solve that has not converged after this many CG iterations is redone with
+  // BoomerAMG, which then serves the component for kMultigridHoldoffSolves solves.
+  static constexpr int kMultigridMaxIterations = 100;
+  static constexpr int kMultigridHoldoffSolves = 20;
 
   ViscousDiffusion(const Grid& grid, std::array<BoundaryKind, 6> sides,
                    std::string options_prefix = "viscous_");
@@ -108,8 +140,12 @@ class ViscousDiffusion {
   Mat matrix(int axis) const { return components_[static_cast<std::size_t>(axis)].matrix; }
   KSP ksp(int axis) const { return components_[static_cast<std::size_t>(axis)].ksp; }
   double lastDiffusionNumber() const { return last_diffusion_number_; }
+  // Solves where the structured V-cycle failed (no convergence in kMultigridMaxIterations) and
+  // BoomerAMG took over, since construction.
+  long multigridFallbacks() const { return multigrid_fallbacks_; }
 
  private:
+  enum class Preconditioner { Jacobi, Multigrid, Amg };
   // One velocity component's PETSc objects, destroyed with it.
   struct Component {
     Component() = default;
@@ -120,12 +156,35 @@ class ViscousDiffusion {
     Mat matrix = nullptr;
     Vec rhs = nullptr;
     KSP ksp = nullptr;
+    std::vector<PetscScalar> values;  // the operator's entries in the order of its COO pattern
+    // The structured V-cycle of this component's face grid (one rank) or its distributed
+    // version (several), built at construction where it applies; null otherwise.
+    std::unique_ptr<StructuredMultigrid> multigrid;
+    std::unique_ptr<DistributedMultigrid> distributed;
+    Preconditioner kind = Preconditioner::Jacobi;  // the PC set up now
+    int multigrid_holdoff = 0;  // solves left on BoomerAMG after the V-cycle failed
+  };
+  // Edge viscosities of the axis pair (a, b), slot 3 - a - b: the edge n lies between the cells
+  // n - {0, e_a, e_b, e_a + e_b}; the box covers the owned cells and one more along a and b.
+  struct EdgeViscosity {
+    IndexBox box;
+    std::vector<double> values;
+    ConstFieldView view() const { return {values.data(), box}; }
   };
 
-  // Assembles component a's operator and right-hand side; returns its local max of D.
-  double assemble(int a, double dt, bool explicit_transpose, const Field* rho);
+  // Gives component a's star pattern to its matrix (once, at construction).
+  void setPattern(int a);
+  // Edge viscosities of every axis pair from eta_ (and the strain rates, if set).
+  void computeEdgeViscosities();
+  // Assembles component Axis's operator and right-hand side; returns its local max of D.
+  template <int Dim, int Axis>
+  double assemble(double dt, bool explicit_transpose, const Field& rho);
   void fillVelocityGhosts(int component);
   void choosePreconditioner(int a, double diffusion_number);
+  // Builds component a's structured (or distributed) V-cycle if its grid allows one.
+  void createMultigrid(int a);
+  // Fills component a's V-cycle from its assembled entries and sets it up (collective).
+  void setupMultigrid(int a);
 
   const Grid* grid_;
   std::array<BoundaryKind, 6> sides_;
@@ -133,6 +192,7 @@ class ViscousDiffusion {
   std::array<std::array<double, 3>, 6> wall_velocity_{};
   std::array<std::array<const Field*, 3>, 6> wall_viscosity_cap_{};
   std::array<Component, 3> components_{};
+  std::array<EdgeViscosity, 3> edges_{};
   Field eta_;                           // cell viscosity with ghosts
   Field inverse_eta_;                   // 1 / eta (+inf where eta = 0), for the harmonic edge means
   const Field* strain_rate_ = nullptr;  // s = ‖D‖ of the cells, when set
@@ -142,6 +202,9 @@ class ViscousDiffusion {
   std::array<std::unique_ptr<Field>, 3> blocked_mask_;  // copies with ghosts, when given
   std::array<bool, 3> has_mask_{false, false, false};
   bool user_chose_pc_ = false;
+  double multigrid_overcorrection_ = 2.0;
+  int max_iterations_ = 2000;  // of a solve (-<prefix>ksp_max_it)
+  long multigrid_fallbacks_ = 0;
   bool have_hypre_ = false;
   double last_diffusion_number_ = 0.0;
 };

@@ -475,6 +475,10 @@ void Simulation::finish() {
   manifest.set("simulated_time_s", time_);
   manifest.set("wall_time_s", wall);
   manifest.set("finished", isoTimestampNow());
+  for (const auto& [key, count] : solver_->runCounters()) {
+    manifest.set(key, count);
+    if (count > 0) outputs_->log.info(key + ": " + std::to_string(count));
+  }
   manifest.write();
   char summary[160];
   std::snprintf(

@@ -381,6 +381,12 @@ double sectionDischarge(const FieldSet& fields, int face) {
 }
 }  // namespace
 
+std::map<std::string, long long> CoupledMixtureSolver::runCounters() const {
+  std::map<std::string, long long> counters = mixture_->runCounters();
+  for (const auto& [key, count] : water_->runCounters()) counters["water_" + key] = count;
+  return counters;
+}
+
 std::optional<double> CoupledMixtureSolver::monitor(const std::string& name) const {
   if (name == "pore_water_volume") return waterVolume();
   if (name == "grain_volume")

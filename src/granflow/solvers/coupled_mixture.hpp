@@ -53,6 +53,8 @@ class CoupledMixtureSolver : public Solver {
   std::vector<std::string> stateFields() const override;
   std::vector<std::string> outputFields() const override;
   std::optional<double> monitor(const std::string& name) const override;
+  // The mixture's counters, and the water's with the prefix water_.
+  std::map<std::string, long long> runCounters() const override;
   void prepareOutput() override;
   bool setInitialState(double time) override;
   bool writeProfile(double time, const std::filesystem::path& run_folder) override;

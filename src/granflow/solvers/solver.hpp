@@ -77,6 +77,8 @@ class Solver {
   virtual void restoreCheckpointScalars(const std::map<std::string, double>&) {}
   // Output field names (case-file names) this solver can write.
   virtual std::vector<std::string> outputFields() const = 0;
+  // Counters over the whole run for the manifest, by key (e.g. linear-solver fallbacks).
+  virtual std::map<std::string, long long> runCounters() const { return {}; }
   // A solver-specific monitor value (e.g. linear iterations); nullopt if unknown.
   virtual std::optional<double> monitor(const std::string&) const { return std::nullopt; }
   // A solver whose state is not the heavy-phase fraction set from the initial regions sets its

@@ -758,6 +758,11 @@ void TwoPhaseSolver::applyPorousDrag(double dt) {
   porous_->applyImplicitDrag(dt, rho, u, beta);
 }
 
+std::map<std::string, long long> TwoPhaseSolver::runCounters() const {
+  if (!viscous_solver_) return {};
+  return {{"viscous_multigrid_fallbacks", viscous_solver_->multigridFallbacks()}};
+}
+
 std::optional<double> TwoPhaseSolver::monitor(const std::string& name) const {
   if (name == "linear_iterations")
     return static_cast<double>(last_pressure_iterations_ + last_viscous_iterations_);

@@ -66,6 +66,9 @@ class TwoPhaseSolver : public Solver {
   std::vector<std::string> stateFields() const override;
   std::vector<std::string> outputFields() const override;
   std::optional<double> monitor(const std::string& name) const override;
+  // viscous_multigrid_fallbacks: implicit viscous solves the structured V-cycle failed and
+  // BoomerAMG redid (numerics/viscous_diffusion.hpp).
+  std::map<std::string, long long> runCounters() const override;
   void prepareOutput() override;
 
   // The stages, public so that a user's program can drive them one by one.

@@ -235,18 +235,34 @@ rebillout_slopes)
   # Rebillout et al. deposits (issue 4): PET, constant friction mu = 0.56, gate at 9 m/s, full
   # reservoir, H0 = 0.2, 0.3, 0.4 m, the default (projected) pressure splitting. Asserted: the
   # volume to 1e-10 and that the flow has come to rest, the end/peak kinetic energy <= 1e-3
-  # (2.2e-4, 2.3e-4, 2.7e-4; the standard splitting's 3.5e-3 at H0 = 0.2 m missed it). Printed,
-  # not asserted, as the issue's target is missed: the upstream deposit slope (least-squares line
-  # through the final gamma = 0.5 profile where 0.2 H0 < h < 0.8 H0) against atan(0.56) =
-  # 29.25 +- 4 deg (23.4, 23.2, 23.2 deg; standard: 21.3 and 22.3 deg at H0 = 0.2 and 0.4 m), and
-  # how far the front still moved over the last 0.5 s (0.12 %, 0.03 %, 0.03 %).
+  # (2.2e-4, 2.3e-4, 2.7e-4; the standard splitting's 3.5e-3 at H0 = 0.2 m missed it); and the
+  # issue's upstream deposit slope within 4 deg of atan(0.56) = 29.25 deg. "Upstream" as the
+  # dissertation uses it (Pophet 2019, sec. 4.7 p. 39, Fig 4.3: "The final upstream slopes at rest
+  # are similar. The downstream surface profiles and the front location are slightly different"):
+  # the deposit upstream of the gate, x < 0. Measured as the least-squares line through the final
+  # gamma = 0.5 profile where x < 0 and 0.2 H0 < h < 0.8 H0 (h(0) is about 0.47 H0, so this is the
+  # scarp between the plateau edge and the gate): 25.47, 25.39, 25.43 deg, only 0.14-0.22 deg
+  # inside the limit (25.25 deg). At H0 = 0.4 m with the reservoir cut to 1.62 m (25.41 deg) the
+  # grid (5 mm: 25.45), the time step (max_dt 0.0005: 25.55), the viscosity cap (1e7 Pa s: 25.46)
+  # and floor (1e-3 Pa s: 25.41) move it by <= 0.15 deg; it is set by t = 1 s (25.16). A
+  # constant-friction continuum stops dynamically below atan(mu): a 40 deg heap of the same
+  # material collapses to 25.7 deg, a 27 deg one stays. Printed, not asserted: the same fit across
+  # the gate (0.2 H0 < h < 0.8 H0 at any x, which takes in the run-out tail downstream of the gate,
+  # x > 0, at about 20.7 deg): 23.4, 23.2, 23.2 deg; and how far the front still moved over the
+  # last 0.5 s (0.12 %, 0.03 %, 0.03 %).
   for h0 in 2 3 4; do
     expect_code 0 "$granflow" run "$source_dir/cases/rebillout_h0${h0}_gate9.yaml" --output "h0$h0"
-    awk -F, -v h0="0.$h0" 'NR > 2 && $2 > 0.2 * h0 && $2 < 0.8 * h0 {
-        n++; sx += $1; sy += $2; sxx += $1 * $1; sxy += $1 * $2 }
-      END { slope = -(n * sxy - sx * sy) / (n * sxx - sx * sx); angle = atan2(slope, 1) * 45 / atan2(1, 1)
-        printf "H0 = %s m: deposit slope %.2f deg (target 29.25 +- 4 deg, not asserted: known miss)\n", h0, angle }' \
-      "h0$h0/profiles/profile_t1.500000.csv"
+    awk -F, -v h0="0.$h0" 'function angle(n, sx, sy, sxx, sxy) {
+        return atan2(-(n * sxy - sx * sy) / (n * sxx - sx * sx), 1) * 45 / atan2(1, 1) }
+      NR > 2 && $2 > 0.2 * h0 && $2 < 0.8 * h0 {
+        n++; sx += $1; sy += $2; sxx += $1 * $1; sxy += $1 * $2
+        if ($1 < 0) { nu++; sxu += $1; syu += $2; sxxu += $1 * $1; sxyu += $1 * $2 }
+        else { nd++; sxd += $1; syd += $2; sxxd += $1 * $1; sxyd += $1 * $2 } }
+      END { up = angle(nu, sxu, syu, sxxu, sxyu); target = atan2(0.56, 1) * 45 / atan2(1, 1)
+        miss = up - target; if (miss < 0) miss = -miss
+        printf "H0 = %s m: upstream deposit slope (x < 0) %.2f deg (target %.2f +- 4 deg, %d points); not asserted: across the gate %.2f deg, downstream of it %.2f deg\n", h0, up, target, nu, angle(n, sx, sy, sxx, sxy), angle(nd, sxd, syd, sxxd, sxyd)
+        exit !(nu >= 10 && miss <= 4) }' \
+      "h0$h0/profiles/profile_t1.500000.csv" || fail "H0 = 0.$h0 m: upstream deposit slope off atan(mu) by more than 4 deg"
     awk -F, 'NR == 1 { for (c = 1; c <= NF; c++) { if ($c == "volume") vc = c; if ($c == "kinetic_energy") kc = c; if ($c == "front") fc = c }; next }
       NR == 2 { v0 = $vc } { d = ($vc - v0) / v0; if (d < 0) d = -d; if (d > dv) dv = d; if ($kc > peak) peak = $kc; last = $kc
         if ($1 <= 1.0) f1 = $fc; f2 = $fc }

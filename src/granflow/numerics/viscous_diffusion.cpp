@@ -85,6 +85,10 @@ ViscousDiffusion::ViscousDiffusion(const Grid& grid, std::array<BoundaryKind, 6>
   user_chose_pc_ = flag == PETSC_TRUE;
   GF_PETSC(PetscHasExternalPackage("hypre", &flag));
   have_hypre_ = flag == PETSC_TRUE;
+  PetscReal threshold = jacobi_diffusion_number_;
+  GF_PETSC(PetscOptionsGetReal(nullptr, prefix_.c_str(), "-jacobi_diffusion_number", &threshold,
+                               nullptr));
+  jacobi_diffusion_number_ = threshold;
   PetscReal overcorrection = multigrid_overcorrection_;
   GF_PETSC(PetscOptionsGetReal(nullptr, prefix_.c_str(), "-pc_smg_overcorrection", &overcorrection,
                                nullptr));
@@ -493,10 +497,10 @@ void ViscousDiffusion::choosePreconditioner(int a, double diffusion_number) {
   if (user_chose_pc_) return;
   Component& comp = components_[static_cast<std::size_t>(a)];
   const bool multigrid = comp.multigrid || comp.distributed;
-  const Preconditioner wanted = diffusion_number <= kJacobiDiffusionNumber ? Preconditioner::Jacobi
-                                : multigrid && comp.multigrid_holdoff == 0
-                                    ? Preconditioner::Multigrid
-                                    : Preconditioner::Amg;
+  const Preconditioner wanted =
+      diffusion_number <= jacobi_diffusion_number_ ? Preconditioner::Jacobi
+      : multigrid && comp.multigrid_holdoff == 0   ? Preconditioner::Multigrid
+                                                   : Preconditioner::Amg;
   if (wanted == comp.kind) return;  // the constructor set Jacobi
   comp.kind = wanted;
   PC pc = nullptr;

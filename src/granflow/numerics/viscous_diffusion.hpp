@@ -58,8 +58,10 @@
 // Preconditioner (default CG; -<prefix>ksp_type / -<prefix>pc_type etc. override it): chosen per
 // solve from the diffusion number D = max over unknown faces of (sum of off-diagonal couplings) /
 // (rho_f/dt) ~ 2 sum_b eta dt / (rho h_b^2).
-//   D <= kJacobiDiffusionNumber: point Jacobi (no setup; a handful of CG iterations when D << 1,
-//     growing like sqrt(D)).
+//   D <= kJacobiDiffusionNumber (-<prefix>jacobi_diffusion_number): point Jacobi (no setup; a
+//     handful of CG iterations when D << 1, growing like sqrt(D)). With the V-cycle instead of
+//     BoomerAMG above it, 30, 300 and 3000 gave the same wall time on the Lagree column to the
+//     noise of the machine (14-18 s).
 //   Above it: the structured multigrid V-cycle of the pressure solve (numerics/
 //     structured_multigrid.hpp on one rank, distributed_multigrid.hpp on several) on the
 //     component's face grid, filled from the assembled entries (couplings to the low neighbours;
@@ -203,7 +205,8 @@ class ViscousDiffusion {
   std::array<bool, 3> has_mask_{false, false, false};
   bool user_chose_pc_ = false;
   double multigrid_overcorrection_ = 2.0;
-  int max_iterations_ = 2000;  // of a solve (-<prefix>ksp_max_it)
+  double jacobi_diffusion_number_ = kJacobiDiffusionNumber;  // -<prefix>jacobi_diffusion_number
+  int max_iterations_ = 2000;                                // of a solve (-<prefix>ksp_max_it)
   long multigrid_fallbacks_ = 0;
   bool have_hypre_ = false;
   double last_diffusion_number_ = 0.0;

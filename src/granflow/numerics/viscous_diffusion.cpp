@@ -24,6 +24,8 @@
 //   granular 1e5, 1500       8.3e5   120 ms,  636 its  42 ms,  12 its   75 ms, 26 its
 // Jacobi's iterations grow like sqrt(D); BoomerAMG's setup (~10 ms per component here) pays off
 // near D ~ 1e4. About 10 ms of each solve is the ghost filling and assembly (GfViscAssemble).
+// (Measured before the structured V-cycle replaced BoomerAMG above the threshold and the COO
+// assembly replaced MatSetValuesStencil; see the header for the measurements since.)
 
 namespace granflow {
 namespace {

@@ -71,7 +71,8 @@
 //     _gather_cells). Its setup is a few array sweeps, where BoomerAMG's costs about six of its
 //     own V-cycles per component and step. Rebillout H0 = 0.4 m (600 x 67), serial, to 0.25 s:
 //     momentum stage 21.4 s with BoomerAMG (13.5 CG iterations per solve), 10.3 s with the
-//     V-cycle (22 per solve); to 1.5 s the whole run 100 s -> 49 s (bench/README.md).
+//     V-cycle (22 per solve); to 1.5 s the whole run 100.2 -> 47.2 s serial, 70.4 -> 34.9 s on
+//     2 ranks (bench/README.md).
 //   Where the V-cycle fails (no convergence in kMultigridMaxIterations: e.g. a viscosity that
 //     jumps by 6 decades from cell to cell, which piecewise-constant aggregation cannot follow)
 //     the solve is redone from u* with hypre BoomerAMG (GAMG if PETSc lacks hypre), robust for
@@ -82,7 +83,7 @@
 //     with -<prefix>pc_smg false.
 // An explicit -<prefix>pc_type switches the adaptive choice off. Tolerance: rtol 1e-10 (relative to
 // the preconditioned right-hand side; the initial guess is u*).
-//
+
 #include <petscksp.h>
 
 #include <array>

@@ -9,6 +9,7 @@
 //   - the case file's gate (issue 4): a closed gate holds a granular column at rest, the lip
 //     follows eq 4.21, the upstream face drags the grains upward (no faster than the lip),
 //     grains pass once it opens, and the volume is conserved;
+//   - a 3-D granular channel behind a rising gate, free-slip side walls, gives the 2-D run;
 //   - Coulomb slip: a frictional layer on a 20° slope slides as a block with the acceleration
 //     g (sin θ − μ_bed cos θ) (within 1 %) when μ_bed < tan θ, and stays put when μ_bed > tan θ.
 // Prints "N passed, M failed"; exits non-zero on any failure.
@@ -194,6 +195,69 @@ void damBreak3d() {
                 "3-D dam break: %lld steps, volume change %.2e (<= 1e-12), gamma in [%.3g, %.17g]",
                 sim.stepCount(), change, low, high);
   expect(change <= 1e-12 && low >= 0.0 && high <= 1.0 && sim.stepCount() > 10, line);
+}
+
+// The granular dam break of issue 4 in 3-D: a channel with free-slip side walls, 4 cells wide,
+// gives the 2-D run (the flow stays uniform across the channel): constant friction behind a gate
+// lifted with eq 4.21, no-slip bed, to t = 0.3 s. Asserted: the largest cross-channel velocity
+// stays below 1e-8 m/s, both runs conserve their volume to 1e-12, the heavy volume per unit
+// width is the 2-D one to 1e-12, and the front is the 2-D one within 1 % (it moved > 0.2 m).
+// The 3-D discretisation is not the 2-D one bit for bit (cause not isolated; the 3-D interface
+// reconstruction is the likely one): the same channel with water differs by 1.7e-5 m at
+// t = 0.12 s, the grains by 2.5e-4 m at 0.12 s and 1.0e-3 m (0.35 %, 1/8 cell) at 0.3 s.
+void granularChannel3d() {
+  auto text = [](int dimension) {
+    const bool three = dimension == 3;
+    return std::string("name: channel") + (three ? "3d" : "2d") +
+           "\ngrid: {dimension: " + std::to_string(dimension) + ", extent: " +
+           (three ? "[0.48, 0.04, 0.16], cells: [48, 4, 16]" : "[0.48, 0.16], cells: [48, 16]") +
+           "}\ntime: {end: 0.3, cfl: 0.5, max_dt: 0.005}\n"
+           "materials: {pet: {model: constant_friction, density: 938, friction_angle_deg: 29.249,"
+           " viscosity_min: 0.451}, air: {density: 1.2, viscosity: 1.8e-5}}\n"
+           "initial: {regions: [{type: box, material: pet, min: " +
+           (three ? "[0, 0, 0], max: [0.16, 0.04, 0.12]" : "[0, 0], max: [0.16, 0.12]") +
+           "}]}\nboundaries: {z_max: open" + (three ? ", y_min: free_slip, y_max: free_slip" : "") +
+           "}\noutput: {fields: [gamma], monitors: [volume, front]}\nsolver: {type: two_phase}\n"
+           "gate: {position: 0.16, motion: two_stage, acceleration_time: 0.013, speed: 3}\n";
+  };
+  struct Result {
+    double front = 0.0, volume = 0.0, change = 0.0, cross_speed = 0.0;
+    long long steps = 0;
+  };
+  auto run = [&](int dimension) {
+    const RunOptions options = scratchRun("gf_channel" + std::to_string(dimension) + "d");
+    Simulation sim(PETSC_COMM_WORLD, parseCase(text(dimension), "channel.yaml"), options);
+    sim.initialise();
+    const Field& gamma = sim.fields().get("gamma");
+    const double initial = heavyVolume(gamma);
+    Result r;
+    while (!sim.finished()) {
+      sim.step();
+      if (dimension == 3) {
+        const Field& v = sim.fields().get("velocity_y");
+        r.cross_speed = std::max(r.cross_speed, std::max(-fieldMin(v), fieldMax(v)));
+      }
+    }
+    sim.finish();
+    r.front = frontPosition(gamma);
+    r.volume = heavyVolume(gamma) / (dimension == 3 ? 0.04 : 1.0);
+    r.change = std::abs(heavyVolume(gamma) - initial) / initial;
+    r.steps = sim.stepCount();
+    return r;
+  };
+  const Result two = run(2), three = run(3);
+  char line[320];
+  std::snprintf(line, sizeof line,
+                "3-D granular channel vs 2-D: front %.9f vs %.9f m (|diff| %.1e <= 1 %%), steps "
+                "%lld vs %lld, volume per width %.3e relative off, max |v_y| %.1e (<= 1e-8), "
+                "volume change %.1e / %.1e (<= 1e-12)",
+                three.front, two.front, std::abs(three.front - two.front), three.steps, two.steps,
+                std::abs(three.volume - two.volume) / two.volume, three.cross_speed, three.change,
+                two.change);
+  expect(std::abs(three.front - two.front) <= 0.01 * two.front && two.front > 0.2 &&
+             std::abs(three.volume - two.volume) <= 1e-12 * two.volume &&
+             three.cross_speed <= 1e-8 && three.change <= 1e-12 && two.change <= 1e-12,
+         line);
 }
 
 // A column of grains (constant friction, φ = 30°, first wiring of the rheology) collapses for
@@ -443,6 +507,7 @@ int main(int argc, char** argv) {
     granularColumn();
     gateHoldsWater();
     granularGate();
+    granularChannel3d();
     coulombSlip();
     gravityWaveStep();
     int rank = 0;

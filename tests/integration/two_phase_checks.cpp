@@ -202,9 +202,11 @@ void damBreak3d() {
 // lifted with eq 4.21, no-slip bed, to t = 0.3 s. Asserted: the largest cross-channel velocity
 // stays below 1e-8 m/s, both runs conserve their volume to 1e-12, the heavy volume per unit
 // width is the 2-D one to 1e-12, and the front is the 2-D one within 1 % (it moved > 0.2 m).
-// The 3-D discretisation is not the 2-D one bit for bit (cause not isolated; the 3-D interface
-// reconstruction is the likely one): the same channel with water differs by 1.7e-5 m at
-// t = 0.12 s, the grains by 2.5e-4 m at 0.12 s and 1.0e-3 m (0.35 %, 1/8 cell) at 0.3 s.
+// The 3-D run is not the 2-D one bit for bit: the split VOF sweeps cycle through three orders in
+// 3-D (x y z, y z x, z x y: vofSweepOrder) and alternate two in 2-D, so every third step the
+// x-z order differs (with 3-D alternating x y z / z y x the fractions matched the 2-D ones to
+// 6 digits in a trial). The same channel with water differs by 1.7e-5 m at t = 0.12 s, the
+// grains by 2.5e-4 m at 0.12 s and 1.0e-3 m (0.35 %, 1/8 cell) at 0.3 s.
 void granularChannel3d() {
   auto text = [](int dimension) {
     const bool three = dimension == 3;

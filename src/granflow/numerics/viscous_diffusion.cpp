@@ -1,7 +1,6 @@
 #include "granflow/numerics/viscous_diffusion.hpp"
 
 #include <algorithm>
-#include <cstring>
 #include <limits>
 #include <optional>
 #include <stdexcept>
@@ -36,6 +35,13 @@ using Index = std::array<int, 3>;
 // zero viscosity, which makes the mean 0).
 double harmonicMean4(double inverse1, double inverse2, double inverse3, double inverse4) {
   return 4.0 / (inverse1 + inverse2 + inverse3 + inverse4);
+}
+
+// Whether the point index + side along an axis of `points` points exists (wrapped on a periodic
+// axis): the neighbours the COO pattern holds, in setPattern, assemble and setupMultigrid alike.
+bool hasNeighbour(bool periodic, int index, int side, int points) {
+  const int n = index + side;
+  return periodic || (n >= 0 && n < points);
 }
 
 bool isWall(BoundaryKind kind) {
@@ -237,11 +243,11 @@ void ViscousDiffusion::setPattern(int a) {
     columns.push_back(local(f));
     for (int b = 0; b < dim; ++b)
       for (int side : {-1, 1}) {
-        const Index neighbour = shifted(f, b, side);
-        const int n = neighbour[static_cast<std::size_t>(b)];
-        if (!grid.periodic(b) && (n < 0 || n >= grid.points(where, b))) continue;
+        if (!hasNeighbour(grid.periodic(b), f[static_cast<std::size_t>(b)], side,
+                          grid.points(where, b)))
+          continue;
         rows.push_back(local(f));
-        columns.push_back(local(neighbour));
+        columns.push_back(local(shifted(f, b, side)));
       }
   });
   comp.values.assign(rows.size(), 0.0);
@@ -377,10 +383,8 @@ double ViscousDiffusion::assemble(double dt, bool explicit_transpose, const Fiel
         // Dirichlet: identity row, zero couplings, the value kept.
         *v++ = 1.0;
         for (int b = 0; b < Dim; ++b)
-          for (int side : {-1, 1}) {
-            const int nb = f[b] + side;
-            if (periodic[b] || (nb >= 0 && nb < points[b])) *v++ = 0.0;
-          }
+          for (int side : {-1, 1})
+            if (hasNeighbour(periodic[b], f[b], side, points[b])) *v++ = 0.0;
         rhs_row[n] = up[0];
         continue;
       }
@@ -400,7 +404,7 @@ double ViscousDiffusion::assemble(double dt, bool explicit_transpose, const Fiel
             coupling = edge_eta[b][high] * inverse_h2[b];
           }
           const int nb = f[b] + side;
-          if (!periodic[b] && (nb < 0 || nb >= points[b])) {
+          if (!hasNeighbour(periodic[b], f[b], side, points[b])) {
             // b == Axis: an open side's boundary face, ghost = itself, no flux. b != Axis:
             // tangential ghost = -inside + 2 U_wall (no-slip) or +inside (no flux).
             if (b == Axis || !no_slip[b][high]) continue;
@@ -564,8 +568,7 @@ void ViscousDiffusion::setupMultigrid(int a) {
       const auto sb = static_cast<std::size_t>(b);
       coupling[sb][c] = 0.0;
       for (int side : {-1, 1}) {
-        const int nb = f[sb] + side;
-        if (!grid.periodic(b) && (nb < 0 || nb >= points[sb])) continue;
+        if (!hasNeighbour(grid.periodic(b), f[sb], side, points[sb])) continue;
         const double w = -*v++;
         rest -= w;
         if (side < 0) coupling[sb][c] = w;

@@ -29,11 +29,16 @@ work=$(mktemp -d); trap 'rm -rf "$work"' EXIT
 cp "$root/build/granflow" "$work/granflow"
 
 front_errors() {  # front_errors MONITORS.csv TIME_COLUMN FRONT_COLUMN -> "e1 e2 ... mean"
+  # The front at t: least-squares line through the samples within t +- 0.1, evaluated at t (the
+  # front advances in cell-sized steps; tests/integration/cli_test.sh granular_column does the same).
   awk -F, -v reference="$summary" -v tc="$2" -v fc="$3" '
     BEGIN { while ((getline line < reference) > 0) { split(line, f, ","); if (f[1] == "tstar" || f[1] + 0 == 0) continue
-              n++; ts[n] = f[1] * sqrt(6.26); xr[n] = f[3]; best[n] = 1e30 } }
-    NR > 1 { for (k = 1; k <= n; k++) { g = $tc - ts[k]; if (g < 0) g = -g; if (g < best[k]) { best[k] = g; x[k] = $fc } } }
-    END { for (k = 1; k <= n; k++) { e = 100 * (x[k] - xr[k]) / xr[k]; printf "%+.1f ", e; m += (e < 0 ? -e : e) }
+              n++; ts[n] = f[1] * sqrt(6.26); xr[n] = f[3] } }
+    NR > 1 { for (k = 1; k <= n; k++) { d = $tc - ts[k]
+               if (d >= -0.1 && d <= 0.1) { c[k]++; sd[k] += d; sf[k] += $fc; sdd[k] += d * d; sdf[k] += d * $fc } } }
+    END { for (k = 1; k <= n; k++) { if (c[k] < 2) { printf "n/a "; continue }
+            slope = (c[k] * sdf[k] - sd[k] * sf[k]) / (c[k] * sdd[k] - sd[k] * sd[k]); x = (sf[k] - slope * sd[k]) / c[k]
+            e = 100 * (x - xr[k]) / xr[k]; printf "%+.1f ", e; m += (e < 0 ? -e : e) }
           printf "mean|e| %.2f", m / n }' "$1"
 }
 

@@ -5,6 +5,8 @@
 //   - the same with a 1e5 Pa s heavy phase (the implicit viscous path);
 //   - a small 3-D dam break conserves the heavy-phase volume to round-off, 0 <= gamma <= 1;
 //   - a granular column (constant friction) collapses without losing volume;
+//   - dry grains are confined by p − p_air: the same collapse under a taller air column gives
+//     the same front;
 //   - a gate of blocked faces holds a water column: no flux through it after 0.2 s;
 //   - the case file's gate (issue 4): a closed gate holds a granular column at rest, the lip
 //     follows eq 4.21, the upstream face drags the grains upward (no faster than the lip),
@@ -291,6 +293,59 @@ void granularColumn() {
   expect(change <= 1e-12 && front > 0.1 && front < 0.4, line);
 }
 
+// Dry grains are confined by the pressure in excess of the air in their pores (rheology.hpp):
+// the granularColumn collapse under 0.8 m more air gives the same front, and the solver's air pore
+// pressure is the light phase at rest, ρ_a |g| (z_top − z). Printed for comparison, not asserted:
+// the same two runs with p_w = 0 (friction on the total pressure, which counts the air above).
+void granularUnderTallAir() {
+  auto text = [](double height, double air_density) {
+    char buffer[640];
+    std::snprintf(buffer, sizeof buffer,
+                  "name: tall\ngrid: {extent: [0.4, %.17g], cells: [40, %d]}\n"
+                  "time: {end: 0.2, cfl: 0.5, max_dt: 0.005}\n"
+                  "materials: {sand: {model: constant_friction, density: 1500, "
+                  "friction_angle_deg: 30}, air: {density: %.17g, viscosity: 1.8e-5}}\n"
+                  "initial: {regions: [{type: box, material: sand, min: [0, 0], max: [0.1, "
+                  "0.15]}]}\nboundaries: {z_max: open}\noutput: {fields: [gamma], monitors: "
+                  "[volume]}\nsolver: {type: two_phase}\n",
+                  height, static_cast<int>(std::lround(height / 0.01)), air_density);
+    return std::string(buffer);
+  };
+  auto run = [&](double height, bool air_in_pores, double* air_error) {
+    const RunOptions options = scratchRun("gf_tall" + std::to_string(std::lround(height * 10)) +
+                                          (air_in_pores ? "a" : "z"));
+    const double air_density = 12.0;  // ten times air's, so that the air column matters
+    Simulation sim(PETSC_COMM_WORLD, parseCase(text(height, air_density), "tall.yaml"), options);
+    auto& solver = dynamic_cast<TwoPhaseSolver&>(sim.solver());
+    Field zero(sim.grid(), Location::cell(), "zero_pore_pressure");
+    if (!air_in_pores) solver.setPorePressure(&zero);
+    if (air_error) {
+      double worst = 0.0;
+      auto air = solver.airPorePressure()->readOwned();
+      forEach(sim.grid().ownedCells(), [&](int i, int j, int k) {
+        const double expected = air_density * 9.81 * (height - sim.grid().cellCentre(1, j));
+        worst = std::max(worst, std::abs(air(i, j, k) - expected) / (air_density * 9.81 * height));
+      });
+      *air_error = sim.grid().max(worst);
+    }
+    sim.initialise();
+    while (!sim.finished()) sim.step();
+    sim.finish();
+    return frontPosition(sim.fields().get("gamma"));
+  };
+  double air_error = 0.0;
+  const double low = run(0.2, true, &air_error), tall = run(1.0, true, nullptr);
+  const double low_total = run(0.2, false, nullptr), tall_total = run(1.0, false, nullptr);
+  char line[400];
+  std::snprintf(line, sizeof line,
+                "granular collapse under 0.2 and 1.0 m of air (12 kg/m3): fronts %.6f and %.6f m "
+                "(relative difference %.1e <= 1e-3); air pore pressure off hydrostatic by %.1e "
+                "(<= 1e-12); not asserted, friction on p: %.6f and %.6f m (%.1e)",
+                low, tall, std::abs(tall - low) / low, air_error, low_total, tall_total,
+                std::abs(tall_total - low_total) / low_total);
+  expect(std::abs(tall - low) <= 1e-3 * low && low > 0.1 && air_error <= 1e-12, line);
+}
+
 void gateHoldsWater() {
   const RunOptions options = scratchRun("gf_gate");
   std::string text = tankCase(2, "open", 0.2);
@@ -507,6 +562,7 @@ int main(int argc, char** argv) {
     stillAirOpenSide();
     damBreak3d();
     granularColumn();
+    granularUnderTallAir();
     gateHoldsWater();
     granularGate();
     granularChannel3d();

@@ -44,6 +44,10 @@ TEST(MixtureCoupling, EffectivePressureIsBishopTerzaghi) {
   EXPECT_EQ(effectivePressure(5000.0, 3000.0, 0.0), 5000.0);  // dry
   EXPECT_EQ(effectivePressure(5000.0, 3000.0, 0.5), 3500.0);
   EXPECT_EQ(effectivePressure(5000.0, 3000.0, 2.0), 2000.0);  // S clipped to [0, 1]
+  // With air at 10 Pa in the pores (Bishop): dry grains feel the air, saturated ones the water.
+  EXPECT_EQ(effectivePressure(5000.0, 3000.0, 0.0, 10.0), 4990.0);
+  EXPECT_EQ(effectivePressure(5000.0, 3000.0, 1.0, 10.0), 2000.0);
+  EXPECT_EQ(effectivePressure(5000.0, 3000.0, 0.5, 10.0), 3495.0);
 }
 
 TEST(MixtureCoupling, CohesionFromSuctionStressEq68) {

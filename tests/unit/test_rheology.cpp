@@ -126,7 +126,7 @@ TEST(Rheology, SaturatedMixtureHandValue) {
   const RheologyResult r = effectiveViscosity(model, state(2.0, 3000.0, 1000.0), kLoose);
   EXPECT_NEAR(r.eta, 700.546090215888, 1e-9);
   expectNoFlags(r);
-  // Dry limit (p_w = 0, c = 0, k = 0) is the constant friction model on the total pressure.
+  // Dry limit (c = 0, k = 0) is the constant friction model on the same p − p_w.
   const SaturatedMixture dry{ConstantFriction{0.6}, 0.0, 0.0, 0.33};
   EXPECT_DOUBLE_EQ(effectiveViscosity(dry, state(3.0, 500.0, 0.0)).eta,
                    effectiveViscosity(ConstantFriction{0.6}, state(3.0, 500.0)).eta);
@@ -135,6 +135,26 @@ TEST(Rheology, SaturatedMixtureHandValue) {
   const SaturatedMixture wet{mu_of_i, 0.0, 0.0, 0.5};
   EXPECT_DOUBLE_EQ(effectiveViscosity(wet, state(5.0, 1500.0, 500.0)).eta,
                    effectiveViscosity(mu_of_i, state(5.0, 1000.0)).eta);
+}
+
+TEST(Rheology, DryGrainsAreConfinedByThePressureAboveTheAirInTheirPores) {
+  // Dry friction on p − p_w (the air at rest in the pores): a grain at the free surface, where
+  // p equals the air's pressure, is unconfined (η = η_min); below it only the excess counts.
+  const Regularisation reg{};
+  for (const RheologyModel& model :
+       {RheologyModel{ConstantFriction{0.5}}, RheologyModel{MuOfI{0.32, 0.6, 0.4, 5e-3, 2500.0}}}) {
+    SCOPED_TRACE(std::string(rheologyModelName(model)));
+    const RheologyResult surface = effectiveViscosity(model, state(2.0, 6.0, 6.0), reg);
+    EXPECT_EQ(surface.eta, reg.viscosity_min);
+    EXPECT_TRUE(surface.floored);
+    EXPECT_DOUBLE_EQ(effectiveViscosity(model, state(2.0, 806.0, 6.0), reg).eta,
+                     effectiveViscosity(model, state(2.0, 800.0, 0.0), reg).eta);
+    EXPECT_TRUE(effectiveViscosity(model, state(2.0, 5.0, 6.0), reg).pressure_clipped);
+    const RheologyDiagnostics d = rheologyDiagnostics(model, state(2.0, 806.0, 6.0), 100.0);
+    const RheologyDiagnostics reference = rheologyDiagnostics(model, state(2.0, 800.0, 0.0), 100.0);
+    EXPECT_DOUBLE_EQ(d.yield_function, reference.yield_function);
+    EXPECT_DOUBLE_EQ(d.inertial_number, reference.inertial_number);
+  }
 }
 
 // ---- limits --------------------------------------------------------------------------------
@@ -298,11 +318,14 @@ TEST(Rheology, InvalidInputIsFlaggedAndNeverNaN) {
   EXPECT_FALSE(effectiveViscosity(Newtonian{1.0}, state(1.0, kNaN), reg).invalid_input);
   EXPECT_TRUE(effectiveViscosity(ConstantFriction{0.5}, state(1.0, kNaN), reg).invalid_input);
   EXPECT_TRUE(effectiveViscosity(ConstantFriction{0.5}, state(1.0, kInf), reg).invalid_input);
-  // The pore pressure is required by the saturated mixture and never silently taken as 0.
+  // The pore pressure is required by every frictional model and never silently taken as 0.
   const SaturatedMixture wet{ConstantFriction{0.5}, 0.3, 0.3, 0.33};
   const RheologyState missing_pore_pressure{.strain_rate_norm = 1.0, .pressure = 1000.0};
   EXPECT_TRUE(effectiveViscosity(wet, missing_pore_pressure, reg).invalid_input);
-  EXPECT_FALSE(effectiveViscosity(ConstantFriction{0.5}, missing_pore_pressure, reg).invalid_input);
+  EXPECT_TRUE(effectiveViscosity(ConstantFriction{0.5}, missing_pore_pressure, reg).invalid_input);
+  EXPECT_TRUE(effectiveViscosity(MuOfI{0.38, 0.64, 0.3, 1e-3, 2500.0}, missing_pore_pressure, reg)
+                  .invalid_input);
+  EXPECT_FALSE(effectiveViscosity(Newtonian{1.0}, missing_pore_pressure, reg).invalid_input);
   // Out-of-range parameters that would give NaN are reported, not passed on.
   const RheologyResult r =
       effectiveViscosity(MuOfI{0.38, 0.64, 0.0, 1e-3, 2500.0}, state(0.0, 0.0));

@@ -16,9 +16,11 @@
 //
 // Partial saturation (the pores above the phreatic surface hold air): the water's share of the
 // pore space, the saturation S ∈ [0, 1] (the water solver's volume fraction), weights what the
-// water contributes: the effective pressure is Bishop's p_eff = p − χ p_w with χ = S (Bishop
-// 1959; Terzaghi's p − p_w when saturated, p when dry), and the grain velocity and T′ take the
-// water's part in proportion to S (air carries neither momentum nor stress worth counting).
+// water contributes: the effective pressure is Bishop's p_eff = p − [χ p_w + (1 − χ) p_a] with
+// χ = S (Bishop 1959; Terzaghi's p − p_w when saturated, p − p_a when dry) and p_a the air at rest
+// in the pores (the dry grains' pore pressure, physics/rheology.hpp), and the grain velocity and
+// T′ take the water's part in proportion to S (air carries neither momentum nor stress worth
+// counting).
 
 #include <algorithm>
 #include <cmath>
@@ -53,15 +55,18 @@ inline double diffusionStressCoefficient(const MixtureComposition& m, double sat
          (m.solid_fraction * m.grain_density);
 }
 
-// χ p_w with χ = S (Bishop): the share of the pore pressure that the grains feel, Pa.
-inline double porePressureOnGrains(double pore_pressure, double saturation) {
-  return std::clamp(saturation, 0.0, 1.0) * pore_pressure;
+// χ p_w + (1 − χ) p_a with χ = S (Bishop): the pore pressure that the grains feel, Pa.
+inline double porePressureOnGrains(double pore_pressure, double saturation,
+                                   double air_pressure = 0.0) {
+  const double chi = std::clamp(saturation, 0.0, 1.0);
+  return chi * pore_pressure + (1.0 - chi) * air_pressure;
 }
 
-// p_eff = p − S p_w (Bishop's χ = S; Terzaghi when saturated), Pa. Not clipped: the rheology
-// clips it at 0 before any division (physics/rheology.hpp).
-inline double effectivePressure(double pressure, double pore_pressure, double saturation) {
-  return pressure - porePressureOnGrains(pore_pressure, saturation);
+// p_eff = p − [S p_w + (1 − S) p_a] (Bishop's χ = S; Terzaghi when saturated), Pa. Not clipped:
+// the rheology clips it at 0 before any division (physics/rheology.hpp).
+inline double effectivePressure(double pressure, double pore_pressure, double saturation,
+                                double air_pressure = 0.0) {
+  return pressure - porePressureOnGrains(pore_pressure, saturation, air_pressure);
 }
 
 // Cohesion from a suction stress (6.8): σ_s ≤ 0 (tensile) gives c = −σ_s tan φ ≥ 0, Pa.

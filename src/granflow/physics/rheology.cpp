@@ -100,12 +100,13 @@ RheologyResult invalid(const Regularisation& regularisation, RheologyResult resu
   return result;
 }
 
-// A dry frictional model on the total pressure p⁺.
+// A dry frictional model on the effective pressure (p − p_w)⁺, p_w the air in the pores.
 template <class Friction>
 RheologyResult dry(const Friction& model, const RheologyState& state, double s,
                    const Regularisation& regularisation, RheologyResult result) {
-  if (!std::isfinite(state.pressure)) return invalid(regularisation, result);
-  const double p_plus = clipPressure(state.pressure, result);
+  if (!std::isfinite(state.pressure) || !std::isfinite(state.pore_pressure))
+    return invalid(regularisation, result);
+  const double p_plus = clipPressure(state.pressure - state.pore_pressure, result);
   return bound(frictional(model, s, p_plus), regularisation, result);
 }
 
@@ -262,26 +263,26 @@ RheologyDiagnostics rheologyDiagnostics(const RheologyModel& model, const Rheolo
       out.friction_coefficient = f.friction_coefficient;
     }
   };
-  std::visit(
-      Overloaded{
-          [&](const Newtonian&) { out.yield_function = stress; },
-          [&](const HerschelBulkley& m) { out.yield_function = stress - m.yield_stress; },
-          [&](const ConstantFriction& m) {
-            friction(m, state.pressure);
-            out.yield_function = yieldFunction(stress, out.friction_coefficient, state.pressure);
-          },
-          [&](const MuOfI& m) {
-            friction(m, state.pressure);
-            out.yield_function = yieldFunction(stress, out.friction_coefficient, state.pressure);
-          },
-          [&](const SaturatedMixture& m) {
-            const double effective = state.pressure - state.pore_pressure;
-            std::visit([&](const auto& f) { friction(f, effective); }, m.friction);
-            out.yield_function =
-                yieldFunction(stress, out.friction_coefficient, effective) - m.cohesion;
-          },
-      },
-      model);
+  // The frictional models' confining pressure, p − p_w (NaN where p_w is missing: diagnostics).
+  const double effective = state.pressure - state.pore_pressure;
+  std::visit(Overloaded{
+                 [&](const Newtonian&) { out.yield_function = stress; },
+                 [&](const HerschelBulkley& m) { out.yield_function = stress - m.yield_stress; },
+                 [&](const ConstantFriction& m) {
+                   friction(m, effective);
+                   out.yield_function = yieldFunction(stress, out.friction_coefficient, effective);
+                 },
+                 [&](const MuOfI& m) {
+                   friction(m, effective);
+                   out.yield_function = yieldFunction(stress, out.friction_coefficient, effective);
+                 },
+                 [&](const SaturatedMixture& m) {
+                   std::visit([&](const auto& f) { friction(f, effective); }, m.friction);
+                   out.yield_function =
+                       yieldFunction(stress, out.friction_coefficient, effective) - m.cohesion;
+                 },
+             },
+             model);
   return out;
 }
 

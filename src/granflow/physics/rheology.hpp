@@ -18,8 +18,16 @@
 // the dimensionally consistent η_eff = (c + μ p_eff)/‖D‖ + k ‖D‖^(n−1), i.e. a Herschel-Bulkley
 // fluid whose yield stress c + μ p_eff is cohesive plus frictional (Terzaghi effective pressure).
 //
+// Confining pressure of the frictional models: Terzaghi's effective pressure p − p_w with p_w the
+// pressure of the fluid in the pores, for dry grains too. Dry grains are surrounded by air, whose
+// hydrostatic pressure confines them no more than the atmosphere does: the solver passes the air
+// at rest as p_w (TwoPhaseSolver), so that grains at the free surface are unconfined, p − p_w = 0,
+// whatever the height of air above them. (With p alone a column of ρ_air g H_air would press on
+// the surface grains: in the Lagrée column, 0.007 ρ g L0 against ρ g h ≈ 0.1–0.3 in the thin
+// front, which slowed the late front by 0.5 points.)
+//
 // Regularisation (design brief §3), the same for every model, with s = ‖D‖ + δ:
-//   η = min(max(η_model(s, p⁺), η_min), η_max),    p⁺ = max(p, 0)
+//   η = min(max(η_model(s, p⁺), η_min), η_max),    p⁺ = max(p − p_w, 0)
 // η_model is the formula above with ‖D‖ replaced by s everywhere (also in I and in k s^(n−1)), so
 // ∂η/∂‖D‖ = dη_model/ds where neither bound is active and exactly 0 where one is.
 //
@@ -45,7 +53,7 @@ inline constexpr double kRheologyInputMissing = std::numeric_limits<double>::qui
 struct RheologyState {
   double strain_rate_norm = kRheologyInputMissing;  // ‖D‖ = sqrt(2 D:D), 1/s, must be ≥ 0
   double pressure = kRheologyInputMissing;          // total pressure p, Pa (frictional models)
-  double pore_pressure = kRheologyInputMissing;     // p_w, Pa; 0 for dry (saturated mixture only)
+  double pore_pressure = kRheologyInputMissing;     // p_w, Pa (frictional models): water, or air
   double gamma = kRheologyInputMissing;             // heavy-phase volume fraction, − (unused)
 };
 
@@ -146,10 +154,10 @@ struct RheologyResult {
   bool invalid_input = false;  // a used input was NaN/inf, or ‖D‖ < 0: η = η_max returned
 };
 
-// The one dispatch point. Invalid input (NaN or infinite ‖D‖ for any model, p for the frictional
-// models, p_w for the saturated mixture, or a negative ‖D‖) gives η = η_max (the cell behaves as
-// nearly rigid, the safe side for a granular solver), derivative 0 and invalid_input = true, so a
-// solver can count such cells and stop. A frictional model at p⁺ = 0 gives η_model = 0, hence η =
+// The one dispatch point. Invalid input (NaN or infinite ‖D‖ for any model, p and p_w for the
+// frictional models and the saturated mixture, or a negative ‖D‖) gives η = η_max (the cell behaves
+// as nearly rigid, the safe side for a granular solver), derivative 0 and invalid_input = true, so
+// a solver can count such cells and stop. A frictional model at p⁺ = 0 gives η_model = 0, hence η =
 // η_min with floored = true (and pressure_clipped = true if p was negative). Parameters are assumed
 // to pass validationError.
 RheologyResult effectiveViscosity(const RheologyModel& model, const RheologyState& state,
@@ -158,8 +166,8 @@ RheologyResult effectiveViscosity(const RheologyModel& model, const RheologyStat
 // Output diagnostics of a heavy phase of viscosity η in the local state (ghost-free, pure):
 // the inertial number I (4.20; 0 for models without grains), the friction coefficient μ in use
 // (tan φ, μ(I), or 0 for models without friction) and the yield function F = ‖τ‖ − (c + μ p⁺)
-// (4.22, with the cohesion or yield stress c of the model and p → p − p_w for the saturated
-// mixture), ‖τ‖ = η ‖D‖. NaN inputs give NaN outputs (they are diagnostics, not state).
+// (4.22, with the cohesion or yield stress c of the model and p → p − p_w for the frictional
+// models), ‖τ‖ = η ‖D‖. NaN inputs give NaN outputs (they are diagnostics, not state).
 struct RheologyDiagnostics {
   double inertial_number = 0.0;       // −
   double friction_coefficient = 0.0;  // −

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <optional>
 
 #include "granflow/grid/boundary_ghosts.hpp"
 #include "granflow/numerics/porous_drag.hpp"
@@ -193,8 +194,12 @@ void CoupledMixtureSolver::exchangeToMixture() {
     auto p_w = water_fields_.get("pressure").readOwned();
     auto s = water_fields_.get("gamma").readOwned();
     auto out = grain_pore_pressure_->writeOwned();
+    // The air in the unsaturated pores: the mixture solver's (its light phase at rest).
+    const Field* air_field = mixture_->airPorePressure();
+    std::optional<Field::Access<const double>> air;
+    if (air_field) air.emplace(air_field->readOwned());
     forEach(grid_.ownedCells(), [&](int i, int j, int k) {
-      out(i, j, k) = porePressureOnGrains(p_w(i, j, k), s(i, j, k));
+      out(i, j, k) = porePressureOnGrains(p_w(i, j, k), s(i, j, k), air ? (*air)(i, j, k) : 0.0);
     });
   }
   grain_pore_pressure_->updateGhosts();

@@ -70,6 +70,25 @@ TwoPhaseSolver::TwoPhaseSolver(const CaseConfig& config, FieldSet& fields,
     if (a != grid_.verticalAxis()) atmosphere_.reference[slot] = grid_.origin(a);
     if (!grid_.periodic(a)) atmosphere_.weight[slot] = phases_.rho_light * gravity_[slot];
   }
+  if (phases_.heavy_rheology) {
+    air_pore_pressure_ = std::make_unique<Field>(grid_, Location::cell(), "air_pore_pressure");
+    const auto air_at = [&](int i, int j, int k) {
+      const auto centre = [&](int axis, int index) {
+        return axis < dim ? grid_.cellCentre(axis, index) : 0.0;
+      };
+      return atmosphere_.at({centre(0, i), centre(1, j), centre(2, k)});
+    };
+    {
+      auto owned = air_pore_pressure_->writeOwned();
+      forEach(air_pore_pressure_->owned(),
+              [&](int i, int j, int k) { owned(i, j, k) = air_at(i, j, k); });
+    }
+    // The same formula beyond the domain's sides (no extrapolation needed: it is linear).
+    auto ghosted = air_pore_pressure_->writeGhosted();
+    forEach(air_pore_pressure_->ghosted(),
+            [&](int i, int j, int k) { ghosted(i, j, k) = air_at(i, j, k); });
+    pore_pressure_ = air_pore_pressure_.get();
+  }
   if (config.gate)
     gate_face_ =
         static_cast<int>(std::lround((config.gate->position - grid_.origin(0)) / grid_.spacing(0)));

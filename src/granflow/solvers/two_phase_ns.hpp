@@ -94,8 +94,15 @@ class TwoPhaseSolver : public Solver {
   // default, and then the solver is exactly the two-phase one.
   // The pore pressure acting on the heavy phase's grains, χ p_w (a cell field, Pa): a saturated
   // mixture's rheology takes p_eff = p − χ p_w, and a Coulomb-slip wall the effective normal
-  // stress. Null: 0 (dry grains). Its ghosts must be fresh.
-  void setPorePressure(const Field* pore_pressure) { pore_pressure_ = pore_pressure; }
+  // stress. Null: dry grains, whose pores hold the light phase at rest (airPorePressure). Its
+  // ghosts must be fresh.
+  void setPorePressure(const Field* pore_pressure) {
+    pore_pressure_ = pore_pressure ? pore_pressure : air_pore_pressure_.get();
+  }
+  // The pore pressure of dry grains: the light phase at rest, the atmosphere of the projection's
+  // open sides (p = 0 at the top), evaluated at the cell centres, ghosts included; null for a
+  // heavy phase without pressure-dependent rheology.
+  const Field* airPorePressure() const { return air_pore_pressure_.get(); }
   // An explicit force per unit volume on the faces of every axis (N/m³; the divergence of the
   // diffusion stress), added to the predictor before the viscous step. Null entries: none.
   void setMomentumSource(const std::array<const Field*, 3>& source) { momentum_source_ = source; }
@@ -167,7 +174,8 @@ class TwoPhaseSolver : public Solver {
   // Porous media (issue 5): the implicit Darcy-Forchheimer sink; null without a porous section.
   std::unique_ptr<PorousMedium> porous_;
   void applyPorousDrag(double dt);
-  const Field* pore_pressure_ = nullptr;
+  std::unique_ptr<Field> air_pore_pressure_;
+  const Field* pore_pressure_ = nullptr;  // air_pore_pressure_ unless setPorePressure
   std::array<const Field*, 3> momentum_source_{nullptr, nullptr, nullptr};
   const Field* porosity_change_ = nullptr;
 };

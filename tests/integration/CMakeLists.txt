@@ -74,6 +74,12 @@ add_test(NAME validation_rebillout_slopes
                  ${CMAKE_SOURCE_DIR})
 set_tests_properties(validation_rebillout_slopes PROPERTIES LABELS "validation;long" ENVIRONMENT
                      "${GRANFLOW_MPI_ENV}" TIMEOUT 1800)
+# Five Mangeney runs (minutes): the mu(I) parameter trends of sec. 4.10.1, label "long".
+add_test(NAME validation_mangeney_sensitivity
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_test.sh mangeney_sensitivity ${CMAKE_BINARY_DIR}
+                 ${CMAKE_SOURCE_DIR})
+set_tests_properties(validation_mangeney_sensitivity PROPERTIES LABELS "validation;long" ENVIRONMENT
+                     "${GRANFLOW_MPI_ENV}" TIMEOUT 1800)
 
 # Porous-medium verification (issue 5): Darcy column, still block, volume (seconds).
 add_executable(porous_checks porous_checks.cpp)

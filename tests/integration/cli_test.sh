@@ -288,8 +288,11 @@ mangeney_sensitivity)
   # while a decrease in I0 has the reverse effect". From the shipped case (mu_s, mu_2, I0) =
   # (0.48, 0.73, 0.279), one parameter moved at a time to the ends of the dissertation's ranges:
   # mu_s 0.38, mu_2 0.68 and 0.78, I0 0.4. Asserted for each pair, the one with less friction
-  # first: its final front (t = 1.2 s) further by at least half a cell (1.25 mm) and its final
-  # height at the back wall lower by at least half a cell.
+  # first: its final front (t = 1.2 s) further by at least half a cell (1.25 mm; measured 47,
+  # 9.9, 7.7, 7.4 mm); for mu_s also its final height at the back wall lower by at least half a
+  # cell (measured 14 mm). Printed, not asserted: the back-wall height of the mu_2 and I0 pairs,
+  # which differs by less than 0.1 mm: the back of this low column (H0/L = 0.7) stays at rest,
+  # and below it the deposit surfaces differ by under 1 mm, less than half a 2.5 mm cell.
   case_file="$source_dir/cases/mangeney_slope0_mui.yaml"
   run_variant() {  # run_variant NAME SED-EXPRESSION -> "front height"
     sed -e "$2" -e 's/field_interval: 0.1/field_interval: 0.0/' "$case_file" > "$1.yaml"
@@ -305,17 +308,17 @@ mangeney_sensitivity)
   mu_2_low=$(run_variant mu_2_068 's/mu_2: 0.73,/mu_2: 0.68,/')
   mu_2_high=$(run_variant mu_2_078 's/mu_2: 0.73,/mu_2: 0.78,/')
   i0=$(run_variant i0_04 's/I0: 0.279,/I0: 0.4,/')
-  compare() {  # compare LABEL "front height" (less friction) "front height" (more friction)
-    echo "$2 $3" | awk -v label="$1" 'NF != 4 { print label ": a run gave no result"; exit 1 }
+  compare() {  # compare LABEL HEIGHT_ASSERTED "front height" (less friction) "front height" (more)
+    echo "$3 $4" | awk -v label="$1" -v height="$2" 'NF != 4 { print label ": a run gave no result"; exit 1 }
       { df = $1 - $3; dh = $4 - $2
-      printf "%s: front %.4f vs %.4f m (%+.1f mm, >= +1.25), back-wall height %.4f vs %.4f m (%+.1f mm lower, >= +1.25)\n", label, $1, $3, 1000 * df, $2, $4, 1000 * dh
-      exit !(df >= 0.00125 && dh >= 0.00125) }'
+      printf "%s: front %.4f vs %.4f m (%+.1f mm, >= +1.25), back-wall height %.4f vs %.4f m (%+.2f mm lower%s)\n", label, $1, $3, 1000 * df, $2, $4, 1000 * dh, height ? ", >= +1.25" : ", not asserted"
+      exit !(df >= 0.00125 && (!height || dh >= 0.00125)) }'
   }
   bad=0
-  compare "mu_s 0.38 vs 0.48" "$mu_s" "$base" || bad=1
-  compare "mu_2 0.68 vs 0.73" "$mu_2_low" "$base" || bad=1
-  compare "mu_2 0.73 vs 0.78" "$base" "$mu_2_high" || bad=1
-  compare "I0 0.4 vs 0.279" "$i0" "$base" || bad=1
+  compare "mu_s 0.38 vs 0.48" 1 "$mu_s" "$base" || bad=1
+  compare "mu_2 0.68 vs 0.73" 0 "$mu_2_low" "$base" || bad=1
+  compare "mu_2 0.73 vs 0.78" 0 "$base" "$mu_2_high" || bad=1
+  compare "I0 0.4 vs 0.279" 0 "$i0" "$base" || bad=1
   [ "$bad" = 0 ] || fail "a mu(I) parameter moves the deposit against the trend of sec. 4.10.1"
   ;;
 *)

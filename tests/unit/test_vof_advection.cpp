@@ -284,9 +284,9 @@ TEST(VofAdvection, SweepOrderAlternates) {
   EXPECT_EQ(vofSweepOrder(1, 2), (std::array<int, 3>{1, 0, 2}));
   EXPECT_EQ(vofSweepOrder(2, 2), (std::array<int, 3>{0, 1, 2}));
   EXPECT_EQ(vofSweepOrder(0, 3), (std::array<int, 3>{0, 1, 2}));
-  EXPECT_EQ(vofSweepOrder(1, 3), (std::array<int, 3>{1, 2, 0}));
-  EXPECT_EQ(vofSweepOrder(2, 3), (std::array<int, 3>{2, 0, 1}));
-  EXPECT_EQ(vofSweepOrder(3, 3), (std::array<int, 3>{0, 1, 2}));
+  EXPECT_EQ(vofSweepOrder(1, 3), (std::array<int, 3>{2, 1, 0}));
+  EXPECT_EQ(vofSweepOrder(2, 3), (std::array<int, 3>{0, 1, 2}));
+  EXPECT_EQ(vofSweepOrder(3, 3), (std::array<int, 3>{2, 1, 0}));
 }
 
 TEST(VofAdvection, DilationIndicatorAndCourantNumber) {

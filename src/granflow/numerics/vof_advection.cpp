@@ -53,12 +53,9 @@ void computeDilationIndicator(const IndexBox& box, ConstFieldView gamma, FieldVi
 }
 
 std::array<int, 3> vofSweepOrder(long long step, int dimension) {
-  if (dimension == 3) {
-    const int first = static_cast<int>(((step % 3) + 3) % 3);
-    return {first, (first + 1) % 3, (first + 2) % 3};
-  }
-  if (dimension == 2)
-    return step % 2 == 0 ? std::array<int, 3>{0, 1, 2} : std::array<int, 3>{1, 0, 2};
+  if (step % 2 == 0) return {0, 1, 2};
+  if (dimension == 3) return {2, 1, 0};
+  if (dimension == 2) return {1, 0, 2};
   return {0, 1, 2};
 }
 

@@ -109,8 +109,12 @@ struct VofPorosity {
 // c_c = 1 where gamma > 1/2, else 0, over `box`.
 void computeDilationIndicator(const IndexBox& box, ConstFieldView gamma, FieldView dilation);
 
-// The sweep axes of step n, in order, in the first `dimension` entries: x-z / z-x alternately in
-// 2-D, the cyclic permutations (x,y,z), (y,z,x), (z,x,y) in 3-D -- so no axis always goes first.
+// The sweep axes of step n, in order, in the first `dimension` entries: the axes in order on even
+// steps and reversed on odd ones (x-z / z-x in 2-D, x-y-z / z-y-x in 3-D; Strang's symmetric
+// alternation, so no axis always goes first or last). A 3-D flow that does not vary in y then
+// sweeps x and z exactly as its 2-D twin (the y sweep between them moves nothing); the cyclic
+// order used before (x-y-z, y-z-x, z-x-y) put z before x on two steps in three and so differed
+// from 2-D at the 1e-5 m level after a few steps (tests/integration/two_phase_checks.cpp).
 std::array<int, 3> vofSweepOrder(long long step, int dimension);
 
 // One directional sweep; see the contract above.

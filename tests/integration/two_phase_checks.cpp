@@ -11,7 +11,8 @@
 //   - the case file's gate (issue 4): a closed gate holds a granular column at rest, the lip
 //     follows eq 4.21, the upstream face drags the grains upward (no faster than the lip),
 //     grains pass once it opens, and the volume is conserved;
-//   - a 3-D granular channel behind a rising gate, free-slip side walls, gives the 2-D run;
+//   - a 3-D granular channel behind a rising gate, free-slip side walls, gives the 2-D run to
+//     round-off;
 //   - Coulomb slip: a frictional layer on a 20° slope slides as a block with the acceleration
 //     g (sin θ − μ_bed cos θ) (within 1 %) when μ_bed < tan θ, and stays put when μ_bed > tan θ.
 // Prints "N passed, M failed"; exits non-zero on any failure.
@@ -201,14 +202,14 @@ void damBreak3d() {
 
 // The granular dam break of issue 4 in 3-D: a channel with free-slip side walls, 4 cells wide,
 // gives the 2-D run (the flow stays uniform across the channel): constant friction behind a gate
-// lifted with eq 4.21, no-slip bed, to t = 0.3 s. Asserted: the largest cross-channel velocity
-// stays below 1e-8 m/s, both runs conserve their volume to 1e-12, the heavy volume per unit
-// width is the 2-D one to 1e-12, and the front is the 2-D one within 1 % (it moved > 0.2 m).
-// The 3-D run is not the 2-D one bit for bit: the split VOF sweeps cycle through three orders in
-// 3-D (x y z, y z x, z x y: vofSweepOrder) and alternate two in 2-D, so every third step the
-// x-z order differs (with 3-D alternating x y z / z y x the fractions matched the 2-D ones to
-// 6 digits in a trial). The same channel with water differs by 1.7e-5 m at t = 0.12 s, the
-// grains by 2.5e-4 m at 0.12 s and 1.0e-3 m (0.35 %, 1/8 cell) at 0.3 s.
+// lifted with eq 4.21, no-slip bed, to t = 0.3 s, the pressure and viscous solves converged to
+// rtol 1e-14. Asserted: the front is the 2-D one to 1e-12 m (it moved > 0.2 m), the largest
+// cross-channel velocity stays below 1e-10 m/s, both runs conserve their volume to 1e-12 and the
+// heavy volume per unit width is the 2-D one to 1e-12. Measured on 1 / 2 ranks: front 1.6e-15 /
+// 1.7e-15 m apart, |v_y| 8.4e-14 / 2.6e-12 m/s. The VOF sweeps alternate x y z / z y x in 3-D
+// (vofSweepOrder), so the 3-D run sweeps x and z exactly as the 2-D one; with the cyclic 3-D order
+// used before, the fronts differed by 0.35 % (1/8 cell). At the default rtol 1e-10 the solves'
+// residuals are not uniform across y (red-black orderings) and |v_y| reached 1.5e-8 m/s.
 void granularChannel3d() {
   auto text = [](int dimension) {
     const bool three = dimension == 3;
@@ -222,7 +223,8 @@ void granularChannel3d() {
            (three ? "[0, 0, 0], max: [0.16, 0.04, 0.12]" : "[0, 0], max: [0.16, 0.12]") +
            "}]}\nboundaries: {z_max: open" + (three ? ", y_min: free_slip, y_max: free_slip" : "") +
            "}\noutput: {fields: [gamma], monitors: [volume, front]}\nsolver: {type: two_phase}\n"
-           "gate: {position: 0.16, motion: two_stage, acceleration_time: 0.013, speed: 3}\n";
+           "gate: {position: 0.16, motion: two_stage, acceleration_time: 0.013, speed: 3}\n"
+           "solver_options: {ns: \"-ksp_rtol 1e-14\", viscous: \"-ksp_rtol 1e-14\"}\n";
   };
   struct Result {
     double front = 0.0, volume = 0.0, change = 0.0, cross_speed = 0.0;
@@ -252,15 +254,15 @@ void granularChannel3d() {
   const Result two = run(2), three = run(3);
   char line[320];
   std::snprintf(line, sizeof line,
-                "3-D granular channel vs 2-D: front %.9f vs %.9f m (|diff| %.1e <= 1 %%), steps "
-                "%lld vs %lld, volume per width %.3e relative off, max |v_y| %.1e (<= 1e-8), "
-                "volume change %.1e / %.1e (<= 1e-12)",
+                "3-D granular channel vs 2-D: front %.9f vs %.9f m (|diff| %.1e <= 1e-12 m), "
+                "steps %lld vs %lld, volume per width %.3e relative off (<= 1e-12), max |v_y| "
+                "%.1e (<= 1e-10), volume change %.1e / %.1e (<= 1e-12)",
                 three.front, two.front, std::abs(three.front - two.front), three.steps, two.steps,
                 std::abs(three.volume - two.volume) / two.volume, three.cross_speed, three.change,
                 two.change);
-  expect(std::abs(three.front - two.front) <= 0.01 * two.front && two.front > 0.2 &&
+  expect(std::abs(three.front - two.front) <= 1e-12 && two.front > 0.2 &&
              std::abs(three.volume - two.volume) <= 1e-12 * two.volume &&
-             three.cross_speed <= 1e-8 && three.change <= 1e-12 && two.change <= 1e-12,
+             three.cross_speed <= 1e-10 && three.change <= 1e-12 && two.change <= 1e-12,
          line);
 }
 

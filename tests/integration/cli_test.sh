@@ -285,29 +285,26 @@ mangeney_sensitivity)
   # Sensitivity of the Mangeney et al. collapse (glass beads, mu(I), 0 deg, gate at 2.3 m/s) to the
   # mu(I) parameters, dissertation sec. 4.10.1 (Fig 4.13): "a decrease of mu_s increases the
   # displacement and decreases the column height ... a decrease in mu_2 results in the same effect,
-  # while a decrease in I0 has the reverse effect". From the shipped case (mu_s, mu_2, I0) =
-  # (0.48, 0.73, 0.279), one parameter moved at a time to the ends of the dissertation's ranges:
-  # mu_s 0.38, mu_2 0.68 and 0.78, I0 0.4. Asserted for each pair, the one with less friction
-  # first: its final front (t = 1.2 s) further by at least half a cell (1.25 mm; measured 47,
-  # 9.9, 7.7, 7.4 mm); for mu_s also its final height at the back wall lower by at least half a
-  # cell (measured 14 mm). Printed, not asserted: the back-wall height of the mu_2 and I0 pairs,
+  # while a decrease in I0 has the reverse effect". The shipped cases mangeney_slope0_mui
+  # ((mu_s, mu_2, I0) = (0.48, 0.73, 0.279)) and its sweeps, one parameter moved at a time to the
+  # ends of the dissertation's ranges: _mus038, _mu2068, _mu2078, _i004. Asserted for each pair,
+  # the one with less friction first: its final front (t = 1.2 s) further by at least half a cell
+  # (1.25 mm; measured 47, 9.9, 7.7, 7.4 mm); for mu_s also its final height at the back wall
+  # lower by at least half a cell (measured 14 mm). Printed, not asserted: the back-wall height of the mu_2 and I0 pairs,
   # which differs by less than 0.1 mm: the back of this low column (H0/L = 0.7) stays at rest,
   # and below it the deposit surfaces differ by under 1 mm, less than half a 2.5 mm cell.
-  case_file="$source_dir/cases/mangeney_slope0_mui.yaml"
-  run_variant() {  # run_variant NAME SED-EXPRESSION -> "front height"
-    sed -e "$2" -e 's/field_interval: 0.1/field_interval: 0.0/' "$case_file" > "$1.yaml"
-    [ -z "$2" ] || ! cmp -s "$1.yaml" <(sed -e 's/field_interval: 0.1/field_interval: 0.0/' "$case_file") ||
-      fail "$1: the edit '$2' did not change the case"
+  run_variant() {  # run_variant CASE -> "front height" of cases/CASE.yaml (no VTK frames)
+    sed -e 's/field_interval: 0.1/field_interval: 0.0/' "$source_dir/cases/$1.yaml" > "$1.yaml"
     expect_code 0 "$granflow" run "$1.yaml" --output "$1"
     front=$(awk -F, 'NR == 1 { for (c = 1; c <= NF; c++) if ($c == "front") fc = c } END { print $fc }' "$1/monitors.csv")
     height=$(awk -F, 'NR == 3 { print $2 }' "$1/profiles/profile_t1.200000.csv")
     echo "$front $height"
   }
-  base=$(run_variant base '')
-  mu_s=$(run_variant mu_s038 's/mu_s: 0.48,/mu_s: 0.38,/')
-  mu_2_low=$(run_variant mu_2_068 's/mu_2: 0.73,/mu_2: 0.68,/')
-  mu_2_high=$(run_variant mu_2_078 's/mu_2: 0.73,/mu_2: 0.78,/')
-  i0=$(run_variant i0_04 's/I0: 0.279,/I0: 0.4,/')
+  base=$(run_variant mangeney_slope0_mui)
+  mu_s=$(run_variant mangeney_slope0_mui_mus038)
+  mu_2_low=$(run_variant mangeney_slope0_mui_mu2068)
+  mu_2_high=$(run_variant mangeney_slope0_mui_mu2078)
+  i0=$(run_variant mangeney_slope0_mui_i004)
   compare() {  # compare LABEL HEIGHT_ASSERTED "front height" (less friction) "front height" (more)
     echo "$3 $4" | awk -v label="$1" -v height="$2" 'NF != 4 { print label ": a run gave no result"; exit 1 }
       { df = $1 - $3; dh = $4 - $2

@@ -1,8 +1,14 @@
 // Bagnold flow of a μ(I) layer down an incline (issue 4 verification): runs
 // cases/bagnold_incline.yaml at several vertical resolutions to a steady state and compares the
-// velocity profile with the exact solution (../shared/reference/README.md)
-//   u(z) = (2/3) (I_α/d) sqrt(g cos α) [h^{3/2} − (h − z)^{3/2}],   μ(I_α) = tan α   (eq 4.19)
-// with I_α = I0 (tan α − μs)/(μs + Δμ − tan α) from (4.19) solved for I.
+// velocity profile with the exact solution (../shared/reference/README.md, there for grains in
+// vacuum, here with the air of the case in their pores):
+//   u(z) = (2/3) (I_α/d) sqrt((ρ − ρ_a) g cos α / ρ_p) [h^{3/2} − (h − z)^{3/2}],
+//   μ(I_α) = tan α ρ/(ρ − ρ_a)                                                      (eq 4.19)
+// with I_α = I0 (μ − μs)/(μs + Δμ − μ) from (4.19) solved for I. The friction acts on the
+// pressure in excess of the pore air's (physics/rheology.hpp), (ρ − ρ_a) g cos α (h − z), while
+// the whole weight drives the shear, ρ g sin α (h − z). ρ_a = 0 (and ρ = ρ_p) is the reference's
+// form; the case's ρ_a = 1e-3 ρ changes μ by 0.1 % and u by 0.9 %, three times the error at 32
+// cells.
 //
 // Error norms as Gerris's OutputErrorNorm in its test poiseuille/bagnold (absolute, not relative,
 // volume-weighted over the cells): with e_j = u_j − u(z_j) at the cell centres z_j of the x-faces
@@ -36,6 +42,7 @@
 
 #include "granflow/case/case_parser.hpp"
 #include "granflow/sim/simulation.hpp"
+#include "granflow/solvers/phase_transport.hpp"
 #include "granflow/solvers/solver.hpp"
 #include "granflow/util/petsc_error.hpp"
 
@@ -148,7 +155,13 @@ Norms runOnce(const CaseConfig& base, int cells, double end, double window) {
   const double g_along = config.physics.gravity[0];
   const double g_normal = -config.physics.gravity[static_cast<std::size_t>(vertical)];
   const double slope = g_along / g_normal;  // tan α
-  const double i_alpha = i0 * (slope - mu_s) / (mu_2 - slope);
+  const PhasePair phases = phasePairOf(config);
+  const double buoyant = (phases.rho_heavy - phases.rho_light) / phases.rho_heavy;
+  const double mu = slope / buoyant;  // shear over effective normal stress
+  const double i_alpha = i0 * (mu - mu_s) / (mu_2 - mu);
+  // sqrt(p_eff / ρ_p) per sqrt(h − z): ρ_p the grain density of I (eq 4.20).
+  const double pressure_scale =
+      std::sqrt(phases.rho_heavy * buoyant * g_normal / grains.parameters.at("grain_density"));
   const double h = config.grid.extent[static_cast<std::size_t>(vertical)];
   const double dz = h / cells;
   Norms n;
@@ -156,7 +169,7 @@ Norms runOnce(const CaseConfig& base, int cells, double end, double window) {
   for (int j = 0; j < cells; ++j) {
     const double z = (j + 0.5) * dz;
     const double exact =
-        2.0 / 3.0 * i_alpha / d * std::sqrt(g_normal) * (std::pow(h, 1.5) - std::pow(h - z, 1.5));
+        2.0 / 3.0 * i_alpha / d * pressure_scale * (std::pow(h, 1.5) - std::pow(h - z, 1.5));
     const double e = std::abs(later[static_cast<std::size_t>(j)] - exact);
     n.l1 += e / cells;
     n.l2 += e * e / cells;
@@ -174,7 +187,7 @@ Norms runOnce(const CaseConfig& base, int cells, double end, double window) {
     for (int j = 0; j < cells; ++j) {
       const double z = (j + 0.5) * dz;
       const double exact =
-          2.0 / 3.0 * i_alpha / d * std::sqrt(g_normal) * (std::pow(h, 1.5) - std::pow(h - z, 1.5));
+          2.0 / 3.0 * i_alpha / d * pressure_scale * (std::pow(h, 1.5) - std::pow(h - z, 1.5));
       const auto s = static_cast<std::size_t>(j);
       std::printf("  z %.5f u %.6e exact %.6e err %+.3e p %.4e eta %.4e |D| %.4e gamma %.6f\n", z,
                   later[s], exact, later[s] - exact, p[s], eta[s], shear[s], gamma[s]);

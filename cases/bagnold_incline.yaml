@@ -1,8 +1,10 @@
 # Bagnold flow of a mu(I) layer down an incline (issue 4 verification): a layer of depth h = 1 on a
 # slope alpha = 0.43 rad, periodic along the slope, no-slip bed, open top (p = 0) at the free
 # surface; scaled units g = 1, rho = 1 (Gerris's regression case poiseuille/bagnold: d = 0.04,
-# mu_s = 0.38, delta_mu = 0.26, I0 = 0.3). Exact steady profile (../shared/reference/README.md):
-#   u(z) = (2/3) (I_a / d) sqrt(g cos a) [h^1.5 - (h - z)^1.5],  mu(I_a) = tan a.
+# mu_s = 0.38, delta_mu = 0.26, I0 = 0.3). Exact steady profile (../shared/reference/README.md,
+# with the air in the pores: friction on the pressure above the air's, rho_a = 1e-3 rho):
+#   u(z) = (2/3) (I_a / d) sqrt((1 - rho_a/rho) g cos a) [h^1.5 - (h - z)^1.5],
+#   mu(I_a) = tan a / (1 - rho_a/rho).
 # Gravity (sin a, -cos a) in the slope's frame. From rest the profile relaxes with an e-folding
 # time of about 32: steady to ~2e-5 by t = 350 (tests/integration/bagnold_incline.cpp checks it).
 # Incremental splitting: its steady state is the discrete balance itself; the standard one ends

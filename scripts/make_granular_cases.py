@@ -166,7 +166,7 @@ solver:
 write("mangeney_slope0_mui_3d", """# Dry granular collapse of Mangeney et al. in 3-D (dissertation §4.10, Tables 4.1-4.2): glass
 # beads, mu(I) (0.48, 0.73, 0.279), column H0 = 0.14 m, L = 0.2 m across the whole 0.1 m channel
 # width (Table 4.1), gate at x = 0 lifted at 2.3 m/s, 0 deg, no-slip bed and no-slip side walls
-# (y_min/y_max: free_slip gives the 2-D run of the same cells exactly), 5 mm cells
+# (y_min/y_max: free_slip gives the 2-D run, as two_phase_checks shows on a channel), 5 mm cells
 # (120 x 20 x 32), to t = 1.2 s; about 2 minutes on 1 core. The channel is cut at x = 0.4 m
 # (the 2-D front stops at 0.24 m). Plot: scripts/plot_run.py runs/mangeney_slope0_mui_3d
 name: mangeney_slope0_mui_3d

@@ -175,14 +175,16 @@ granular_column)
   # Lagree, Staron & Popinet (2011) mu(I) column a = 6.26 (issue 4), 16 cells per half-width, against
   # the contact-dynamics grains (../shared/reference/granular/), with the case's default
   # (projected) pressure splitting. The front at t is the least-squares line through the front
-  # monitor over t +- 0.1 (about 20 steps), evaluated at t: the monitor advances in steps of up to
-  # half a cell (1 % of the front at t* = 1.52) each time a bed cell fills past 0.5, so one sample
-  # depends on where in that staircase the step falls (the CFL 0.25 run's sample at t* = 1.52 sat
-  # 0.75 points behind the CFL 0.5 one's, its fit 0.37 points). Asserted: the front within 5 % at
-  # t* = 0.66, 0.95, 1.24 and within 10 % at t* = 2.28; the volume to 1e-10; and that the fronts
-  # are converged in the time step: at CFL 0.25 every front within 0.5 points of the CFL 0.5 one.
-  # Known miss, printed, not asserted, so that it stays visible: t* = 1.52 (-5.60 %, limit 5 %;
-  # Gerris -4.5 %).
+  # monitor over t +- 0.1 (about 20 steps), evaluated at t, so that one sample does not decide:
+  # until session 7 the monitor jumped by half a cell (1 % of the front at t* = 1.52) each time a
+  # bed cell filled past 0.5, and single samples of the CFL 0.25 and 0.5 runs at t* = 1.52 sat
+  # 0.75 points apart (their fits 0.37 points); the monitor is continuous now (sim/diagnostics.hpp)
+  # and the fit stays as a guard. Asserted: the front within 5 % at t* = 0.66, 0.95, 1.24 and
+  # within 10 % at t* = 2.28; the volume to 1e-10; and that the fronts are converged in the time
+  # step: at CFL 0.25 every front within 0.5 points of the CFL 0.5 one (measured: -3.28, -1.28,
+  # -4.75, -5.76, -9.72 % at CFL 0.5; differences 0.16, 0.48, 0.44, 0.37, 0.13 points). Known miss,
+  # printed, not asserted, so that it stays visible: t* = 1.52 (-5.76 %, limit 5 %; Gerris -4.2 %
+  # read the same way).
   expect_code 0 "$granflow" run "$source_dir/cases/lagree_column_a626.yaml" --output column
   sed 's/^  cfl: 0.5$/  cfl: 0.25/' "$source_dir/cases/lagree_column_a626.yaml" > column_cfl025.yaml
   grep -q '^  cfl: 0.25$' column_cfl025.yaml || fail "cannot set time.cfl 0.25 in the case copy"
@@ -258,8 +260,8 @@ rebillout_slopes)
   # constant-friction continuum stops dynamically below atan(mu): a 40 deg heap of the same
   # material collapses to 25.7 deg, a 27 deg one stays. Printed, not asserted: the same fit across
   # the gate (0.2 H0 < h < 0.8 H0 at any x, which takes in the run-out tail downstream of the gate,
-  # x > 0, at about 20.7 deg): 23.4, 23.2, 23.2 deg; and how far the front still moved over the
-  # last 0.5 s (0.12 %, 0.03 %, 0.03 %).
+  # x > 0, at about 20.7 deg): 23.25, 23.08, 23.11 deg; and how far the front still moved over
+  # the last 0.5 s (0.71 %, 0.31 %, 0.33 %; before the pore-air correction 0.12 %, 0.03 %, 0.03 %).
   for h0 in 2 3 4; do
     expect_code 0 "$granflow" run "$source_dir/cases/rebillout_h0${h0}_gate9.yaml" --output "h0$h0"
     awk -F, -v h0="0.$h0" 'function angle(n, sx, sy, sxx, sxy) {
@@ -289,8 +291,8 @@ mangeney_sensitivity)
   # ((mu_s, mu_2, I0) = (0.48, 0.73, 0.279)) and its sweeps, one parameter moved at a time to the
   # ends of the dissertation's ranges: _mus038, _mu2068, _mu2078, _i004. Asserted for each pair,
   # the one with less friction first: its final front (t = 1.2 s) further by at least half a cell
-  # (1.25 mm; measured 47, 9.9, 7.7, 7.4 mm); for mu_s also its final height at the back wall
-  # lower by at least half a cell (measured 14 mm). Printed, not asserted: the back-wall height of the mu_2 and I0 pairs,
+  # (1.25 mm; measured 46.8, 9.2, 8.6, 6.8 mm); for mu_s also its final height at the back wall
+  # lower by at least half a cell (measured 14.2 mm). Printed, not asserted: the back-wall height of the mu_2 and I0 pairs,
   # which differs by less than 0.1 mm: the back of this low column (H0/L = 0.7) stays at rest,
   # and below it the deposit surfaces differ by under 1 mm, less than half a 2.5 mm cell.
   run_variant() {  # run_variant CASE -> "front height" of cases/CASE.yaml (no VTK frames)

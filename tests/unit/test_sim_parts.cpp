@@ -52,6 +52,38 @@ TEST(PhaseProperties, MixtureAndHarmonicMeans) {
   EXPECT_EQ(harmonicFaceViscosity(0.0, 0.0), 0.0);
 }
 
+TEST(Diagnostics, FrontIsContinuousAsTheNextBedCellFills) {
+  GridSpec spec;
+  spec.extent = {2.0, 1.0, 1.0};
+  spec.cells = {20, 10, 1};
+  Grid grid(PETSC_COMM_WORLD, spec);
+  Field gamma(grid, Location::cell(), "gamma");
+  auto frontWithNextCell = [&](double fill) {  // full bed cells i < 5, cell 5 at `fill`
+    {
+      auto g = gamma.writeOwned();
+      forEach(gamma.owned(), [&](int i, int j, int k) {
+        g(i, j, k) = j > 0 ? 0.0 : (i < 5 ? 1.0 : (i == 5 ? fill : 0.0));
+      });
+    }
+    gamma.updateGhosts();
+    return frontPosition(gamma);
+  };
+  // Exact for a vertical face on a cell face (fill 0) and at a cell centre (fill 0.5).
+  EXPECT_NEAR(frontWithNextCell(0.0), 0.5, 1e-14);
+  EXPECT_NEAR(frontWithNextCell(0.5), 0.55, 1e-14);
+  // Across the switch of the last cell of the run (cell 5 passing 0.5): no jump.
+  EXPECT_NEAR(frontWithNextCell(0.5 + 1e-9), 0.55, 1e-9);
+  EXPECT_NEAR(frontWithNextCell(0.5 - 1e-9), 0.55, 1e-9);
+  // Monotone in the fill, and within 0.09 cells of the vertical face's x = 0.5 + fill Δx.
+  double previous = 0.0;
+  for (double fill = 0.0; fill <= 1.0; fill += 0.05) {
+    const double front = frontWithNextCell(fill);
+    EXPECT_GT(front, previous - 1e-14);
+    EXPECT_LE(std::abs(front - (0.5 + 0.1 * fill)), 0.09 * 0.1) << "fill " << fill;
+    previous = front;
+  }
+}
+
 TEST(Diagnostics, VolumeFrontResidualHeightAndProfileOfAStep) {
   GridSpec spec;
   spec.extent = {2.0, 1.0, 1.0};
@@ -68,7 +100,8 @@ TEST(Diagnostics, VolumeFrontResidualHeightAndProfileOfAStep) {
   gamma.updateGhosts();
   const double cell = 0.1 * 0.1;
   EXPECT_NEAR(heavyVolume(gamma), (20 + 0.3) * cell, 1e-14);
-  EXPECT_NEAR(frontPosition(gamma), 0.5 + 0.3 * 0.1, 1e-14);
+  // γ = 1 at x = 0.45, 0.3 at 0.55: 0.5 at 0.45 + 0.1 × 0.5/0.7.
+  EXPECT_NEAR(frontPosition(gamma), 0.45 + 0.1 * 0.5 / 0.7, 1e-14);
   EXPECT_NEAR(residualHeight(gamma), 0.4, 1e-14);
   EXPECT_DOUBLE_EQ(fieldMax(gamma), 1.0);
   EXPECT_DOUBLE_EQ(fieldMin(gamma), 0.0);

@@ -85,13 +85,15 @@ double frontPosition(const Field& gamma) {
   }
   MPI_Allreduce(MPI_IN_PLACE, bed.data(), nx, MPI_DOUBLE, MPI_MAX, grid.comm());
   // The end of the first contiguous run of bed cells with γ > 0.5 (a detached blob or grain
-  // further on is not the front), plus the fill of the cell after it.
+  // further on is not the front): where γ, linear between the centres of its last cell i and the
+  // next one, falls to 0.5. Continuous in γ, so the front moves smoothly as cells fill.
   int i = 0;
   while (i < nx && bed[static_cast<std::size_t>(i)] <= 0.5) ++i;
   if (i == nx) return grid.origin(0);
   while (i + 1 < nx && bed[static_cast<std::size_t>(i + 1)] > 0.5) ++i;
-  const double next = i + 1 < nx ? bed[static_cast<std::size_t>(i + 1)] : 0.0;
-  return grid.faceCoordinate(0, i + 1) + next * grid.spacing(0);
+  if (i + 1 == nx) return grid.faceCoordinate(0, nx);  // the run reaches the end of the domain
+  const double last = bed[static_cast<std::size_t>(i)], next = bed[static_cast<std::size_t>(i + 1)];
+  return grid.cellCentre(0, i) + grid.spacing(0) * (last - 0.5) / (last - next);
 }
 
 double residualHeight(const Field& gamma) {

@@ -101,7 +101,7 @@ class TwoPhaseSolver : public Solver {
   }
   // The pore pressure of dry grains: the light phase at rest, the atmosphere of the projection's
   // open sides (p = 0 at the top), evaluated at the cell centres, ghosts included; null for a
-  // heavy phase without pressure-dependent rheology.
+  // Newtonian heavy phase (no rheology to confine).
   const Field* airPorePressure() const { return air_pore_pressure_.get(); }
   // An explicit force per unit volume on the faces of every axis (N/m³; the divergence of the
   // diffusion stress), added to the predictor before the viscous step. Null entries: none.

@@ -52,11 +52,18 @@ TEST(PhaseProperties, MixtureAndHarmonicMeans) {
   EXPECT_EQ(harmonicFaceViscosity(0.0, 0.0), 0.0);
 }
 
-TEST(Diagnostics, FrontIsContinuousAsTheNextBedCellFills) {
+namespace {
+// 2 × 1 m, 0.1 m cells: the diagnostics tests' tank.
+GridSpec tankOf20By10Cells() {
   GridSpec spec;
   spec.extent = {2.0, 1.0, 1.0};
   spec.cells = {20, 10, 1};
-  Grid grid(PETSC_COMM_WORLD, spec);
+  return spec;
+}
+}  // namespace
+
+TEST(Diagnostics, FrontIsContinuousAsTheNextBedCellFills) {
+  Grid grid(PETSC_COMM_WORLD, tankOf20By10Cells());
   Field gamma(grid, Location::cell(), "gamma");
   auto frontWithNextCell = [&](double fill) {  // full bed cells i < 5, cell 5 at `fill`
     {
@@ -85,10 +92,7 @@ TEST(Diagnostics, FrontIsContinuousAsTheNextBedCellFills) {
 }
 
 TEST(Diagnostics, VolumeFrontResidualHeightAndProfileOfAStep) {
-  GridSpec spec;
-  spec.extent = {2.0, 1.0, 1.0};
-  spec.cells = {20, 10, 1};
-  Grid grid(PETSC_COMM_WORLD, spec);
+  Grid grid(PETSC_COMM_WORLD, tankOf20By10Cells());
   Field gamma(grid, Location::cell(), "gamma");
   {
     // Full for x < 0.5 below z = 0.4, plus a partly filled bed cell at i = 5 (gamma 0.3).

@@ -28,18 +28,12 @@ done
 work=$(mktemp -d); trap 'rm -rf "$work"' EXIT
 cp "$root/build/granflow" "$work/granflow"
 
-front_errors() {  # front_errors MONITORS.csv TIME_COLUMN FRONT_COLUMN -> "e1 e2 ... mean"
-  # The front at t: least-squares line through the samples within t +- 0.1, evaluated at t (the
-  # front advances in cell-sized steps; tests/integration/cli_test.sh granular_column does the same).
-  awk -F, -v reference="$summary" -v tc="$2" -v fc="$3" '
-    BEGIN { while ((getline line < reference) > 0) { split(line, f, ","); if (f[1] == "tstar" || f[1] + 0 == 0) continue
-              n++; ts[n] = f[1] * sqrt(6.26); xr[n] = f[3] } }
-    NR > 1 { for (k = 1; k <= n; k++) { d = $tc - ts[k]
-               if (d >= -0.1 && d <= 0.1) { c[k]++; sd[k] += d; sf[k] += $fc; sdd[k] += d * d; sdf[k] += d * $fc } } }
-    END { for (k = 1; k <= n; k++) { if (c[k] < 2) { printf "n/a "; continue }
-            slope = (c[k] * sdf[k] - sd[k] * sf[k]) / (c[k] * sdd[k] - sd[k] * sd[k]); x = (sf[k] - slope * sd[k]) / c[k]
-            e = 100 * (x - xr[k]) / xr[k]; printf "%+.1f ", e; m += (e < 0 ? -e : e) }
-          printf "mean|e| %.2f", m / n }' "$1"
+front_errors() {  # front_errors MONITORS.csv (time, a "front" column) -> "e1 e2 ... mean"
+  # The front at t: scripts/column_fronts.awk's local fit, as tests/integration/cli_test.sh reads it.
+  awk -F, -v reference="$summary" -f "$root/scripts/column_fronts.awk" "$1" | awk '
+    $2 == "nan" { printf "n/a "; n++; next }
+    { e = 100 * ($2 - $3) / $3; printf "%+.1f ", e; m += (e < 0 ? -e : e); n++ }
+    END { printf "mean|e| %.2f", m / n }'
 }
 
 results=$work/results.txt
@@ -51,8 +45,7 @@ for ((rep = 1; rep <= reps; rep++)); do
     "$work/granflow" run "$work/column$cells.yaml" --output "$work/g$cells" --force > "$work/log" 2>&1
     wall=$(awk '/wall_time_s/ {print $2}' "$work/g$cells/manifest.yaml")
     steps=$(($(wc -l < "$work/g$cells/monitors.csv") - 2))
-    fc=$(head -1 "$work/g$cells/monitors.csv" | tr ',' '\n' | grep -n '^front$' | cut -d: -f1)
-    line="granflow L0/$cells ${nx}x$nz wall $wall s steps $steps front % $(front_errors "$work/g$cells/monitors.csv" 1 "$fc")"
+    line="granflow L0/$cells ${nx}x$nz wall $wall s steps $steps front % $(front_errors "$work/g$cells/monitors.csv")"
     echo "$line"; echo "$line" >> "$results"
   done
   if [ "$with_gerris" = 1 ]; then
@@ -62,7 +55,7 @@ for ((rep = 1; rep <= reps; rep++)); do
     wall=$(tail -1 "$work/gerris/time.txt")
     awk '/time:/ { for (i = 1; i <= NF; i++) { if ($i == "time:") t = $(i + 1); if ($i == "infty:") x = $(i + 1) }
                    print t "," x }' "$work/gerris/front" | sed '1i time,front' > "$work/gerris/front.csv"
-    line="gerris AMR-L0/32 wall $wall s front % $(front_errors "$work/gerris/front.csv" 1 2)"
+    line="gerris AMR-L0/32 wall $wall s front % $(front_errors "$work/gerris/front.csv")"
     echo "$line"; echo "$line" >> "$results"
   fi
 done

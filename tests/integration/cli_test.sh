@@ -190,20 +190,10 @@ granular_column)
   grep -q '^  cfl: 0.25$' column_cfl025.yaml || fail "cannot set time.cfl 0.25 in the case copy"
   expect_code 0 "$granflow" run column_cfl025.yaml --output column_cfl025
   fronts() {  # fronts MONITORS: "tstar front grains" at the reference times (front: local fit)
-    awk -F, -v reference="$source_dir/../shared/reference/granular/column_a6.26_contact_dynamics_summary.csv" '
-      BEGIN {
-        while ((getline line < reference) > 0) {
-          split(line, f, ","); if (f[1] == "tstar" || f[1] + 0 == 0) continue
-          n++; tstar[n] = f[1] + 0; grains[n] = f[3] + 0
-        }
-      }
-      NR == 1 { for (c = 1; c <= NF; c++) if ($c == "front") fc = c; next }
-      { for (k = 1; k <= n; k++) { d = $1 - tstar[k] * sqrt(6.26)
-          if (d >= -0.1 && d <= 0.1) { count[k]++; sd[k] += d; sf[k] += $fc; sdd[k] += d * d; sdf[k] += d * $fc } } }
-      END { for (k = 1; k <= n; k++) {
-              if (count[k] < 5) { print "fewer than 5 front samples near t* = " tstar[k] > "/dev/stderr"; exit 1 }
-              slope = (count[k] * sdf[k] - sd[k] * sf[k]) / (count[k] * sdd[k] - sd[k] * sd[k])
-              print tstar[k], (sf[k] - slope * sd[k]) / count[k], grains[k] } }' "$1"
+    awk -F, -v reference="$source_dir/../shared/reference/granular/column_a6.26_contact_dynamics_summary.csv" \
+      -f "$source_dir/scripts/column_fronts.awk" "$1" |
+      awk '$4 < 5 { print "fewer than 5 front samples near t* = " $1 > "/dev/stderr"; bad = 1 }
+           { print $1, $2, $3 } END { exit bad }'
   }
   fronts column/monitors.csv > fronts_cfl05.txt || fail "no front samples"
   fronts column_cfl025/monitors.csv > fronts_cfl025.txt || fail "no front samples"

@@ -14,10 +14,11 @@
 //                 below 1e-10 relative;
 //   conservation3d  a 3-D saturated column collapsing out of an open side: the mixture and
 //                 water balances (with what left through the side) close to 1e-10 relative;
-//   trends        (validation) the reduced saturated dam break with c = 0 and 0.5 Pa (φ = 35°),
-//                 and φ = 30° (c = 0.5): φ = 30° runs out further than 35° by more than a cell
-//                 (dissertation §6.4.4); the cohesion's effect (§6.4.1: shorter, steeper) is
-//                 printed, not asserted: it is far below a cell in this model (a known miss).
+//   trends        (validation) the reduced saturated dam break with c = 0, 0.5 and 5 Pa
+//                 (φ = 35°) and φ = 30° (c = 0.5): φ = 30° runs out further than 35° by more
+//                 than a cell (dissertation §6.4.4); cohesion gives a shorter run-out and a
+//                 steeper deposit (§6.4.1): at c = 0.5 Pa only the sign (the effect is a tenth
+//                 of a cell in this model), at c = 5 Pa shorter by more than a cell.
 // Prints "N passed, M failed"; exits non-zero on any failure.
 
 #include <petscsys.h>
@@ -370,28 +371,36 @@ Deposit depositOf(Simulation& sim) {
 }
 
 void trends() {
-  const double end = 2.0;
+  const double end = 2.0, cell = 0.01;
   const Deposit a = depositOf(*runToEnd(damBreakCase("trend_c0", 35.0, 0.0, end), "trend_c0"));
   const Deposit b = depositOf(*runToEnd(damBreakCase("trend_c05", 35.0, 0.5, end), "trend_c05"));
   const Deposit c =
       depositOf(*runToEnd(damBreakCase("trend_phi30", 30.0, 0.5, end), "trend_phi30"));
+  const Deposit d = depositOf(*runToEnd(damBreakCase("trend_c5", 35.0, 5.0, end), "trend_c5"));
   if (rank() == 0)
     std::printf(
         "trends at t = %.1f s: c = 0: run-out %.4f m, slope %.2f deg; c = 0.5 Pa: %.4f m, "
-        "%.2f deg; phi = 30 deg (c = 0.5): %.4f m, %.2f deg\n",
-        end, a.runout, a.slope_deg, b.runout, b.slope_deg, c.runout, c.slope_deg);
-  // Not asserted (a known miss, reported in issue 7): with the dimensionally consistent
-  // eq 6.7, c = 0.5 Pa is a yield stress worth c/((ρ − ρw) g) ≈ 0.2 mm of buoyant grains, so
-  // its effect on the run-out and the deposit slope is far below a cell (the dissertation's
-  // printed 6.7 adds c to the viscosity instead, where 0.5 Pa s matters near the surface).
+        "%.2f deg\n",
+        end, a.runout, a.slope_deg, b.runout, b.slope_deg);
   if (rank() == 0)
     std::printf(
-        "%s: trends: c = 0.5 Pa vs c = 0: run-out %.4f vs %.4f m (%.2f mm), deposit slope "
-        "%.2f vs %.2f deg (the dissertation: shorter and steeper with cohesion; not "
-        "asserted: below the resolution)\n",
-        b.runout < a.runout && b.slope_deg > a.slope_deg ? "ok" : "MISS", b.runout, a.runout,
-        1e3 * (b.runout - a.runout), b.slope_deg, a.slope_deg);
-  expect(c.runout > b.runout + 0.01,
+        "trends at t = %.1f s: c = 5 Pa: run-out %.4f m, slope %.2f deg; phi = 30 deg "
+        "(c = 0.5): %.4f m, %.2f deg\n",
+        end, d.runout, d.slope_deg, c.runout, c.slope_deg);
+  // §6.4.1, at the dissertation's c = 0.5 Pa: shorter and steeper. With the dimensionally
+  // consistent eq 6.7 (rheology.hpp) c is a yield stress worth c/(μ (ρs − ρw) φs g) ≈ 0.3 mm of
+  // buoyant grains, so the effect is a tenth of a cell (about 1 mm, 0.02 deg): only its sign is
+  // asserted here. At c = 5 Pa (a suction stress of 7 Pa, eq 6.8, within the range §6.1.3 gives
+  // for sands) the same trend is above the resolution: shorter by more than a cell.
+  expect(b.runout < a.runout && b.slope_deg > a.slope_deg,
+         format("trends: c = 0.5 Pa runs out shorter (%.2f mm) and deposits steeper (%+.3f deg) "
+                "than c = 0 (sign only: sub-cell)",
+                1e3 * (b.runout - a.runout), b.slope_deg - a.slope_deg));
+  expect(d.runout < a.runout - cell && d.slope_deg > b.slope_deg,
+         format("trends: c = 5 Pa runs out shorter than c = 0 by more than a cell (%.4f < %.4f - "
+                "0.01 m) and deposits steeper than c = 0.5 Pa (%.2f > %.2f deg)",
+                d.runout, a.runout, d.slope_deg, b.slope_deg));
+  expect(c.runout > b.runout + cell,
          format("trends: phi = 30 deg runs out further than 35 deg by more than a cell (%.4f > "
                 "%.4f + 0.01 m)",
                 c.runout, b.runout));

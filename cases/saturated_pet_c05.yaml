@@ -8,9 +8,11 @@
 # (§6.3), Coulomb-slip bed for the mixture, slip for the water, wall upstream, open top and
 # downstream end.
 # Not in the dissertation's text, chosen here (say so when comparing): the column height
-# H0 = 0.3 m, the gate at x = 0 with 1.93 m of reservoir upstream (the facility's is 3.24 m; the
-# shortening must be checked against a full-length run), the bed friction coefficient 0.4, the
-# acceleration time of the gate 0.013 s (that of the dry runs, Table 4.2).
+# H0 = 0.3 m, the gate at x = 0 with 1.93 m of reservoir upstream (the facility's is 3.24 m), the
+# bed friction coefficient 0.4, the acceleration time of the gate 0.013 s (that of the dry runs,
+# Table 4.2). The shortened reservoir, checked against a 3.24 m one (c = 0.5 Pa, 2026-12-14):
+# the same front to 0.1 mm up to 2.5 s and the same profile to 0.2 mm downstream of x = -1 m;
+# the expansion reaches the back wall near 2.5 s, where h(-1.925) is 0.228 m against 0.246 m.
 # Plot: scripts/plot_saturated.py runs/saturated_pet_c05 --xlim=-1.93,2 (one run),
 # scripts/plot_run.py runs/saturated_pet_c0 runs/saturated_pet_c03 runs/saturated_pet_c05 (Fig 6.7)
 name: saturated_pet_c05

@@ -7,12 +7,16 @@ organises its figures:
   RUN/volumes.png            volume lost upstream and gained downstream of the gate, the mixture
                              and water discharges through the gate section (Fig 7.1), the front
                              position (Fig 6.8) and the mixture's largest speed
+  RUN/velocity.png           the mixture's speed and velocity vectors at the profile times that
+                             have a VTK frame (fields.pvd with the field "velocity"), as Fig 6.9
 
   scripts/plot_saturated.py RUN [--xlim X0,X1]
 
 Reads profiles/{profile,phreatic,free_surface}_t*.csv and monitors.csv (monitors upstream_volume,
 downstream_volume, gate_discharge, water_gate_discharge, front, mixture_max_speed; those missing
-are left out). Needs python3-matplotlib (scripts/install-deps.sh).
+are left out) and the VTK frames (fields.pvd; velocity.png is skipped, with a message, where no
+frame falls on a profile time). Needs python3-matplotlib and python3-numpy
+(scripts/install-deps.sh).
 """
 import argparse
 import csv
@@ -24,7 +28,7 @@ import matplotlib
 
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
-from plot_common import fail, read_xy  # noqa: E402
+from plot_common import fail, read_pvtr, read_xy, vtk_frames  # noqa: E402
 
 
 def profile_times(run):
@@ -36,6 +40,24 @@ def profile_times(run):
     return sorted(times, key=float)
 
 
+def panel_grid(count):
+    """A figure of `count` profile-like panels in up to two columns: (fig, axes, columns)."""
+    columns = min(count, 2)
+    rows = (count + columns - 1) // columns
+    fig, axes = plt.subplots(rows, columns, figsize=(7 * columns, 2.4 * rows), squeeze=False)
+    return fig, axes, columns
+
+
+def save_panels(fig, axes, used, out):
+    """Blanks the panels past `used`, writes the figure to `out` and says so."""
+    rows, columns = axes.shape
+    for n in range(used, rows * columns):
+        axes[n // columns][n % columns].axis("off")
+    fig.tight_layout()
+    fig.savefig(out, dpi=110)
+    print(f"plot_saturated.py: wrote {out}")
+
+
 def main():
     parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     parser.add_argument("run")
@@ -45,9 +67,7 @@ def main():
     times = profile_times(run)
     if not times:
         fail(f"{run}: no profiles/profile_t*.csv (set output.profile_times)")
-    columns = min(len(times), 2)
-    rows = (len(times) + columns - 1) // columns
-    fig, axes = plt.subplots(rows, columns, figsize=(7 * columns, 2.4 * rows), squeeze=False)
+    fig, axes, columns = panel_grid(len(times))
     for n, stamp in enumerate(times):
         ax = axes[n // columns][n % columns]
         x, h = read_xy(os.path.join(run, "profiles", f"profile_t{stamp}.csv"))
@@ -66,12 +86,7 @@ def main():
             ax.set_xlim(*[float(v) for v in args.xlim.split(",")])
         if n == 0:
             ax.legend(fontsize=7)
-    for n in range(len(times), rows * columns):
-        axes[n // columns][n % columns].axis("off")
-    fig.tight_layout()
-    out = os.path.join(run, "mixture_and_water.png")
-    fig.savefig(out, dpi=110)
-    print(f"plot_saturated.py: wrote {out}")
+    save_panels(fig, axes, len(times), os.path.join(run, "mixture_and_water.png"))
 
     path = os.path.join(run, "monitors.csv")
     if not os.path.exists(path):
@@ -110,6 +125,54 @@ def main():
     out = os.path.join(run, "volumes.png")
     fig.savefig(out, dpi=110)
     print(f"plot_saturated.py: wrote {out}")
+    plot_velocity(run, times, args.xlim)
+
+
+def plot_velocity(run, times, xlim):
+    """velocity.png: |u| of the mixture (where gamma > 0.5), every few cells' vector, and the
+    gamma = 0.5 contour, one panel per profile time with a frame (Fig 6.9)."""
+    import numpy as np
+
+    frames = vtk_frames(run)
+    chosen = []
+    for stamp in times:
+        match = [path for t, path in frames if abs(t - float(stamp)) <= 1e-6 * max(1.0, t)]
+        if match:
+            chosen.append((float(stamp), match[0]))
+    if not chosen:
+        print(f"plot_saturated.py: {run}: no VTK frame at a profile time; velocity.png skipped")
+        return
+    fig, axes, columns = panel_grid(len(chosen))
+    top = 0.0
+    panels = []
+    for t, path in chosen:
+        arrays, xf, zf = read_pvtr(path)
+        if "velocity" not in arrays or "gamma" not in arrays:
+            fail(f"{path}: no 'velocity' or 'gamma' field (add them to output.fields)")
+        gamma, u = arrays["gamma"], arrays["velocity"]
+        speed = np.hypot(u[:, :, 0], u[:, :, 1])
+        top = max(top, float(speed[gamma > 0.5].max(initial=0.0)))
+        panels.append((t, xf, zf, gamma, u, np.ma.masked_where(gamma <= 0.5, speed)))
+    for n, (t, xf, zf, gamma, u, speed) in enumerate(panels):
+        ax = axes[n // columns][n % columns]
+        mesh = ax.pcolormesh(xf, zf, speed, vmin=0.0, vmax=top, cmap="viridis", shading="flat")
+        xc, zc = 0.5 * (xf[1:] + xf[:-1]), 0.5 * (zf[1:] + zf[:-1])
+        ax.contour(xc, zc, gamma, levels=[0.5], colors="k", linewidths=0.8)
+        step_x, step_z = max(1, len(xc) // 60), max(1, len(zc) // 12)
+        keep = (gamma > 0.5)[::step_z, ::step_x]
+        X, Z = np.meshgrid(xc[::step_x], zc[::step_z])
+        ax.quiver(X[keep], Z[keep], u[::step_z, ::step_x, 0][keep], u[::step_z, ::step_x, 1][keep],
+                  color="white", scale=20.0, width=0.002)
+        largest = float(speed.max())
+        print(f"plot_saturated.py: t = {t:g} s: largest mixture speed {largest:.12g} m/s")
+        ax.set_title(f"t = {t:g} s: largest mixture speed {largest:.2f} m/s", fontsize=9)
+        ax.set_xlabel("x (m)")
+        ax.set_ylabel("z (m)")
+        ax.set_aspect("auto")
+        if xlim:
+            ax.set_xlim(*[float(v) for v in xlim.split(",")])
+        fig.colorbar(mesh, ax=ax, label="|u| (m/s)")
+    save_panels(fig, axes, len(panels), os.path.join(run, "velocity.png"))
 
 
 if __name__ == "__main__":

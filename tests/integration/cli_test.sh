@@ -136,6 +136,21 @@ coupled_restart)
   # decomposition (absolute: pressures ~2e3 Pa, so 1e-7 Pa is 5e-11 relative).
   expect_code 0 "$compare" full resumed2 --tolerance 1e-7; cat out.txt
   ;;
+plot_saturated)
+  # scripts/plot_saturated.py on a 2-rank coupled run (two VTK pieces per frame): the three PNGs
+  # are written, and the largest mixture speed it reads from the frame at t = 0.2 s equals the
+  # run's own monitor mixture_max_speed there (1e-9 relative: the same cell-centred velocities).
+  expect_code 0 "${mpirun_cmd[@]}" 2 "$granflow" run "$cases/saturated_small.yaml" --output two
+  expect_code 0 /usr/bin/python3 "$source_dir/scripts/plot_saturated.py" two
+  for f in mixture_and_water.png volumes.png velocity.png; do [ -s "two/$f" ] || fail "$f missing"; done
+  plotted=$(awk '/t = 0.2 s: largest mixture speed/ {print $(NF - 1)}' out.txt)
+  [ -n "$plotted" ] || { cat out.txt >&2; fail "no speed printed for t = 0.2 s"; }
+  awk -F, -v plotted="$plotted" 'NR == 1 { for (c = 1; c <= NF; c++) if ($c == "mixture_max_speed") sc = c; next }
+    $1 + 0 > 0.2 - 1e-9 && $1 + 0 < 0.2 + 1e-9 { monitor = $sc }
+    END { d = (plotted - monitor) / monitor; if (d < 0) d = -d
+      printf "largest mixture speed at t = 0.2 s: plotted %.12g, monitor %.12g m/s (relative %.1e)\n", plotted, monitor, d
+      exit !(monitor > 0 && d <= 1e-9) }' two/monitors.csv || fail "plotted speed differs from the monitor"
+  ;;
 divergence)
   expect_code 3 "$granflow" run "$cases/vortex_small.yaml" --output bad -granflow_inject_nan_step 7
   expect_text err.txt "field 'gamma' became NaN or infinite in step 7"

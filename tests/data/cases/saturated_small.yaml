@@ -22,6 +22,7 @@ output:
   fields: [gamma, water_gamma, velocity, water_velocity, pressure, pore_pressure]
   field_interval: 0.1
   checkpoint_interval: 0.1
-  monitors: [volume, pore_water_volume, front]
+  monitors: [volume, pore_water_volume, front, mixture_max_speed, upstream_volume, downstream_volume,
+             gate_discharge, water_gate_discharge]
   profile_times: [0.2]
 solver: {type: coupled_mixture}

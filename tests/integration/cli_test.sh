@@ -170,8 +170,8 @@ dam_break)
   # Martin & Moyce (1952) n^2 = 2 column (issue 3) on 1 and 2 ranks. Asserted: residual height
   # within 0.05 of Table 6 for tau <= 3, heavy-phase volume conserved to 1e-12 relative, 0 <= gamma
   # <= 1, and 1 vs 2 ranks fronts equal to 1e-9 m. The front error against Table 2 is printed
-  # and NOT asserted: the issue's 4 % target is missed (4.67 %; the grid-converged model sits
-  # near 5 %, see bench/README.md), and a looser bound would only hide that.
+  # and NOT asserted: the issue's 4 % target is missed (4.55 %; refined, granflow gives 5.08 % and
+  # interFoam 4.40 % at 2.5 mm, see docs/validation.md), and a looser bound would only hide that.
   expect_code 0 "$granflow" run "$source_dir/cases/water_dam_break.yaml" --output one
   expect_code 0 "$build/tests/integration/dambreak_compare" one "$source_dir/../shared/reference/dambreak" 0.2
   tail -1 out.txt
@@ -199,7 +199,8 @@ granular_column)
   # step: at CFL 0.25 every front within 0.5 points of the CFL 0.5 one (measured: -3.28, -1.28,
   # -4.75, -5.76, -9.72 % at CFL 0.5; differences 0.16, 0.48, 0.44, 0.37, 0.13 points). Known miss,
   # printed, not asserted, so that it stays visible: t* = 1.52 (-5.76 %, limit 5 %; Gerris -4.2 %
-  # read the same way).
+  # read the same way on its L0/32 grid, -5.0 % on L0/64; granflow -5.85 % on L0/32 and -6.38 %
+  # at CFL 0.125: docs/validation.md).
   expect_code 0 "$granflow" run "$source_dir/cases/lagree_column_a626.yaml" --output column
   sed 's/^  cfl: 0.5$/  cfl: 0.25/' "$source_dir/cases/lagree_column_a626.yaml" > column_cfl025.yaml
   grep -q '^  cfl: 0.25$' column_cfl025.yaml || fail "cannot set time.cfl 0.25 in the case copy"

@@ -8,15 +8,17 @@ organises its figures:
                              and water discharges through the gate section (Fig 7.1), the front
                              position (Fig 6.8) and the mixture's largest speed
   RUN/velocity.png           the mixture's speed and velocity vectors at the profile times that
-                             have a VTK frame (fields.pvd with the field "velocity"), as Fig 6.9
+                             have a VTK frame (fields.pvd with the field "velocity"), as Fig 6.9;
+                             the largest speed (and, with a gate, the largest downstream of it)
+                             is printed for each
 
   scripts/plot_saturated.py RUN [--xlim X0,X1]
 
 Reads profiles/{profile,phreatic,free_surface}_t*.csv and monitors.csv (monitors upstream_volume,
 downstream_volume, gate_discharge, water_gate_discharge, front, mixture_max_speed; those missing
 are left out) and the VTK frames (fields.pvd; velocity.png is skipped, with a message, where no
-frame falls on a profile time). Needs python3-matplotlib and python3-numpy
-(scripts/install-deps.sh).
+frame falls on a profile time) and the gate's position from case.yaml. Needs python3-matplotlib,
+python3-numpy and python3-yaml (scripts/install-deps.sh).
 """
 import argparse
 import csv
@@ -128,6 +130,19 @@ def main():
     plot_velocity(run, times, args.xlim)
 
 
+def gate_position(run):
+    """x of the gate from the run's case.yaml (None without a gate or a case.yaml)."""
+    import yaml
+
+    path = os.path.join(run, "case.yaml")
+    if not os.path.exists(path):
+        return None
+    with open(path) as f:
+        case = yaml.safe_load(f)
+    gate = case.get("gate") if isinstance(case, dict) else None
+    return float(gate["position"]) if isinstance(gate, dict) and "position" in gate else None
+
+
 def plot_velocity(run, times, xlim):
     """velocity.png: |u| of the mixture (where gamma > 0.5), every few cells' vector, and the
     gamma = 0.5 contour, one panel per profile time with a frame (Fig 6.9)."""
@@ -142,6 +157,7 @@ def plot_velocity(run, times, xlim):
     if not chosen:
         print(f"plot_saturated.py: {run}: no VTK frame at a profile time; velocity.png skipped")
         return
+    gate = gate_position(run)
     fig, axes, columns = panel_grid(len(chosen))
     top = 0.0
     panels = []
@@ -164,8 +180,17 @@ def plot_velocity(run, times, xlim):
         ax.quiver(X[keep], Z[keep], u[::step_z, ::step_x, 0][keep], u[::step_z, ::step_x, 1][keep],
                   color="white", scale=20.0, width=0.002)
         largest = float(speed.max())
-        print(f"plot_saturated.py: t = {t:g} s: largest mixture speed {largest:.12g} m/s")
-        ax.set_title(f"t = {t:g} s: largest mixture speed {largest:.2f} m/s", fontsize=9)
+        where = np.unravel_index(int(np.argmax(speed)), speed.shape)
+        line = (f"t = {t:g} s: largest mixture speed {largest:.12g} m/s at x = "
+                f"{xc[where[1]]:.4g}, z = {zc[where[0]]:.4g} m")
+        title = f"t = {t:g} s: largest mixture speed {largest:.2f} m/s"
+        if gate is not None:
+            downstream = float(speed.filled(0.0)[:, xc > gate].max(initial=0.0))
+            line += f"; downstream of the gate {downstream:.12g} m/s"
+            title += f" (downstream of the gate {downstream:.2f})"
+            ax.axvline(gate, color="grey", ls="--", lw=0.8)
+        print(f"plot_saturated.py: {line}")
+        ax.set_title(title, fontsize=9)
         ax.set_xlabel("x (m)")
         ax.set_ylabel("z (m)")
         ax.set_aspect("auto")

@@ -143,7 +143,7 @@ plot_saturated)
   expect_code 0 "${mpirun_cmd[@]}" 2 "$granflow" run "$cases/saturated_small.yaml" --output two
   expect_code 0 /usr/bin/python3 "$source_dir/scripts/plot_saturated.py" two
   for f in mixture_and_water.png volumes.png velocity.png; do [ -s "two/$f" ] || fail "$f missing"; done
-  plotted=$(awk '/t = 0.2 s: largest mixture speed/ {print $(NF - 1)}' out.txt)
+  plotted=$(awk '/t = 0.2 s: largest mixture speed/ { for (i = 1; i < NF; i++) if ($i == "speed") { print $(i + 1); exit } }' out.txt)
   [ -n "$plotted" ] || { cat out.txt >&2; fail "no speed printed for t = 0.2 s"; }
   awk -F, -v plotted="$plotted" 'NR == 1 { for (c = 1; c <= NF; c++) if ($c == "mixture_max_speed") sc = c; next }
     $1 + 0 > 0.2 - 1e-9 && $1 + 0 < 0.2 + 1e-9 { monitor = $sc }

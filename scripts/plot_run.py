@@ -4,7 +4,10 @@ time (one chart, runs distinguished by line style, times by colour) and the fron
 against time (the `front` monitor).
 
   scripts/plot_run.py RUN [RUN ...] [--out FILE.png] [--title TEXT] [--labels A,B,...]
-                      [--xlim X0,X1] [--reference-front CSV:TCOL:XCOL[:TSCALE:XSCALE]]
+                      [--xlim X0,X1] [--times T1,T2,...|last]
+                      [--reference-front CSV:TCOL:XCOL[:TSCALE:XSCALE]]
+
+--times keeps the profiles at those times (to 1e-6 s) or each run's last one (a final deposit).
 
 Default output: RUN/profiles.png for one run, ./runs.png for several. Needs python3-matplotlib
 (Debian), installed by scripts/install-deps.sh. Reads profiles/profile_t*.csv and monitors.csv;
@@ -46,6 +49,23 @@ def read_monitor(run, column):
     return [float(r["time"]) for r in rows], [float(r[column]) for r in rows]
 
 
+def select_times(profiles, wanted, run):
+    """The profiles at the times of `wanted` ("T1,T2,..." or "last"); all when it is None."""
+    if not wanted or not profiles:
+        return profiles
+    if wanted == "last":
+        return profiles[-1:]
+    try:
+        times = [float(v) for v in wanted.split(",")]
+    except ValueError:
+        fail(f"--times {wanted!r}: expected numbers separated by commas, or last")
+    chosen = [p for p in profiles if any(abs(p[0] - t) <= 1e-6 for t in times)]
+    if len(chosen) != len(times):
+        have = ", ".join(f"{p[0]:g}" for p in profiles)
+        fail(f"{run}: --times {wanted}: not every time has a profile (there are: {have})")
+    return chosen
+
+
 def main():
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("runs", nargs="+")
@@ -54,6 +74,7 @@ def main():
     parser.add_argument("--labels")
     parser.add_argument("--xlim")
     parser.add_argument("--reference-front")
+    parser.add_argument("--times", help="T1,T2,... or last: the profiles to draw (default all)")
     args = parser.parse_args()
     labels = args.labels.split(",") if args.labels else [os.path.basename(os.path.normpath(r)) for r in args.runs]
     if len(labels) != len(args.runs):
@@ -65,11 +86,13 @@ def main():
     for index, (run, label) in enumerate(zip(args.runs, labels)):
         if not os.path.isdir(run):
             fail(f"{run}: no such run folder")
-        profiles = read_profiles(run)
+        profiles = select_times(read_profiles(run), args.times, run)
         times, fronts = read_monitor(run, "front")
         if not profiles and not times:
             fail(f"{run}: no profiles/profile_t*.csv and no front monitor to plot")
-        colours = plt.cm.viridis([i / max(1, len(profiles) - 1) for i in range(len(profiles))])
+        # Times by colour; a run with a single profile (a final deposit) gets a colour of its own.
+        colours = ([f"C{index % 10}"] if len(profiles) == 1 else
+                   plt.cm.viridis([i / max(1, len(profiles) - 1) for i in range(len(profiles))]))
         for (t, xs, hs), colour in zip(profiles, colours):
             ax_profiles.plot(xs, hs, styles[index % len(styles)], color=colour, lw=1.2,
                              label=f"{label} t = {t:g} s")

@@ -31,7 +31,7 @@ add_executable(vtk_compare ${CMAKE_SOURCE_DIR}/tests/tools/vtk_compare.cpp)
 target_link_libraries(vtk_compare PRIVATE granflow_warnings)
 
 foreach(scenario help_version check run_outputs parallel_identical restart sigterm divergence example
-                 coupled_restart plot_saturated)
+                 coupled_restart plot_saturated figures)
   add_test(NAME cli_${scenario}
            COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_test.sh ${scenario} ${CMAKE_BINARY_DIR}
                    ${CMAKE_SOURCE_DIR})

@@ -151,6 +151,15 @@ plot_saturated)
       printf "largest mixture speed at t = 0.2 s: plotted %.12g, monitor %.12g m/s (relative %.1e)\n", plotted, monitor, d
       exit !(monitor > 0 && d <= 1e-9) }' two/monitors.csv || fail "plotted speed differs from the monitor"
   ;;
+figures)
+  # scripts/dissertation_figures.sh: every case a figure draws exists and writes the profile
+  # times the figure asks for (9 figures, 32 uses of a case), and an unknown figure is refused.
+  expect_code 0 "$source_dir/scripts/dissertation_figures.sh" --check; cat out.txt
+  awk '/figures, .* case uses/ { exit !($2 == 9 && $4 == 32) } END { if (NR == 0) exit 1 }' out.txt ||
+    fail "expected 9 figures and 32 case uses: $(cat out.txt)"
+  expect_code 2 "$source_dir/scripts/dissertation_figures.sh" --list 9.9
+  expect_text err.txt "no figure 9.9"
+  ;;
 divergence)
   expect_code 3 "$granflow" run "$cases/vortex_small.yaml" --output bad -granflow_inject_nan_step 7
   expect_text err.txt "field 'gamma' became NaN or infinite in step 7"

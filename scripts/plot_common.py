@@ -1,5 +1,6 @@
 """Helpers shared by the plotting scripts (plot_run.py, plot_saturated.py, plot_drainage.py)."""
 import os
+import re
 import sys
 
 
@@ -24,8 +25,6 @@ def read_xy(path):
 
 def vtk_frames(run):
     """[(time, path of the .pvtr)] of a run's fields.pvd, in time order."""
-    import re
-
     pvd = os.path.join(run, "fields.pvd")
     if not os.path.exists(pvd):
         return []
@@ -38,9 +37,7 @@ def vtk_frames(run):
 def read_pvtr(path):
     """Cell arrays of one granflow frame (a .pvtr and its raw-appended .vtr pieces, any number of
     ranks): ({name: numpy array of shape (n_z, n_x[, components])}, x faces, z faces), 2-D runs."""
-    import re
-
-    import numpy as np
+    import numpy as np  # here, so that the scripts reading only CSV do not need numpy
 
     with open(path) as f:
         header = f.read()

@@ -158,7 +158,6 @@ def plot_velocity(run, times, xlim):
         print(f"plot_saturated.py: {run}: no VTK frame at a profile time; velocity.png skipped")
         return
     gate = gate_position(run)
-    fig, axes, columns = panel_grid(len(chosen))
     top = 0.0
     panels = []
     for t, path in chosen:
@@ -166,9 +165,16 @@ def plot_velocity(run, times, xlim):
         if "velocity" not in arrays or "gamma" not in arrays:
             fail(f"{path}: no 'velocity' or 'gamma' field (add them to output.fields)")
         gamma, u = arrays["gamma"], arrays["velocity"]
-        speed = np.hypot(u[:, :, 0], u[:, :, 1])
-        top = max(top, float(speed[gamma > 0.5].max(initial=0.0)))
+        speed, mixture = np.hypot(u[:, :, 0], u[:, :, 1]), gamma > 0.5
+        if not mixture.any():
+            print(f"plot_saturated.py: t = {t:g} s: no cell with gamma > 0.5; panel left out")
+            continue
+        top = max(top, float(speed[mixture].max()))
         panels.append((t, xf, zf, gamma, u, np.ma.masked_where(gamma <= 0.5, speed)))
+    if not panels:
+        print(f"plot_saturated.py: {run}: no frame holds the mixture; velocity.png skipped")
+        return
+    fig, axes, columns = panel_grid(len(panels))
     for n, (t, xf, zf, gamma, u, speed) in enumerate(panels):
         ax = axes[n // columns][n % columns]
         mesh = ax.pcolormesh(xf, zf, speed, vmin=0.0, vmax=top, cmap="viridis", shading="flat")

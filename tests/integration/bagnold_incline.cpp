@@ -164,12 +164,14 @@ Norms runOnce(const CaseConfig& base, int cells, double end, double window) {
       std::sqrt(phases.rho_heavy * buoyant * g_normal / grains.parameters.at("grain_density"));
   const double h = config.grid.extent[static_cast<std::size_t>(vertical)];
   const double dz = h / cells;
+  auto exactAtCell = [&](int j) {  // u at the centre of cell row j
+    const double z = (j + 0.5) * dz;
+    return 2.0 / 3.0 * i_alpha / d * pressure_scale * (std::pow(h, 1.5) - std::pow(h - z, 1.5));
+  };
   Norms n;
   n.cells = cells;
   for (int j = 0; j < cells; ++j) {
-    const double z = (j + 0.5) * dz;
-    const double exact =
-        2.0 / 3.0 * i_alpha / d * pressure_scale * (std::pow(h, 1.5) - std::pow(h - z, 1.5));
+    const double exact = exactAtCell(j);
     const double e = std::abs(later[static_cast<std::size_t>(j)] - exact);
     n.l1 += e / cells;
     n.l2 += e * e / cells;
@@ -185,12 +187,11 @@ Norms runOnce(const CaseConfig& base, int cells, double end, double window) {
   if (rank == 0) std::filesystem::remove_all(options.output_folder);
   if (print && rank == 0)
     for (int j = 0; j < cells; ++j) {
-      const double z = (j + 0.5) * dz;
-      const double exact =
-          2.0 / 3.0 * i_alpha / d * pressure_scale * (std::pow(h, 1.5) - std::pow(h - z, 1.5));
+      const double exact = exactAtCell(j);
       const auto s = static_cast<std::size_t>(j);
-      std::printf("  z %.5f u %.6e exact %.6e err %+.3e p %.4e eta %.4e |D| %.4e gamma %.6f\n", z,
-                  later[s], exact, later[s] - exact, p[s], eta[s], shear[s], gamma[s]);
+      std::printf("  z %.5f u %.6e exact %.6e err %+.3e p %.4e eta %.4e |D| %.4e gamma %.6f\n",
+                  (j + 0.5) * dz, later[s], exact, later[s] - exact, p[s], eta[s], shear[s],
+                  gamma[s]);
     }
   return n;
 }

@@ -200,6 +200,51 @@ void damBreak3d() {
   expect(change <= 1e-12 && low >= 0.0 && high <= 1.0 && sim.stepCount() > 10, line);
 }
 
+// The momentum advection's transported face density against the face density of the new γ
+// (monitor face_density_mismatch, the largest |ρ_new − ρ_f(γⁿ⁺¹)| / ρ_water over the run) on a
+// small water dam break, 2-D, to t = 0.25 s. Asserted: with momentum_advection: vof_flux the two
+// agree to round-off (<= 1e-10; measured 1e-13 on the Martin & Moyce case), the volume is kept to
+// 1e-12; and the default (consistent: upwind face density) does leave a mismatch above 1e-3, so
+// that the check can tell the two apart (that mismatch is what made air jets grow next to
+// deposits at rest, docs/validation.md).
+double damBreakDensityMismatch(const std::string& scheme, double& volume_change) {
+  const RunOptions options = scratchRun("gf_mismatch_" + scheme);
+  const std::string text =
+      "name: mismatch\ngrid: {extent: [0.4, 0.2], cells: [64, 32]}\n"
+      "time: {end: 0.25, cfl: 0.5, max_dt: 0.01}\n"
+      "materials: {water: {density: 1000, viscosity: 1.0e-3}, air: {density: 1.0, viscosity: "
+      "1.8e-5}}\n"
+      "initial: {regions: [{type: box, material: water, min: [0, 0], max: [0.1, 0.15]}]}\n"
+      "boundaries: {z_max: open}\n"
+      "output: {fields: [gamma], monitors: [volume]}\n"
+      "solver: {type: two_phase, momentum_advection: " +
+      scheme + "}\n";
+  Simulation sim(PETSC_COMM_WORLD, parseCase(text, "mismatch.yaml"), options);
+  sim.initialise();
+  const Field& gamma = sim.fields().get("gamma");
+  const double initial = heavyVolume(gamma);
+  double worst = 0.0;
+  while (!sim.finished()) {
+    sim.step();
+    worst = std::max(worst, sim.solver().monitor("face_density_mismatch").value_or(-1.0));
+  }
+  sim.finish();
+  volume_change = std::abs(heavyVolume(gamma) - initial) / initial;
+  return worst;
+}
+
+void faceDensityMismatch() {
+  double vof_volume = 0.0, upwind_volume = 0.0;
+  const double vof = damBreakDensityMismatch("vof_flux", vof_volume);
+  const double upwind = damBreakDensityMismatch("consistent", upwind_volume);
+  char line[240];
+  std::snprintf(line, sizeof line,
+                "face density mismatch: vof_flux %.2e (<= 1e-10), volume change %.2e (<= 1e-12); "
+                "consistent %.2e (> 1e-3)",
+                vof, vof_volume, upwind);
+  expect(vof <= 1e-10 && vof >= 0.0 && vof_volume <= 1e-12 && upwind > 1e-3, line);
+}
+
 // The granular dam break of issue 4 in 3-D: a channel with free-slip side walls, 4 cells wide,
 // gives the 2-D run (the flow stays uniform across the channel): constant friction behind a gate
 // lifted with eq 4.21, no-slip bed, to t = 0.3 s, the pressure and viscous solves converged to
@@ -563,6 +608,7 @@ int main(int argc, char** argv) {
     hydrostatic(2, "open", 1.0e5);
     stillAirOpenSide();
     damBreak3d();
+    faceDensityMismatch();
     granularColumn();
     granularUnderTallAir();
     gateHoldsWater();

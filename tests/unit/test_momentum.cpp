@@ -3,11 +3,15 @@
 #include <gtest/gtest.h>
 #include <petscsys.h>
 
+#include <algorithm>
 #include <cmath>
+#include <numbers>
 
 #include "granflow/grid/field.hpp"
 #include "granflow/numerics/momentum_advection.hpp"
 #include "granflow/numerics/velocity_boundaries.hpp"
+#include "granflow/physics/phase_properties.hpp"
+#include "granflow/solvers/phase_transport.hpp"
 
 using namespace granflow;
 
@@ -130,4 +134,121 @@ TEST(MomentumAdvection, MassConsistentFormKeepsUniformVelocityAcrossADensityJump
   });
   EXPECT_GT(grid.max(largest_mass_flux), 100.0);  // the jump really moves
   EXPECT_LT(grid.max(worst), 1e-13);
+}
+
+// The flux-consistent form (the air jet of issue 4): built from one PLIC VOF step's face fluxes,
+// the face control volumes' transported density ρ_fⁿ − Δt M is the face density of the new γ at
+// every face, so that no step hands over the energy ½ (ρ_f(γⁿ⁺¹) − ρ_new) u² (the upwind face
+// density of the older form left up to 0.1 J/m per 0.4 s on Evangelista's sand A).
+TEST(MomentumAdvection, FluxConsistentFormTransportsTheFaceDensityOfTheNewGamma) {
+  GridSpec spec;
+  spec.cells = {24, 20, 1};
+  spec.periodic = {true, true, false};
+  Grid grid(PETSC_COMM_WORLD, spec);
+  const double hx = grid.spacing(0), hz = grid.spacing(1), dt = 0.01;
+  const double rho_heavy = 1000.0, rho_light = 1.2;
+  FieldSet fields(grid);
+  Field& gamma = fields.add("gamma", Location::cell());
+  Field& ux = fields.add(velocityFieldName(0, 2), Location::faceNormalTo(0));
+  Field& uz = fields.add(velocityFieldName(1, 2), Location::faceNormalTo(1));
+  {
+    // A disc of radius 0.3 (cell fractions from 8 x 8 samples) in the cellular flow of
+    // ψ = sin(2πx) sin(2πz) / (2π) at the cell corners: u = ∂ψ/∂z, w = −∂ψ/∂x as differences
+    // of ψ, so ∇·u = 0 to round-off in every cell.
+    auto g = gamma.writeOwned();
+    forEach(gamma.owned(), [&](int i, int j, int k) {
+      int inside = 0;
+      for (int a = 0; a < 8; ++a)
+        for (int b = 0; b < 8; ++b) {
+          const double x = (i + (a + 0.5) / 8) * hx - 0.45, z = (j + (b + 0.5) / 8) * hz - 0.4;
+          inside += x * x + z * z < 0.09 ? 1 : 0;
+        }
+      g(i, j, k) = inside / 64.0;
+    });
+    const auto psi = [&](int i, int j) {
+      return std::sin(2 * std::numbers::pi * i * hx) * std::sin(2 * std::numbers::pi * j * hz) /
+             (2 * std::numbers::pi);
+    };
+    auto u = ux.writeOwned();
+    forEach(ux.owned(), [&](int i, int j, int) { u(i, j) = (psi(i, j + 1) - psi(i, j)) / hz; });
+    auto w = uz.writeOwned();
+    forEach(uz.owned(), [&](int i, int j, int) { w(i, j) = -(psi(i + 1, j) - psi(i, j)) / hx; });
+  }
+  for (Field* f : {&gamma, &ux, &uz}) f->updateGhosts();
+  // ρ_f of a γ: the mean of the two cells' γ through the mixture rule (periodic: no boundary).
+  const auto faceDensities = [&](int axis, std::vector<double>& out) {
+    out.clear();
+    auto g = gamma.readGhosted();
+    forEach(grid.owned(Location::faceNormalTo(axis)), [&](int i, int j, int k) {
+      const double mean = 0.5 * (g(i, j, k) + g(i - (axis == 0), j - (axis == 1), k));
+      out.push_back(mixtureDensity(mean, rho_heavy, rho_light));
+    });
+  };
+  std::array<std::vector<double>, 2> old_density, new_density;
+  for (int a = 0; a < 2; ++a) faceDensities(a, old_density[static_cast<std::size_t>(a)]);
+  Field fx(grid, Location::faceNormalTo(0), "fx"), fz(grid, Location::faceNormalTo(1), "fz");
+  const std::array<Field*, 3> fluxes{&fx, &fz, nullptr};
+  VolumeFractionTransport transport(grid, VofFluxScheme::Plic);
+  transport.advect(fields, dt, 0, nullptr, &fluxes);
+  for (int a = 0; a < 2; ++a) faceDensities(a, new_density[static_cast<std::size_t>(a)]);
+  // m_b = ρ_light u_b + (ρ_heavy − ρ_light) F_b h_b / Δt.
+  for (int a = 0; a < 2; ++a) {
+    Field& flux = *fluxes[static_cast<std::size_t>(a)];
+    Field& velocity = a == 0 ? ux : uz;
+    {
+      auto m = flux.writeOwned();
+      auto u = velocity.readOwned();
+      forEach(flux.owned(), [&](int i, int j, int k) {
+        m(i, j, k) =
+            rho_light * u(i, j, k) + (rho_heavy - rho_light) * m(i, j, k) * grid.spacing(a) / dt;
+      });
+    }
+    flux.updateGhosts();
+  }
+  double worst = 0.0, largest_change = 0.0;
+  auto rx = ux.readGhosted();
+  auto rz = uz.readGhosted();
+  auto mx = fx.readGhosted();
+  auto mz = fz.readGhosted();
+  const std::array<ConstFieldView, 3> velocity{rx.view(), rz.view(), ConstFieldView()};
+  const std::array<ConstFieldView, 3> mass_flux{mx.view(), mz.view(), ConstFieldView()};
+  for (int a = 0; a < 2; ++a) {
+    const Location at = Location::faceNormalTo(a);
+    Field mass(grid, at, "m"), momentum(grid, at, "p"), upwind(grid, at, "p_up");
+    {
+      auto m = mass.writeOwned();
+      auto p = momentum.writeOwned();
+      auto q = upwind.writeOwned();
+      fluxConsistentMomentumAdvection(2, a, {hx, hz, 1.0}, grid.owned(at), velocity, mass_flux,
+                                      m.view(), p.view(), q.view());
+    }
+    auto m = mass.readOwned();
+    std::size_t n = 0;
+    const auto slot = static_cast<std::size_t>(a);
+    forEach(grid.owned(at), [&](int i, int j, int k) {
+      const double transported = old_density[slot][n] - dt * m(i, j, k);
+      worst = std::max(worst, std::abs(transported - new_density[slot][n]) / rho_heavy);
+      largest_change =
+          std::max(largest_change, std::abs(new_density[slot][n] - old_density[slot][n]));
+      ++n;
+    });
+  }
+  EXPECT_GT(grid.max(largest_change), 50.0);  // the disc really moves
+  EXPECT_LT(grid.max(worst), 1e-12);
+}
+
+TEST(MomentumAdvection, AdvectedVelocityFallsBackToUpwindOutsideTheNeighbourRange) {
+  // Within [lower, upper]: the van Leer update (ρ_old u − Δt P) / ρ_new.
+  AdvectedVelocity kept = advectedVelocityWithinBounds(10.0, 5.0, 1.0, 0.1, 20.0, 30.0, 0.0, 2.0);
+  EXPECT_DOUBLE_EQ(kept.value, 1.6);
+  EXPECT_FALSE(kept.fell_back);
+  // A control volume that empties: van Leer leaves the range, the upwind update is inside it.
+  AdvectedVelocity upwind = advectedVelocityWithinBounds(10.0, 1.0, 1.0, 0.1, 50.0, 85.0, 0.0, 2.0);
+  EXPECT_DOUBLE_EQ(upwind.value, 1.5);
+  EXPECT_TRUE(upwind.fell_back);
+  // Both outside: the upwind one clamped.
+  AdvectedVelocity clamped =
+      advectedVelocityWithinBounds(10.0, 1.0, 1.0, 0.1, 50.0, 70.0, 0.0, 2.0);
+  EXPECT_DOUBLE_EQ(clamped.value, 2.0);
+  EXPECT_TRUE(clamped.fell_back);
 }

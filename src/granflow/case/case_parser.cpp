@@ -529,7 +529,7 @@ constexpr std::string_view kMonitorNames[] = {
     "water_gate_discharge", "mixture_max_speed",
     // two_phase solver diagnostics, gate, porous media
     "pressure_iterations", "viscous_diffusion_number", "pressure_clipped_cells", "gate_lip",
-    "held_volume", "boundary_inflow", "clipped_volume",
+    "held_volume", "boundary_inflow", "clipped_volume", "face_density_mismatch",
     // solver richards (richards_parser.cpp checks which solver may list which)
     "mass_balance", "mass_balance_step", "mass_balance_error", "water_volume", "net_inflow",
     "seepage_outflow", "exit_point", "nonlinear_iterations", "substeps", "rejected_steps",
@@ -632,7 +632,7 @@ void readAdvectionSolver(const Map& map, int dimension, SolverConfig& solver) {
   solver.velocity = parseVelocity(map.require("velocity"), dimension);
 }
 
-constexpr std::string_view kMomentumAdvection[] = {"consistent", "velocity"};
+constexpr std::string_view kMomentumAdvection[] = {"consistent", "vof_flux", "velocity"};
 
 constexpr std::string_view kPressureSplitting[] = {"standard", "incremental", "projected"};
 constexpr Range kPressureToleranceRange{1e-15, 1e-6, false, false};  // [1e-15, 1e-6]

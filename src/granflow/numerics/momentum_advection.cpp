@@ -1,5 +1,7 @@
 #include "granflow/numerics/momentum_advection.hpp"
 
+#include <algorithm>
+
 namespace granflow {
 namespace {
 
@@ -21,6 +23,7 @@ namespace {
 // U ρ̃ ũ (U ũ without density).
 struct SideFlux {
   double transport = 0.0, mass = 0.0, momentum = 0.0;
+  double upwind_momentum = 0.0;  // FaceMassFlux: the mass flux times the upwind u (first order)
 };
 
 // The fluxes through the faces of component a's control volume at face f, along every axis b,
@@ -28,19 +31,32 @@ struct SideFlux {
 // pointer set once per x row and its strides. Along x, a face's - side is the previous face's +
 // side, computed from the same values in the same order: it is carried over, not recomputed.
 // The arithmetic is that of the per-index form, in the same order (the same bits).
-template <int Dim, int Axis, bool kWithDensity>
+// What the fluxes carry: the velocity alone; the upwind face density; or the mass fluxes of
+// the VOF step, averaged onto the control volume's sides.
+enum class Carried { Velocity, UpwindDensity, FaceMassFlux };
+
+template <int Dim, int Axis, Carried kCarried>
 void advectiveFluxDivergence(const std::array<double, 3>& spacing, const IndexBox& faces,
                              const std::array<ConstFieldView, 3>& velocity, ConstFieldView rho,
-                             FieldView mass, FieldView momentum, FieldView dilatation) {
+                             const std::array<ConstFieldView, 3>& face_mass_flux, FieldView mass,
+                             FieldView momentum, FieldView dilatation,
+                             FieldView upwind_momentum = FieldView()) {
+  constexpr bool kWithDensity = kCarried == Carried::UpwindDensity;
+  constexpr bool kWithMass = kCarried != Carried::Velocity;
   const ConstFieldView& q = velocity[Axis];
   // Strides along b: of q (and of rho, which may have its own storage); of u_b along b and
   // along a (the face "back" of f, f - e_a, in u_b's storage).
-  std::array<std::ptrdiff_t, 3> q_step{}, rho_step{}, ub_step{}, ub_back{};
+  // The face mass fluxes m_b have strides of their own (mf_step along b, mf_back along a).
+  std::array<std::ptrdiff_t, 3> q_step{}, rho_step{}, ub_step{}, ub_back{}, mf_step{}, mf_back{};
   for (int b = 0; b < Dim; ++b) {
     q_step[b] = q.stride(b);
     if constexpr (kWithDensity) rho_step[b] = rho.stride(b);
     ub_step[b] = velocity[b].stride(b);
     ub_back[b] = velocity[b].stride(Axis);
+    if constexpr (kCarried == Carried::FaceMassFlux) {
+      mf_step[b] = face_mass_flux[b].stride(b);
+      mf_back[b] = face_mass_flux[b].stride(Axis);
+    }
   }
   const bool with_dilatation = dilatation.data() != nullptr;
   const int i0 = faces.lo[0], count = faces.size[0];
@@ -50,7 +66,12 @@ void advectiveFluxDivergence(const std::array<double, 3>& spacing, const IndexBo
     std::array<const double*, 3> ub_row{};
     for (int b = 0; b < Dim; ++b) ub_row[b] = velocity[b].pointer(i0, j, k);
     double* momentum_row = momentum.pointer(i0, j, k);
-    double* mass_row = kWithDensity ? mass.pointer(i0, j, k) : nullptr;
+    std::array<const double*, 3> mf_row{};
+    if constexpr (kCarried == Carried::FaceMassFlux)
+      for (int b = 0; b < Dim; ++b) mf_row[b] = face_mass_flux[b].pointer(i0, j, k);
+    double* mass_row = kWithMass ? mass.pointer(i0, j, k) : nullptr;
+    double* upwind_row =
+        kCarried == Carried::FaceMassFlux ? upwind_momentum.pointer(i0, j, k) : nullptr;
     double* dilatation_row = with_dilatation ? dilatation.pointer(i0, j, k) : nullptr;
     // The side of face n's control volume along b: + (plus) or -.
     auto side = [&](int n, int b, bool plus) {
@@ -63,6 +84,21 @@ void advectiveFluxDivergence(const std::array<double, 3>& spacing, const IndexBo
         const double* ub = ub_row[b] + n;  // u_b at f
         const std::ptrdiff_t up = ub_step[b], back = ub_back[b];
         flux.transport = plus ? 0.5 * (ub[up - back] + ub[up]) : 0.5 * (ub[-back] + ub[0]);
+      }
+      if constexpr (kCarried == Carried::FaceMassFlux) {
+        // The side's mass flux: the mean of the two face fluxes that bound it, on the stencil of
+        // the transport velocity; ũ is taken upwind of the mass that crosses.
+        const double* mf = mf_row[b] + n;
+        const std::ptrdiff_t up = mf_step[b], back = b == Axis ? 0 : mf_back[b];
+        flux.mass = b == Axis ? (plus ? 0.5 * (mf[0] + mf[up]) : 0.5 * (mf[-up] + mf[0]))
+                              : (plus ? 0.5 * (mf[up - back] + mf[up]) : 0.5 * (mf[-back] + mf[0]));
+        const double m = flux.mass;
+        const double q_side = plus ? vanLeerInterfaceValue(qf[-s], qf[0], qf[s], qf[2 * s], m)
+                                   : vanLeerInterfaceValue(qf[-2 * s], qf[-s], qf[0], qf[s], m);
+        flux.momentum = m * q_side;
+        flux.upwind_momentum =
+            m * (plus ? (m >= 0.0 ? qf[0] : qf[s]) : (m >= 0.0 ? qf[-s] : qf[0]));
+        return flux;
       }
       const double u = flux.transport;
       const double q_side = plus ? vanLeerInterfaceValue(qf[-s], qf[0], qf[s], qf[2 * s], u)
@@ -80,17 +116,20 @@ void advectiveFluxDivergence(const std::array<double, 3>& spacing, const IndexBo
     };
     SideFlux carried;  // the + side along x of face n - 1
     for (int n = 0; n < count; ++n) {
-      double mass_sum = 0.0, momentum_sum = 0.0, dilatation_sum = 0.0;
+      double mass_sum = 0.0, momentum_sum = 0.0, dilatation_sum = 0.0, upwind_sum = 0.0;
       for (int b = 0; b < Dim; ++b) {
         const SideFlux plus = side(n, b, true);
         const SideFlux minus = b == 0 && n > 0 ? carried : side(n, b, false);
         if (b == 0) carried = plus;
         const double h = spacing[b];
         dilatation_sum += (plus.transport - minus.transport) / h;
-        if constexpr (kWithDensity) mass_sum += (plus.mass - minus.mass) / h;
+        if constexpr (kWithMass) mass_sum += (plus.mass - minus.mass) / h;
         momentum_sum += (plus.momentum - minus.momentum) / h;
+        if constexpr (kCarried == Carried::FaceMassFlux)
+          upwind_sum += (plus.upwind_momentum - minus.upwind_momentum) / h;
       }
-      if constexpr (kWithDensity) mass_row[n] = mass_sum;
+      if constexpr (kCarried == Carried::FaceMassFlux) upwind_row[n] = upwind_sum;
+      if constexpr (kWithMass) mass_row[n] = mass_sum;
       if (with_dilatation) dilatation_row[n] = dilatation_sum;
       momentum_row[n] = momentum_sum;
     }
@@ -103,8 +142,8 @@ void momentumAdvection(int dimension, int axis, const std::array<double, 3>& spa
                        const IndexBox& faces, const std::array<ConstFieldView, 3>& velocity,
                        FieldView advection) {
   withDimensionAndAxis(dimension, axis, [&]<int Dim, int Axis>() {
-    advectiveFluxDivergence<Dim, Axis, false>(spacing, faces, velocity, ConstFieldView(),
-                                              FieldView(), advection, FieldView());
+    advectiveFluxDivergence<Dim, Axis, Carried::Velocity>(
+        spacing, faces, velocity, ConstFieldView(), {}, FieldView(), advection, FieldView());
   });
 }
 
@@ -115,10 +154,33 @@ void massConsistentMomentumAdvection(int dimension, int axis, const std::array<d
                                      FieldView momentum_divergence,
                                      FieldView transport_divergence) {
   withDimensionAndAxis(dimension, axis, [&]<int Dim, int Axis>() {
-    advectiveFluxDivergence<Dim, Axis, true>(spacing, faces, velocity, face_density,
-                                             mass_divergence, momentum_divergence,
-                                             transport_divergence);
+    advectiveFluxDivergence<Dim, Axis, Carried::UpwindDensity>(
+        spacing, faces, velocity, face_density, {}, mass_divergence, momentum_divergence,
+        transport_divergence);
   });
+}
+
+void fluxConsistentMomentumAdvection(int dimension, int axis, const std::array<double, 3>& spacing,
+                                     const IndexBox& faces,
+                                     const std::array<ConstFieldView, 3>& velocity,
+                                     const std::array<ConstFieldView, 3>& face_mass_flux,
+                                     FieldView mass_divergence, FieldView momentum_divergence,
+                                     FieldView upwind_momentum_divergence) {
+  withDimensionAndAxis(dimension, axis, [&]<int Dim, int Axis>() {
+    advectiveFluxDivergence<Dim, Axis, Carried::FaceMassFlux>(
+        spacing, faces, velocity, ConstFieldView(), face_mass_flux, mass_divergence,
+        momentum_divergence, FieldView(), upwind_momentum_divergence);
+  });
+}
+
+AdvectedVelocity advectedVelocityWithinBounds(double rho_old, double rho_new, double u, double dt,
+                                              double momentum_divergence,
+                                              double upwind_momentum_divergence, double lower,
+                                              double upper) {
+  const double second_order = (rho_old * u - dt * momentum_divergence) / rho_new;
+  if (second_order >= lower && second_order <= upper) return {second_order, false};
+  const double first_order = (rho_old * u - dt * upwind_momentum_divergence) / rho_new;
+  return {std::clamp(first_order, lower, upper), true};
 }
 
 }  // namespace granflow

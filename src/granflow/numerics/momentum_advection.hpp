@@ -42,6 +42,48 @@ void massConsistentMomentumAdvection(int dimension, int axis, const std::array<d
                                      FieldView momentum_divergence,
                                      FieldView transport_divergence = FieldView());
 
+// Flux-consistent form (solver.momentum_advection: vof_flux, without a porous medium): the mass
+// fluxes are those the VOF step moved γ with, so that the control volume's new density is the
+// face density of the new γ exactly and a step neither creates nor destroys kinetic energy by
+// the mismatch ½ (ρ_f(γⁿ⁺¹) − ρ_new) u² (the upwind ρ̃ above leaves one, up to 0.2 ρ_max per
+// face and step: it made air jets grow next to deposits at rest, docs/validation.md). The face mass
+// fluxes, per unit area and time,
+//   m_b = ρ_light u_b + (ρ_heavy − ρ_light) F_b h_b / Δt    (kg m⁻² s⁻¹; F_b from vofSweep)
+// at the faces of every axis b, ghosted like the velocity, move each cell's ρ as
+// ρ_cⁿ⁺¹ = ρ_cⁿ − Δt Σ_b ∂_b m_b (γ's flux form; the dilation terms cancel when ∇·u = 0). The face
+// density is the mean of its two cells', so the control volume takes the mean of their fluxes:
+// through its middle (b = a) the mean of the two a-faces' m_a, through its side at an edge
+// (b ≠ a) the mean of the m_b of the two cells beside the face, as the transport velocity is
+// formed. Then M = Σ_b ∂_b M_b gives ρ_fⁿ − Δt M = ρ_f(γⁿ⁺¹) at every interior face, and
+// P = Σ_b ∂_b(M_b ũ_a) with ũ van Leer upwind of M_b. (At a face on the domain boundary the face
+// density is that of the inside cell, which this does not reproduce: those are walls, u = 0, or
+// open sides, where the light phase flows.)
+// These fluxes may empty a control volume in one step (the last sliver of water leaving a
+// surface cell), and then the van Leer correction of the ũ that leaves, divided by the small
+// ρ_new, makes an air jet. So the first-order upwind divergence P_up = Σ_b ∂_b(M_b u_up) comes
+// out too (`upwind_momentum_divergence`), for the caller to fall back on where the van Leer update
+// leaves the bounds of the neighbouring uⁿ (advectedVelocityWithinBounds).
+void fluxConsistentMomentumAdvection(int dimension, int axis, const std::array<double, 3>& spacing,
+                                     const IndexBox& faces,
+                                     const std::array<ConstFieldView, 3>& velocity,
+                                     const std::array<ConstFieldView, 3>& face_mass_flux,
+                                     FieldView mass_divergence, FieldView momentum_divergence,
+                                     FieldView upwind_momentum_divergence);
+
+// The advected u* = (ρ_old u − Δt P)/ρ_new at one face, kept within [lower, upper] (the range of
+// uⁿ over the face and its neighbours along every axis, where pure advection must stay): the van
+// Leer update where it is within them, else the first-order upwind one (bounded when the outflow
+// does not exceed the control volume's mass), else that clamped. Returns the value and whether it
+// fell back.
+struct AdvectedVelocity {
+  double value = 0.0;
+  bool fell_back = false;
+};
+AdvectedVelocity advectedVelocityWithinBounds(double rho_old, double rho_new, double u, double dt,
+                                              double momentum_divergence,
+                                              double upwind_momentum_divergence, double lower,
+                                              double upper);
+
 // The advected value at the interface between m1 and p1 for transport velocity U (exposed for
 // unit tests): van Leer upwind reconstruction from the four values m2, m1 | p1, p2.
 double vanLeerInterfaceValue(double m2, double m1, double p1, double p2, double transport);

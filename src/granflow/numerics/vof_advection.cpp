@@ -66,8 +66,9 @@ namespace {
 template <bool kPorous>
 VofSweepStats sweepLines(const VofSweepParams& params, const IndexBox& owned, ConstFieldView gamma,
                          ConstFieldView face_velocity, ConstFieldView dilation, FieldView gamma_new,
-                         const VofPorosity* porosity) {
+                         const VofPorosity* porosity, FieldView heavy_flux) {
   VofSweepStats stats;
+  const bool write_flux = heavy_flux.data() != nullptr;
   const int axis = params.axis;
   const auto along = static_cast<std::size_t>(axis);
   const auto across1 = static_cast<std::size_t>(axis == 0 ? 1 : 0);
@@ -81,6 +82,7 @@ VofSweepStats sweepLines(const VofSweepParams& params, const IndexBox& owned, Co
   const std::ptrdiff_t velocity_stride = strideAlong(face_velocity.storage(), axis);
   const std::ptrdiff_t dilation_stride = strideAlong(dilation.storage(), axis);
   const std::ptrdiff_t out_stride = strideAlong(gamma_new.storage(), axis);
+  const std::ptrdiff_t flux_stride = write_flux ? strideAlong(heavy_flux.storage(), axis) : 0;
   std::ptrdiff_t cell_n_stride = 0, face_n_stride = 0;
   if constexpr (kPorous) {
     cell_n_stride = strideAlong(porosity->cell.storage(), axis);
@@ -97,6 +99,7 @@ VofSweepStats sweepLines(const VofSweepParams& params, const IndexBox& owned, Co
       const double* u = &face_velocity(first[0], first[1], first[2]);
       const double* c_c = &dilation(first[0], first[1], first[2]);
       double* out = &gamma_new(first[0], first[1], first[2]);
+      double* flux_out = write_flux ? &heavy_flux(first[0], first[1], first[2]) : nullptr;
       const double* n_cell = nullptr;
       const double* n_face = nullptr;
       if constexpr (kPorous) {
@@ -130,6 +133,10 @@ VofSweepStats sweepLines(const VofSweepParams& params, const IndexBox& owned, Co
       for (int n = 0; n < cells; ++n) {
         const double courant_high = courant_per_velocity * u[(n + 1) * velocity_stride];
         const double flux_high = faceFlux(n + 1, courant_high);
+        if (write_flux) {
+          flux_out[n * flux_stride] = flux_low;
+          if (n + 1 == cells && params.high_boundary) flux_out[cells * flux_stride] = flux_high;
+        }
         if constexpr (kPorous) {
           const double n_c = n_cell[n * cell_n_stride];
           const double dilation_rate = n_face[(n + 1) * face_n_stride] * courant_high -
@@ -159,10 +166,12 @@ VofSweepStats sweepLines(const VofSweepParams& params, const IndexBox& owned, Co
 
 VofSweepStats vofSweep(const VofSweepParams& params, const IndexBox& owned, ConstFieldView gamma,
                        ConstFieldView face_velocity, ConstFieldView dilation, FieldView gamma_new,
-                       const VofPorosity* porosity) {
+                       const VofPorosity* porosity, FieldView heavy_flux) {
   if (porosity)
-    return sweepLines<true>(params, owned, gamma, face_velocity, dilation, gamma_new, porosity);
-  return sweepLines<false>(params, owned, gamma, face_velocity, dilation, gamma_new, nullptr);
+    return sweepLines<true>(params, owned, gamma, face_velocity, dilation, gamma_new, porosity,
+                            heavy_flux);
+  return sweepLines<false>(params, owned, gamma, face_velocity, dilation, gamma_new, nullptr,
+                           heavy_flux);
 }
 
 double vofCourantNumber(int dimension, const IndexBox& owned,

@@ -59,6 +59,12 @@
 // volume that crosses the face, as a fraction of the donor's pore volume),
 // so sum_i n_c gamma_i V is conserved to round-off when div_h(n_f u) = 0. Where n = 1 it is the
 // scheme above bit for bit (the kernel without porosity is a separate instantiation).
+//
+// Face fluxes out: with `heavy_flux` (a view with data, laid out like the face velocity), the
+// sweep also writes each face's F (the heavy volume through it this sweep, in cell volumes) for
+// the low faces of the owned cells, and for the last face when params.high_boundary is set (the
+// rank then owns the domain's last face). The mass-consistent momentum advection builds its
+// control-volume mass fluxes from them (numerics/momentum_advection.hpp).
 
 #include <array>
 #include <cstddef>
@@ -118,10 +124,11 @@ void computeDilationIndicator(const IndexBox& box, ConstFieldView gamma, FieldVi
 std::array<int, 3> vofSweepOrder(long long step, int dimension);
 
 // One directional sweep; see the contract above.
-// With `porosity` null, the plain sweep; else the porosity-weighted one.
+// With `porosity` null, the plain sweep; else the porosity-weighted one. With `heavy_flux`, the
+// face fluxes F too (see "Face fluxes out" above).
 VofSweepStats vofSweep(const VofSweepParams& params, const IndexBox& owned, ConstFieldView gamma,
                        ConstFieldView face_velocity, ConstFieldView dilation, FieldView gamma_new,
-                       const VofPorosity* porosity = nullptr);
+                       const VofPorosity* porosity = nullptr, FieldView heavy_flux = FieldView());
 
 // The split CFL number of W&Y: max over owned cells of sum_d max(|u_lo|, |u_hi|) dt / h_d.
 double vofCourantNumber(int dimension, const IndexBox& owned,

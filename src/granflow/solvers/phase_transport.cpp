@@ -1,5 +1,6 @@
 #include "granflow/solvers/phase_transport.hpp"
 
+#include <optional>
 #include <stdexcept>
 
 #include "granflow/grid/boundary_ghosts.hpp"
@@ -39,7 +40,8 @@ VolumeFractionTransport::VolumeFractionTransport(const Grid& grid, VofFluxScheme
     : grid_(grid), scheme_(scheme), dilation_(grid.ownedCells().count(), 0.0) {}
 
 VofSweepStats VolumeFractionTransport::advect(FieldSet& fields, double dt, long long step,
-                                              const Porosity* porosity) {
+                                              const Porosity* porosity,
+                                              const std::array<Field*, 3>* heavy_flux) {
   const int dim = grid_.dimension();
   Field& gamma = fields.get("gamma");
   const IndexBox& owned = grid_.ownedCells();
@@ -63,15 +65,19 @@ VofSweepStats VolumeFractionTransport::advect(FieldSet& fields, double dt, long 
     auto in = gamma.readGhosted();
     auto out = gamma.writeOwned();  // in place: the sweep reads the ghosted copy
     auto face = fields.get(velocityFieldName(axis, dim)).readGhosted();
+    std::optional<Field::Access<double>> flux;
+    if (heavy_flux) flux.emplace((*heavy_flux)[static_cast<std::size_t>(axis)]->writeOwned());
+    const FieldView flux_view = flux ? flux->view() : FieldView();
     if (porosity) {
       auto n_cell = porosity->cell->readGhosted();
       auto n_face = porosity->face[static_cast<std::size_t>(axis)]->readGhosted();
       const VofPorosity views{n_cell.view(), n_face.view()};
       stats.merge(vofSweep(params, owned, in.view(), face.view(),
-                           ConstFieldView(dilation_.data(), owned), out.view(), &views));
+                           ConstFieldView(dilation_.data(), owned), out.view(), &views, flux_view));
     } else {
       stats.merge(vofSweep(params, owned, in.view(), face.view(),
-                           ConstFieldView(dilation_.data(), owned), out.view()));
+                           ConstFieldView(dilation_.data(), owned), out.view(), nullptr,
+                           flux_view));
     }
   }
   gamma.updateGhosts();

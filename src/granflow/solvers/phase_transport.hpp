@@ -47,8 +47,11 @@ class VolumeFractionTransport {
     const Field* cell = nullptr;
     std::array<const Field*, 3> face{nullptr, nullptr, nullptr};
   };
+  // With `heavy_flux` (face fields of every axis), each sweep's face fluxes F (the heavy volume
+  // through the face in the step, in cell volumes) are written there too (owned faces).
   VofSweepStats advect(FieldSet& fields, double dt, long long step,
-                       const Porosity* porosity = nullptr);
+                       const Porosity* porosity = nullptr,
+                       const std::array<Field*, 3>* heavy_flux = nullptr);
   // Weymouth & Yue's dilation indicator c_c of the last step (owned cells, frozen at its start).
   ConstFieldView lastDilation() const {
     return ConstFieldView(dilation_.data(), grid_.ownedCells());

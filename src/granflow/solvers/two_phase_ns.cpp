@@ -55,6 +55,9 @@ TwoPhaseSolver::TwoPhaseSolver(const CaseConfig& config, FieldSet& fields,
     advection_[slot] = std::make_unique<Field>(grid_, face, "advection");
     old_face_density_[slot] = std::make_unique<Field>(grid_, face, "old_face_density");
     mass_divergence_[slot] = std::make_unique<Field>(grid_, face, "mass_divergence");
+    face_mass_flux_[slot] = std::make_unique<Field>(grid_, face, "face_mass_flux");
+    transported_density_[slot] = std::make_unique<Field>(grid_, face, "transported_density");
+    upwind_advection_[slot] = std::make_unique<Field>(grid_, face, "upwind_advection");
     blocked_[slot] = std::make_unique<Field>(grid_, face, "blocked");
   }
   divergence_ = std::make_unique<Field>(grid_, Location::cell(), "divergence");
@@ -287,6 +290,12 @@ void TwoPhaseSolver::advectInterface(const StepContext& context) {
     for (int a = 0; a < grid_.dimension(); ++a)
       porosity.face[static_cast<std::size_t>(a)] = &porous_->facePorosity(a);
     stats = transport_.advect(fields_, context.dt, context.step, &porosity);
+  } else if (fluxConsistent()) {
+    const std::array<Field*, 3> fluxes{face_mass_flux_[0].get(), face_mass_flux_[1].get(),
+                                       face_mass_flux_[2].get()};
+    stats = transport_.advect(fields_, context.dt, context.step, nullptr, &fluxes);
+    finishFaceMassFluxes(context.dt);
+    face_mass_flux_step_ = context.step;
   } else {
     stats = transport_.advect(fields_, context.dt, context.step);
   }
@@ -324,6 +333,44 @@ void TwoPhaseSolver::correctForPorosityChange(const Field& new_cell_porosity) {
   clipped_volume_ += grid_.sum(clipped) * grid_.cellVolume();
 }
 
+bool TwoPhaseSolver::fluxConsistent() const {
+  return config_.solver.momentum_advection == "vof_flux" && !porous_;
+}
+
+void TwoPhaseSolver::finishFaceMassFluxes(double dt) {
+  const double contrast = phases_.rho_heavy - phases_.rho_light;
+  for (int a = 0; a < grid_.dimension(); ++a) {
+    Field& flux = *face_mass_flux_[static_cast<std::size_t>(a)];
+    {
+      auto m = flux.writeOwned();
+      auto u = velocity(a).readOwned();
+      const double per_volume = contrast * grid_.spacing(a) / dt;
+      forEach(flux.owned(), [&](int i, int j, int k) {
+        m(i, j, k) = phases_.rho_light * u(i, j, k) + per_volume * m(i, j, k);
+      });
+    }
+    flux.updateGhosts();
+    extrapolateBoundaryGhosts(flux);
+  }
+}
+
+double TwoPhaseSolver::faceDensityMismatch() const {
+  double worst = 0.0;
+  for (int a = 0; a < grid_.dimension(); ++a) {
+    const auto slot = static_cast<std::size_t>(a);
+    auto rho_new = transported_density_[slot]->readOwned();
+    auto rho = face_density_[slot]->readOwned();
+    const int faces = grid_.cells(a);
+    const bool periodic = grid_.periodic(a);
+    forEach(face_density_[slot]->owned(), [&](int i, int j, int k) {
+      const int index = a == 0 ? i : (a == 1 ? j : k);
+      if (!periodic && (index == 0 || index == faces)) return;  // ρ_f is the inside cell's
+      worst = std::max(worst, std::abs(rho_new(i, j, k) - rho(i, j, k)));
+    });
+  }
+  return grid_.max(worst) / std::max(phases_.rho_heavy, phases_.rho_light);
+}
+
 void TwoPhaseSolver::computeFaceDensities(FaceFields& target) {
   const int dim = grid_.dimension();
   Field& gamma = fields_.get("gamma");
@@ -349,14 +396,30 @@ void TwoPhaseSolver::advanceMomentum(const StepContext& context) {
   const int dim = grid_.dimension();
   const std::array<double, 3> spacing{grid_.spacing(0), grid_.spacing(1), grid_.spacing(2)};
   // Advection terms of all components from uⁿ (and ρ_fⁿ) before any component changes.
-  const bool consistent = config_.solver.momentum_advection == "consistent";
+  const bool consistent = config_.solver.momentum_advection != "velocity";
   {
     const GhostedVelocity u(fields_);
     const auto& views = u.views();
     for (int a = 0; a < dim; ++a) {
       const auto slot = static_cast<std::size_t>(a);
       auto momentum = advection_[slot]->writeOwned();
-      if (consistent) {
+      if (fluxConsistent()) {
+        if (face_mass_flux_step_ != context.step)
+          throw std::logic_error(
+              "two_phase: the flux-consistent momentum advection needs this step's VOF fluxes "
+              "(run interface_advection before momentum)");
+        auto mass = mass_divergence_[slot]->writeOwned();
+        std::vector<Field::Access<const double>> fluxes;
+        fluxes.reserve(static_cast<std::size_t>(dim));
+        std::array<ConstFieldView, 3> flux_views{};
+        for (int b = 0; b < dim; ++b) {
+          fluxes.push_back(face_mass_flux_[static_cast<std::size_t>(b)]->readGhosted());
+          flux_views[static_cast<std::size_t>(b)] = fluxes.back().view();
+        }
+        auto upwind = upwind_advection_[slot]->writeOwned();
+        fluxConsistentMomentumAdvection(dim, a, spacing, advection_[slot]->owned(), views,
+                                        flux_views, mass.view(), momentum.view(), upwind.view());
+      } else if (consistent) {
         auto rho = old_face_density_[slot]->readGhosted();
         auto mass = mass_divergence_[slot]->writeOwned();
         if (porous_) {
@@ -396,18 +459,50 @@ void TwoPhaseSolver::advanceMomentum(const StepContext& context) {
       });
       continue;
     }
+    if (!consistent) {
+      forEach(velocity(a).owned(),
+              [&](int i, int j, int k) { u(i, j, k) -= context.dt * momentum(i, j, k); });
+      continue;
+    }
+    if (fluxConsistent()) {
+      // u* within the range of uⁿ around the face (numerics/momentum_advection.hpp); ρ_new kept
+      // for the mismatch monitor.
+      const GhostedVelocity old_velocity(fields_);  // uⁿ: the update writes the owned copy only
+      const ConstFieldView un = old_velocity[a];
+      auto upwind = upwind_advection_[slot]->readOwned();
+      auto kept = transported_density_[slot]->writeOwned();
+      long long fallbacks = 0;
+      forEach(velocity(a).owned(), [&](int i, int j, int k) {
+        const double rho_new =
+            std::clamp(rho(i, j, k) - context.dt * mass(i, j, k), rho_low, rho_high);
+        double lower = un(i, j, k), upper = lower;
+        for (int b = 0; b < dim; ++b)
+          for (const int side : {-1, 1}) {
+            const double value = un(i + side * (b == 0), j + side * (b == 1), k + side * (b == 2));
+            lower = std::min(lower, value);
+            upper = std::max(upper, value);
+          }
+        const AdvectedVelocity advected =
+            advectedVelocityWithinBounds(rho(i, j, k), rho_new, u(i, j, k), context.dt,
+                                         momentum(i, j, k), upwind(i, j, k), lower, upper);
+        u(i, j, k) = advected.value;
+        fallbacks += advected.fell_back ? 1 : 0;
+        kept(i, j, k) = rho_new;
+      });
+      advection_fallbacks_ += grid_.sum(fallbacks);
+      continue;
+    }
+    auto kept = transported_density_[slot]->writeOwned();
     forEach(velocity(a).owned(), [&](int i, int j, int k) {
-      if (!consistent) {
-        u(i, j, k) -= context.dt * momentum(i, j, k);
-        return;
-      }
       const double rho_new =
           std::clamp(rho(i, j, k) - context.dt * mass(i, j, k), rho_low, rho_high);
       u(i, j, k) = (rho(i, j, k) * u(i, j, k) - context.dt * momentum(i, j, k)) / rho_new;
+      kept(i, j, k) = rho_new;
     });
   }
   for (int a = 0; a < dim; ++a) enforceWallNormalVelocity(velocity(a), a, boundaries_);
   computeFaceDensities(face_density_);
+  if (consistent && !porous_) face_density_mismatch_ = faceDensityMismatch();
   if (incremental_) {
     // Incremental pressure correction: the predictor carries Δt (g − ∇pⁿ/ρ_f) and the projection
     // solves for pⁿ⁺¹ − pⁿ. The weight that no pressure balances (along a slope, on a heap's
@@ -778,8 +873,11 @@ void TwoPhaseSolver::applyPorousDrag(double dt) {
 }
 
 std::map<std::string, long long> TwoPhaseSolver::runCounters() const {
-  if (!viscous_solver_) return {};
-  return {{"viscous_multigrid_fallbacks", viscous_solver_->multigridFallbacks()}};
+  std::map<std::string, long long> counters;
+  if (fluxConsistent()) counters["momentum_upwind_fallbacks"] = advection_fallbacks_;
+  if (viscous_solver_)
+    counters["viscous_multigrid_fallbacks"] = viscous_solver_->multigridFallbacks();
+  return counters;
 }
 
 std::optional<double> TwoPhaseSolver::monitor(const std::string& name) const {
@@ -793,6 +891,7 @@ std::optional<double> TwoPhaseSolver::monitor(const std::string& name) const {
   if (name == "held_volume") return porous_ ? porous_->heldVolume() : 0.0;
   if (name == "boundary_inflow") return boundary_inflow_;
   if (name == "clipped_volume") return clipped_volume_;
+  if (name == "face_density_mismatch") return face_density_mismatch_;
   if (name == "pressure_clipped_cells")
     return static_cast<double>(last_property_stats_.pressure_clipped);
   return std::nullopt;

@@ -16,6 +16,9 @@
 //   interface_advection  γⁿ⁺¹ by geometric PLIC VOF with uⁿ (Weymouth & Yue 2010: conserves
 //                        volume to round-off and keeps 0 ≤ γ ≤ 1)
 //   momentum             u* = uⁿ + Δt (−∇·(uⁿuⁿ) + g)      explicit, van Leer TVD fluxes
+//                        (solver.momentum_advection: consistent carries the upwind face density
+//                        with them, vof_flux the interface_advection's own face mass fluxes,
+//                        numerics/momentum_advection.hpp)
 //                        ρ_f from γⁿ⁺¹ at faces (arithmetic mean of the two cells' γ)
 //                        ρ_f (u** − u*)/Δt = ∇·(ηⁿ ∇u**) + ∇·(ηⁿ (∇u*)ᵀ)  implicit (eq 4.14),
 //                        or all explicit when Δt η/(ρ h²) is tiny (water, air: no solve)
@@ -67,7 +70,9 @@ class TwoPhaseSolver : public Solver {
   std::vector<std::string> outputFields() const override;
   std::optional<double> monitor(const std::string& name) const override;
   // viscous_multigrid_fallbacks: implicit viscous solves the structured V-cycle failed and
-  // BoomerAMG redid (numerics/viscous_diffusion.hpp).
+  // BoomerAMG redid (numerics/viscous_diffusion.hpp); momentum_upwind_fallbacks: face updates of
+  // the flux-consistent momentum advection that left the range of uⁿ around them with van Leer
+  // and took the first-order upwind one (numerics/momentum_advection.hpp).
   std::map<std::string, long long> runCounters() const override;
   void prepareOutput() override;
 
@@ -146,6 +151,21 @@ class TwoPhaseSolver : public Solver {
   std::array<double, 3> gravity_{0, 0, 0};
   // ρ_f of γⁿ⁺¹ (viscous step, projection) and of γⁿ (mass-consistent momentum advection).
   FaceFields face_density_, old_face_density_, mass_divergence_, beta_, advection_, blocked_;
+  // The flux-consistent momentum advection (momentum_advection: vof_flux without a porous
+  // medium): the face mass fluxes of this step's VOF sweeps (numerics/momentum_advection.hpp) and
+  // the step they belong to. Both mass-carrying forms (consistent, vof_flux; no porous medium)
+  // keep the transported density ρ_new and the largest |ρ_new − ρ_f(γⁿ⁺¹)| / ρ_max of the last
+  // step at interior faces (monitor face_density_mismatch; round-off with vof_flux).
+  FaceFields face_mass_flux_, transported_density_, upwind_advection_;
+  long long face_mass_flux_step_ = -1;
+  long long advection_fallbacks_ = 0;  // faces where u* fell back to first-order upwind
+  double face_density_mismatch_ = 0.0;
+  bool fluxConsistent() const;
+  // m_b = ρ_light u_b + (ρ_heavy − ρ_light) F_b h_b / Δt from the F the sweeps left in
+  // face_mass_flux_, ghosts filled.
+  void finishFaceMassFluxes(double dt);
+  // Largest |ρ_new − ρ_f(γⁿ⁺¹)| over the interior faces, ρ_new in transported_density_.
+  double faceDensityMismatch() const;
   FaceFields transport_divergence_;  // porous media only: D of the momentum advection
   std::unique_ptr<Field> divergence_, pressure_increment_;
   std::unique_ptr<Field> inverse_viscosity_;  // 1/η with ghosts, for the explicit viscous force

@@ -202,19 +202,25 @@ void damBreak3d() {
 
 // The momentum advection's transported face density against the face density of the new γ
 // (monitor face_density_mismatch, the largest |ρ_new − ρ_f(γⁿ⁺¹)| / ρ_water over the run) on a
-// small water dam break, 2-D, to t = 0.25 s. Asserted: with momentum_advection: vof_flux the two
-// agree to round-off (<= 1e-10; measured 1e-13 on the Martin & Moyce case), the volume is kept to
-// 1e-12; and the default (consistent: upwind face density) does leave a mismatch above 1e-3, so
-// that the check can tell the two apart (that mismatch is what made air jets grow next to
-// deposits at rest, docs/validation.md).
-double damBreakDensityMismatch(const std::string& scheme, double& volume_change) {
-  const RunOptions options = scratchRun("gf_mismatch_" + scheme);
+// small water dam break, 2-D to t = 0.25 s and 3-D (a corner of water in a box) to 0.15 s.
+// Asserted: with momentum_advection: vof_flux the two agree to round-off (<= 1e-10; measured 1e-13
+// on the Martin & Moyce case), the volume is kept to 1e-12; and the default (consistent: upwind
+// face density) does leave a mismatch above 1e-3, so that the check can tell the two apart (that
+// mismatch is what made air jets grow next to deposits at rest, docs/validation.md).
+double damBreakDensityMismatch(int dimension, const std::string& scheme, double& volume_change) {
+  const RunOptions options = scratchRun("gf_mismatch_" + std::to_string(dimension) + "d_" + scheme);
+  const std::string geometry =
+      dimension == 2
+          ? "grid: {extent: [0.4, 0.2], cells: [64, 32]}\ntime: {end: 0.25, cfl: 0.5, max_dt: "
+            "0.01}\ninitial: {regions: [{type: box, material: water, min: [0, 0], max: [0.1, "
+            "0.15]}]}\n"
+          : "grid: {dimension: 3, extent: [0.2, 0.2, 0.2], cells: [16, 16, 16]}\ntime: {end: "
+            "0.15, cfl: 0.5, max_dt: 0.01}\ninitial: {regions: [{type: box, material: water, "
+            "min: [0, 0, 0], max: [0.08, 0.08, 0.15]}]}\n";
   const std::string text =
-      "name: mismatch\ngrid: {extent: [0.4, 0.2], cells: [64, 32]}\n"
-      "time: {end: 0.25, cfl: 0.5, max_dt: 0.01}\n"
+      "name: mismatch\n" + geometry +
       "materials: {water: {density: 1000, viscosity: 1.0e-3}, air: {density: 1.0, viscosity: "
       "1.8e-5}}\n"
-      "initial: {regions: [{type: box, material: water, min: [0, 0], max: [0.1, 0.15]}]}\n"
       "boundaries: {z_max: open}\n"
       "output: {fields: [gamma], monitors: [volume]}\n"
       "solver: {type: two_phase, momentum_advection: " +
@@ -233,15 +239,15 @@ double damBreakDensityMismatch(const std::string& scheme, double& volume_change)
   return worst;
 }
 
-void faceDensityMismatch() {
+void faceDensityMismatch(int dimension) {
   double vof_volume = 0.0, upwind_volume = 0.0;
-  const double vof = damBreakDensityMismatch("vof_flux", vof_volume);
-  const double upwind = damBreakDensityMismatch("consistent", upwind_volume);
+  const double vof = damBreakDensityMismatch(dimension, "vof_flux", vof_volume);
+  const double upwind = damBreakDensityMismatch(dimension, "consistent", upwind_volume);
   char line[240];
   std::snprintf(line, sizeof line,
-                "face density mismatch: vof_flux %.2e (<= 1e-10), volume change %.2e (<= 1e-12); "
-                "consistent %.2e (> 1e-3)",
-                vof, vof_volume, upwind);
+                "%d-D face density mismatch: vof_flux %.2e (<= 1e-10), volume change %.2e "
+                "(<= 1e-12); consistent %.2e (> 1e-3)",
+                dimension, vof, vof_volume, upwind);
   expect(vof <= 1e-10 && vof >= 0.0 && vof_volume <= 1e-12 && upwind > 1e-3, line);
 }
 
@@ -608,7 +614,8 @@ int main(int argc, char** argv) {
     hydrostatic(2, "open", 1.0e5);
     stillAirOpenSide();
     damBreak3d();
-    faceDensityMismatch();
+    faceDensityMismatch(2);
+    faceDensityMismatch(3);
     granularColumn();
     granularUnderTallAir();
     gateHoldsWater();

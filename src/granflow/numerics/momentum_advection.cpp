@@ -26,15 +26,15 @@ struct SideFlux {
   double upwind_momentum = 0.0;  // FaceMassFlux: the mass flux times the upwind u (first order)
 };
 
+// What the fluxes carry: the velocity alone; the upwind face density; or the mass fluxes of
+// the VOF step, averaged onto the control volume's sides.
+enum class Carried { Velocity, UpwindDensity, FaceMassFlux };
+
 // The fluxes through the faces of component a's control volume at face f, along every axis b,
 // for the + and - sides, summed as (F+ - F-)/h_b into each output. Each view is read through a
 // pointer set once per x row and its strides. Along x, a face's - side is the previous face's +
 // side, computed from the same values in the same order: it is carried over, not recomputed.
 // The arithmetic is that of the per-index form, in the same order (the same bits).
-// What the fluxes carry: the velocity alone; the upwind face density; or the mass fluxes of
-// the VOF step, averaged onto the control volume's sides.
-enum class Carried { Velocity, UpwindDensity, FaceMassFlux };
-
 template <int Dim, int Axis, Carried kCarried>
 void advectiveFluxDivergence(const std::array<double, 3>& spacing, const IndexBox& faces,
                              const std::array<ConstFieldView, 3>& velocity, ConstFieldView rho,

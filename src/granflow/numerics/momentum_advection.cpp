@@ -78,16 +78,9 @@ void advectiveFluxDivergence(const std::array<double, 3>& spacing, const IndexBo
       const double* qf = q_row + n;  // q at f; qf[s * m] is q at f + m e_b
       const std::ptrdiff_t s = q_step[b];
       SideFlux flux;
-      if (b == Axis) {
-        flux.transport = plus ? 0.5 * (qf[0] + qf[s]) : 0.5 * (qf[-s] + qf[0]);
-      } else {
-        const double* ub = ub_row[b] + n;  // u_b at f
-        const std::ptrdiff_t up = ub_step[b], back = ub_back[b];
-        flux.transport = plus ? 0.5 * (ub[up - back] + ub[up]) : 0.5 * (ub[-back] + ub[0]);
-      }
       if constexpr (kCarried == Carried::FaceMassFlux) {
         // The side's mass flux: the mean of the two face fluxes that bound it, on the stencil of
-        // the transport velocity; ũ is taken upwind of the mass that crosses.
+        // the transport velocity; ũ is taken upwind of the mass that crosses (no U needed).
         const double* mf = mf_row[b] + n;
         const std::ptrdiff_t up = mf_step[b], back = b == Axis ? 0 : mf_back[b];
         flux.mass = b == Axis ? (plus ? 0.5 * (mf[0] + mf[up]) : 0.5 * (mf[-up] + mf[0]))
@@ -99,6 +92,13 @@ void advectiveFluxDivergence(const std::array<double, 3>& spacing, const IndexBo
         flux.upwind_momentum =
             m * (plus ? (m >= 0.0 ? qf[0] : qf[s]) : (m >= 0.0 ? qf[-s] : qf[0]));
         return flux;
+      }
+      if (b == Axis) {
+        flux.transport = plus ? 0.5 * (qf[0] + qf[s]) : 0.5 * (qf[-s] + qf[0]);
+      } else {
+        const double* ub = ub_row[b] + n;  // u_b at f
+        const std::ptrdiff_t up = ub_step[b], back = ub_back[b];
+        flux.transport = plus ? 0.5 * (ub[up - back] + ub[up]) : 0.5 * (ub[-back] + ub[0]);
       }
       const double u = flux.transport;
       const double q_side = plus ? vanLeerInterfaceValue(qf[-s], qf[0], qf[s], qf[2 * s], u)

@@ -502,7 +502,7 @@ void TwoPhaseSolver::advanceMomentum(const StepContext& context) {
   }
   for (int a = 0; a < dim; ++a) enforceWallNormalVelocity(velocity(a), a, boundaries_);
   computeFaceDensities(face_density_);
-  if (consistent && !porous_) face_density_mismatch_ = faceDensityMismatch();
+  if (consistent && !porous_) transported_density_stored_ = true;
   if (incremental_) {
     // Incremental pressure correction: the predictor carries Δt (g − ∇pⁿ/ρ_f) and the projection
     // solves for pⁿ⁺¹ − pⁿ. The weight that no pressure balances (along a slope, on a heap's
@@ -891,7 +891,8 @@ std::optional<double> TwoPhaseSolver::monitor(const std::string& name) const {
   if (name == "held_volume") return porous_ ? porous_->heldVolume() : 0.0;
   if (name == "boundary_inflow") return boundary_inflow_;
   if (name == "clipped_volume") return clipped_volume_;
-  if (name == "face_density_mismatch") return face_density_mismatch_;
+  if (name == "face_density_mismatch")
+    return transported_density_stored_ ? faceDensityMismatch() : 0.0;
   if (name == "pressure_clipped_cells")
     return static_cast<double>(last_property_stats_.pressure_clipped);
   return std::nullopt;

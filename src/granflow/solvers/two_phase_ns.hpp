@@ -154,17 +154,19 @@ class TwoPhaseSolver : public Solver {
   // The flux-consistent momentum advection (momentum_advection: vof_flux without a porous
   // medium): the face mass fluxes of this step's VOF sweeps (numerics/momentum_advection.hpp) and
   // the step they belong to. Both mass-carrying forms (consistent, vof_flux; no porous medium)
-  // keep the transported density ρ_new and the largest |ρ_new − ρ_f(γⁿ⁺¹)| / ρ_max of the last
-  // step at interior faces (monitor face_density_mismatch; round-off with vof_flux).
+  // keep the transported density ρ_new of the last step (`transported_density_stored_` once they
+  // have), for the monitor face_density_mismatch.
   FaceFields face_mass_flux_, transported_density_, upwind_advection_;
   long long face_mass_flux_step_ = -1;
   long long advection_fallbacks_ = 0;  // faces where u* fell back to first-order upwind
-  double face_density_mismatch_ = 0.0;
+  bool transported_density_stored_ = false;
   bool fluxConsistent() const;
   // m_b = ρ_light u_b + (ρ_heavy − ρ_light) F_b h_b / Δt from the F the sweeps left in
   // face_mass_flux_, ghosts filled.
   void finishFaceMassFluxes(double dt);
-  // Largest |ρ_new − ρ_f(γⁿ⁺¹)| over the interior faces, ρ_new in transported_density_.
+  // Largest |ρ_new − ρ_f(γⁿ⁺¹)| / ρ_max over the interior faces (ρ_new in transported_density_,
+  // ρ_f(γⁿ⁺¹) in face_density_, both of the last step); collective, computed only when the
+  // monitor is asked for (round-off with vof_flux).
   double faceDensityMismatch() const;
   FaceFields transport_divergence_;  // porous media only: D of the momentum advection
   std::unique_ptr<Field> divergence_, pressure_increment_;

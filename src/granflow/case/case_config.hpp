@@ -98,6 +98,10 @@ struct SolverConfig {
   // two_phase: "consistent" carries the face density with the momentum fluxes (large density
   // ratios); "velocity" advects u alone.
   std::string momentum_advection = "consistent";
+  // two_phase, granular heavy phase: the shear stress on no-slip walls from the state at the wall
+  // ("wall": the grains' normal stress on it, Coulomb's μ σ_n; physics/wall_stress.hpp) or from
+  // the two cells beside each wall face, as inside the domain ("cells").
+  std::string granular_wall_stress = "wall";
   // two_phase: "standard" adds gravity after the viscous step and solves for pⁿ⁺¹; "incremental"
   // puts Δt (g − ∇pⁿ/ρ) into the predictor and solves for the increment, so a deposit below its
   // yield stress (or held by a Coulomb bed) is held exactly, at the price of the explicit

@@ -634,12 +634,15 @@ void readAdvectionSolver(const Map& map, int dimension, SolverConfig& solver) {
 
 constexpr std::string_view kMomentumAdvection[] = {"consistent", "vof_flux", "velocity"};
 
+constexpr std::string_view kGranularWallStress[] = {"wall", "cells"};
 constexpr std::string_view kPressureSplitting[] = {"standard", "incremental", "projected"};
 constexpr Range kPressureToleranceRange{1e-15, 1e-6, false, false};  // [1e-15, 1e-6]
 
 void readTwoPhaseSolver(const Map& map, int, SolverConfig& solver) {
   if (auto scheme = map.find("momentum_advection"))
     solver.momentum_advection = toChoice(*scheme, kMomentumAdvection);
+  if (auto wall = map.find("granular_wall_stress"))
+    solver.granular_wall_stress = toChoice(*wall, kGranularWallStress);
   if (auto splitting = map.find("pressure_splitting"))
     solver.pressure_splitting = toChoice(*splitting, kPressureSplitting);
   if (auto tolerance = map.find("pressure_tolerance"))
@@ -647,8 +650,8 @@ void readTwoPhaseSolver(const Map& map, int, SolverConfig& solver) {
 }
 
 constexpr std::string_view kAdvectionKeys[] = {"type", "advection_scheme", "velocity"};
-constexpr std::string_view kTwoPhaseKeys[] = {"type", "momentum_advection", "pressure_splitting",
-                                              "pressure_tolerance"};
+constexpr std::string_view kTwoPhaseKeys[] = {"type", "momentum_advection", "granular_wall_stress",
+                                              "pressure_splitting", "pressure_tolerance"};
 constexpr std::string_view kRichardsSolverKeys[] = {"type"};  // the rest: richards section
 void readRichardsSolver(const Map&, int, SolverConfig&) {}
 // One line per solver type; its reader handles the keys beyond "type".

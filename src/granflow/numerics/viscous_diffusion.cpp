@@ -179,6 +179,15 @@ void ViscousDiffusion::setWallViscosityCap(int side, std::array<const Field*, 3>
   wall_viscosity_cap_[static_cast<std::size_t>(side)] = cap;
 }
 
+void ViscousDiffusion::setWallViscosity(int side, std::array<const Field*, 3> wall) {
+  if (side < 0 || side >= 6) throw std::out_of_range("ViscousDiffusion: side out of range");
+  for (int a = 0; a < 3; ++a)
+    if (wall[static_cast<std::size_t>(a)] &&
+        wall[static_cast<std::size_t>(a)]->location() != Location::faceNormalTo(a))
+      throw std::invalid_argument("ViscousDiffusion: wall viscosity at the wrong place");
+  wall_viscosity_[static_cast<std::size_t>(side)] = wall;
+}
+
 // Ghosts of u*_c outside non-periodic sides. Tangential (the component's points along the axis
 // are cell centres): mirrored about the wall, ghost = -inside + 2 U_wall (no-slip) or +inside
 // (free-slip, open). Normal (the axis is the component's own): a copy of the boundary face, which
@@ -276,6 +285,9 @@ void ViscousDiffusion::computeEdgeViscosities() {
       // The cells c00 = n - e_a - e_b, c10 = c00 + e_a, c01 = c00 + e_b, c11 = n, in this order.
       const std::ptrdiff_t ia = inverse.stride(a), ib = inverse.stride(b);
       const int i0 = edge.box.lo[0], count = edge.box.size[0];
+      auto ua_access = u_star_[static_cast<std::size_t>(a)]->readGhosted();
+      auto ub_access = u_star_[static_cast<std::size_t>(b)]->readGhosted();
+      const ConstFieldView ua_view = ua_access.view(), ub_view = ub_access.view();
       forEachRow(edge.box, [&](int j, int k) {
         const double* r = inverse.pointer(i0, j, k);
         double* e = out.pointer(i0, j, k);
@@ -287,11 +299,28 @@ void ViscousDiffusion::computeEdgeViscosities() {
         const double* t = stress_access->view().pointer(i0, j, k);
         const std::ptrdiff_t sa = weight_access->view().stride(a);
         const std::ptrdiff_t sb = weight_access->view().stride(b);
+        // The edge's own shear rate |d_b u_a + d_a u_b| from u* (interior edges only: on a side
+        // the wall's own rules apply).
+        const double* ua = ua_view.pointer(i0, j, k);
+        const double* ub = ub_view.pointer(i0, j, k);
+        const std::ptrdiff_t uab = ua_view.stride(b), uba = ub_view.stride(a);
+        const double hb = grid.spacing(b), ha = grid.spacing(a);
+        const int row_a = a == 0 ? i0 : (a == 1 ? j : k);  // a-index of the row (a = 0: of n = 0)
+        const int row_b = b == 1 ? j : k;
+        const bool interior_b = grid.periodic(b) || (row_b > 0 && row_b < grid.cells(b));
         for (int n = 0; n < count; ++n) {
           if (e[n] == 0.0) continue;
-          const double rate = s[n - sa - sb] + s[n - sb] + s[n - sa] + s[n];
+          double rate = s[n - sa - sb] + s[n - sb] + s[n - sa] + s[n];
+          const int na = a == 0 ? row_a + n : row_a;
+          const bool interior = interior_b && (grid.periodic(a) || (na > 0 && na < grid.cells(a)));
+          if (interior)
+            rate = std::max(
+                rate, 4.0 * std::abs((ua[n] - ua[n - uab]) / hb + (ub[n] - ub[n - uba]) / ha));
           if (!(rate > 0.0)) continue;
           e[n] = (t[n - sa - sb] + t[n - sb] + t[n - sa] + t[n]) / rate;
+          // Never below the least viscous cell: a capped (unyielded) cell's stress η_max ‖D‖
+          // grows with the rate, so a larger edge rate must not lower its viscosity.
+          e[n] = std::max(e[n], 1.0 / std::max({r[n - ia - ib], r[n - ib], r[n - ia], r[n]}));
         }
       });
     }
@@ -317,7 +346,7 @@ double ViscousDiffusion::assemble(double dt, bool explicit_transpose, const Fiel
   // Sides by (axis, high): no-slip or not, the wall velocity's component Axis, the friction cap.
   std::array<std::array<bool, 2>, 3> no_slip{};
   std::array<std::array<double, 2>, 3> wall_speed{};
-  std::array<std::array<std::optional<Field::Access<const double>>, 2>, 3> caps;
+  std::array<std::array<std::optional<Field::Access<const double>>, 2>, 3> caps, walls;
   for (int b = 0; b < Dim; ++b)
     for (int high = 0; high < 2; ++high) {
       const auto side = static_cast<std::size_t>(sideOf(b, high == 1, Dim));
@@ -325,6 +354,8 @@ double ViscousDiffusion::assemble(double dt, bool explicit_transpose, const Fiel
       wall_speed[b][high] = wall_velocity_[side][Axis];
       if (const Field* cap = wall_viscosity_cap_[side][Axis])
         caps[b][high].emplace(cap->readOwned());
+      if (const Field* wall = wall_viscosity_[side][Axis])
+        walls[b][high].emplace(wall->readOwned());
     }
   // Boundary faces of this component that are Dirichlet (walls normal to Axis).
   const bool wall_low = !periodic[Axis] && isWall(sides_[sideOf(Axis, false, Dim)]);
@@ -408,6 +439,7 @@ double ViscousDiffusion::assemble(double dt, bool explicit_transpose, const Fiel
             // b == Axis: an open side's boundary face, ghost = itself, no flux. b != Axis:
             // tangential ghost = -inside + 2 U_wall (no-slip) or +inside (no flux).
             if (b == Axis || !no_slip[b][high]) continue;
+            if (walls[b][high]) coupling = walls[b][high]->view()(f[0], f[1], f[2]) * inverse_h2[b];
             if (caps[b][high])
               coupling =
                   std::min(coupling, caps[b][high]->view()(f[0], f[1], f[2]) * inverse_h2[b]);

@@ -29,6 +29,15 @@
 //   stress mu p is smooth while eta is not: at the edge below the surface cell this mean is
 //   3.5 % high, the harmonic one 10 % low, and the Bagnold profile's L2 error at 32 cells is
 //   2.7e-3 against 1.29e-2 (tests/integration/bagnold_incline.cpp).
+//   The mean strain rate is, at an interior edge, at least the edge's own shear rate
+//   |d_b u_a + d_a u_b| (from u*), and the result at least the least viscous of the four cells:
+//       eta_e = max(sum eta_c s_c / max(sum s_c, 4 |d_b u_a + d_a u_b|), min eta_c).
+//   Where the shear varies faster than the cells' centred differences can follow (under a free
+//   surface, ‖D‖ ~ sqrt(h - z); the surface cell's ‖D‖ is about 0.7 of its true value) the
+//   cells' mean rate is too low and eta_e too high; the edge rate is exact there. The floor keeps
+//   capped (unyielded) cells, whose stress eta_max s_c grows with the rate, at the cap. Bagnold
+//   L2 at 8/16/32 cells: 3.9e-3, 1.0e-3, 2.5e-4 against 1.9e-2, 6.7e-3, 2.1e-3 without the
+//   edge rate (both with the wall stress of physics/wall_stress.hpp).
 //   The explicit part uses the same viscosities: eta_cell for b = a, eta_edge for b != a:
 //       [eta_e(j+1) (u_b(i,j+1) - u_b(i-1,j+1)) - eta_e(j) (u_b(i,j) - u_b(i-1,j))] / (h_a h_b)
 //   (u_b indexed (a: cell, b: face)). For constant eta it is eta d_a(div u*): zero for a
@@ -40,7 +49,9 @@
 //     (ghost = inside); periodic: wrapped by the DMDA.
 //   tangential components (ghost cell centre mirrored about the wall): no-slip ghost =
 //     2 U_wall - inside (zero relative velocity at the wall, U_wall from setWallVelocity, default
-//     0); free-slip and open ghost = +inside (zero shear).
+//     0); free-slip and open ghost = +inside (zero shear). The no-slip wall shear is then
+//     eta_w (u - U_wall)/(h/2), eta_w the wall edge's viscosity: the mean of the cells as above,
+//     or one the caller gives per face (setWallViscosity), then capped (setWallViscosityCap).
 //   Dirichlet couplings are moved to the right-hand side, so every operator stays symmetric.
 // Blocked faces (an optional per-axis face mask, 1 = blocked, e.g. a thin gate): Dirichlet at the
 //   value given in the velocity field (identity rows), so the gate holds the flow. The tangential
@@ -126,6 +137,14 @@ class ViscousDiffusion {
   // side are read) that must outlive the solves; {} removes the cap.
   void setWallViscosityCap(int side, std::array<const Field*, 3> cap);
 
+  // Wall edges with a viscosity of their own on the no-slip side `side`: the wall edge of each
+  // tangential face next to it takes wall[a] at that face (a face field normal to a, a
+  // tangential to the side; only the faces next to the side are read; it must outlive the
+  // solves) instead of the mean of the cells around the edge, before any cap above. The solver
+  // sets it from the stress at the wall itself (a granular phase: its normal stress on the wall,
+  // physics/wall_stress.hpp); {} goes back to the cells' mean.
+  void setWallViscosity(int side, std::array<const Field*, 3> wall);
+
   // Cell strain-rate norms ‖D‖ (1/s, a cell field that must outlive the solves, the one the cell
   // viscosities were computed from) for the stress-weighted edge means above; nullptr: harmonic.
   void setStrainRate(const Field* strain_rate);
@@ -194,6 +213,7 @@ class ViscousDiffusion {
   std::string prefix_;
   std::array<std::array<double, 3>, 6> wall_velocity_{};
   std::array<std::array<const Field*, 3>, 6> wall_viscosity_cap_{};
+  std::array<std::array<const Field*, 3>, 6> wall_viscosity_{};
   std::array<Component, 3> components_{};
   std::array<EdgeViscosity, 3> edges_{};
   Field eta_;                           // cell viscosity with ghosts

@@ -12,6 +12,7 @@
 #include "granflow/numerics/viscous_stress.hpp"
 #include "granflow/physics/bed_friction.hpp"
 #include "granflow/physics/phase_properties.hpp"
+#include "granflow/physics/wall_stress.hpp"
 #include "granflow/solvers/porous_medium.hpp"
 #include "granflow/util/petsc_error.hpp"
 
@@ -22,6 +23,27 @@ namespace {
 int wallAxis(int side, int dimension) {
   const int physical = side / 2;
   return physical == 2 ? dimension - 1 : physical;
+}
+
+// Calls visit(i, j, k, left, right) for each owned face of `faces` (a face field normal to the
+// axis `a`, tangential to the wall) in the cell row `row` along `normal`, the faces next to that
+// wall, with the two cells the face lies between (the inside one twice at a non-periodic end).
+template <class Visit>
+void forEachWallFace(const Grid& grid, const Field& faces, int normal, int row, int a,
+                     Visit&& visit) {
+  const auto sn = static_cast<std::size_t>(normal), sa = static_cast<std::size_t>(a);
+  const int count = grid.cells(a) + (grid.periodic(a) ? 0 : 1);
+  forEach(faces.owned(), [&](int i, int j, int k) {
+    const std::array<int, 3> f{i, j, k};
+    if (f[sn] != row) return;
+    std::array<int, 3> left = f, right = f;
+    left[sa] -= 1;
+    if (!grid.periodic(a)) {
+      if (f[sa] == 0) left = right;
+      if (f[sa] == count - 1) right = left;
+    }
+    visit(i, j, k, left, right);
+  });
 }
 }  // namespace
 
@@ -115,6 +137,23 @@ TwoPhaseSolver::TwoPhaseSolver(const CaseConfig& config, FieldSet& fields,
     }
     viscous_solver_->setWallViscosityCap(side, caps);
   }
+  if (phases_.heavy_rheology && config.solver.granular_wall_stress == "wall")
+    for (int normal = 0; normal < dim; ++normal)
+      for (bool high : {false, true}) {
+        const int side = sideOf(normal, high, dim);
+        const auto s = static_cast<std::size_t>(side);
+        if (boundaries_.sides[s] != BoundaryKind::NoSlipWall ||
+            config.boundaries[s].friction_coefficient)
+          continue;
+        std::array<const Field*, 3> walls{nullptr, nullptr, nullptr};
+        for (int a = 0; a < dim; ++a) {
+          if (a == normal) continue;
+          auto& wall = wall_viscosity_[s][static_cast<std::size_t>(a)];
+          wall = std::make_unique<Field>(grid_, Location::faceNormalTo(a), "wall_viscosity");
+          walls[static_cast<std::size_t>(a)] = wall.get();
+        }
+        viscous_solver_->setWallViscosity(side, walls);
+      }
   if (!config.porous.regions.empty() || config.porous.external) {
     porous_ = std::make_unique<PorousMedium>(config, fields_, phases_);
     for (int a = 0; a < dim; ++a)
@@ -259,6 +298,71 @@ void TwoPhaseSolver::updateCellProperties() {
   last_property_stats_ = updatePhaseProperties(
       fields_.get("gamma"), phases_, fields_.get("density"), fields_.get("viscosity"), &strain_rate,
       &fields_.get("pressure"), pore_pressure_);
+  if (hasWallViscosity()) updateWallViscosity();
+}
+
+bool TwoPhaseSolver::hasWallViscosity() const {
+  for (const FaceFields& walls : wall_viscosity_)
+    for (const auto& wall : walls)
+      if (wall) return true;
+  return false;
+}
+
+void TwoPhaseSolver::updateWallViscosity() {
+  const int dim = grid_.dimension();
+  Field& pressure = fields_.get("pressure");
+  pressure.updateGhosts();
+  extrapolateBoundaryGhosts(pressure);
+  auto p = pressure.readGhosted();
+  auto gamma = fields_.get("gamma").readGhosted();  // ghosts filled by updateCellProperties
+  auto p_w = pore_pressure_->readGhosted();
+  for (int normal = 0; normal < dim; ++normal)
+    for (bool high : {false, true}) {
+      const auto s = static_cast<std::size_t>(sideOf(normal, high, dim));
+      const auto sn = static_cast<std::size_t>(normal);
+      const int row = high ? grid_.cells(normal) - 1 : 0;  // the cells touching the wall
+      const int inward = high ? -1 : 1;
+      const double h = grid_.spacing(normal), gravity = gravity_[sn];
+      // What one wall cell contributes: its pressure carried to the wall and the pore pressure
+      // extrapolated linearly (exact for the air at rest).
+      struct CellContact {
+        double gamma, pressure, pore_pressure;
+      };
+      auto contactOf = [&](std::array<int, 3> cell) {
+        CellContact c{};
+        c.gamma = std::clamp(gamma(cell[0], cell[1], cell[2]), 0.0, 1.0);
+        c.pressure = wallPressure(p(cell[0], cell[1], cell[2]),
+                                  mixtureDensity(c.gamma, phases_.rho_heavy, phases_.rho_light),
+                                  gravity, h, high);
+        c.pore_pressure = p_w(cell[0], cell[1], cell[2]);
+        if (grid_.cells(normal) > 1) {
+          std::array<int, 3> next = cell;
+          next[sn] += inward;
+          c.pore_pressure = 1.5 * c.pore_pressure - 0.5 * p_w(next[0], next[1], next[2]);
+        }
+        return c;
+      };
+      for (int a = 0; a < dim; ++a) {
+        const auto sa = static_cast<std::size_t>(a);
+        Field* wall_field = wall_viscosity_[s][sa].get();
+        if (!wall_field) continue;
+        auto wall = wall_field->writeOwned();
+        auto u = velocity(a).readOwned();
+        forEachWallFace(
+            grid_, *wall_field, normal, row, a,
+            [&](int i, int j, int k, const std::array<int, 3>& left,
+                const std::array<int, 3>& right) {
+              const CellContact l = contactOf(left), r = contactOf(right);
+              WallContact contact;
+              contact.coverage = 0.5 * (l.gamma + r.gamma);
+              contact.pressure = 0.5 * (l.pressure + r.pressure);
+              contact.pore_pressure = 0.5 * (l.pore_pressure + r.pore_pressure);
+              contact.shear_rate = std::abs(u(i, j, k)) / (0.5 * h);  // no-slip sides are at rest
+              wall(i, j, k) = wallViscosity(*phases_.heavy_rheology, phases_.regularisation,
+                                            contact, phases_.eta_light);
+            });
+      }
+    }
 }
 
 void TwoPhaseSolver::prepareOutput() {
@@ -668,7 +772,8 @@ void TwoPhaseSolver::applyViscosity(double dt) {
   last_diffusion_number_ = grid_.max(diffusion);
   refreshVelocityGhosts();
   // A Coulomb-slip wall lives in the implicit operator only.
-  if (last_diffusion_number_ <= kExplicitViscosityLimit && !hasWallFriction()) {
+  if (last_diffusion_number_ <= kExplicitViscosityLimit && !hasWallFriction() &&
+      !hasWallViscosity()) {
     // Far inside forward Euler's stability bound (water and air): explicit, no linear solve.
     {
       const GhostedVelocity u(fields_);
@@ -746,54 +851,49 @@ void TwoPhaseSolver::updateWallFriction(double dt) {
       if (!cap_field) continue;
       auto cap = cap_field->writeOwned();
       auto u = velocity(a).readOwned();
-      const int faces = grid_.cells(a) + (grid_.periodic(a) ? 0 : 1);
-      forEach(cap_field->owned(), [&](int i, int j, int k) {
-        std::array<int, 3> f{i, j, k};
-        if (f[sn] != row) return;
-        // σ_n: the pressure on the wall, extrapolated linearly from the first two cell rows
-        // (second order; the wall-cell value is half a cell too shallow), averaged over the two
-        // cells the face lies between (one at a boundary).
-        std::array<int, 3> left = f, right = f;
-        left[sa] -= 1;
-        if (!grid_.periodic(a)) {
-          if (f[sa] == 0) left = right;
-          if (f[sa] == faces - 1) right = left;
-        }
-        const int inward = side % 2 == 0 ? 1 : -1;
-        auto wallPressure = [&](std::array<int, 3> cell) {
-          const double first = normalStress(cell[0], cell[1], cell[2]);
-          if (grid_.cells(normal) < 2) return first;
-          cell[sn] += inward;
-          return 1.5 * first - 0.5 * normalStress(cell[0], cell[1], cell[2]);
-        };
-        const double sigma = 0.5 * (wallPressure(left) + wallPressure(right));
-        const double floor = phases_.regularisation.strain_rate_floor;
-        if (!gravityBeforeViscous()) {
-          // Gravity is added after the viscous step, so a block that the wall holds ends every
-          // step with uⁿ = g_a Δt exactly: that kick is not slip (the wall must see 0 and stay
-          // no-slip). A sliding block (uⁿ well away from the kick) uses uⁿ itself.
-          const double kick = dt * gravity_[sa];
-          const bool held = std::abs(u(i, j, k) - kick) < 0.5 * std::abs(kick);
-          const double slip = held ? u(i, j, k) - kick : u(i, j, k);
-          cap(i, j, k) = coulombWallViscosityCap(friction, sigma, slip, distance, floor);
-          return;
-        }
-        // Stick or slip from the stress the wall carried in the last step, η_w |uⁿ|/(h/2) (η_w
-        // the harmonic mean of the two wall cells, as the viscous operator's wall edge): below
-        // μ_w σ the wall holds (no slip); above it the material slides with the friction
-        // stress, the cap taken at the slip speed expected by the end of the step, |uⁿ| + |g_a| Δt.
-        const double eta_wall = harmonicFaceViscosity(eta(left[0], left[1], left[2]),
-                                                      eta(right[0], right[1], right[2]));
-        const double carried = eta_wall * std::abs(u(i, j, k)) / distance;
-        if (carried <= coulombWallViscosityCap(friction, sigma, distance, distance, floor)) {
-          cap(i, j, k) = std::numeric_limits<double>::max();
-          return;
-        }
-        // Sliding: the friction stress μ_w σ through the cap at the slip speed of mid-step,
-        // |uⁿ| + ½ |g_a| Δt (the slip changes by at most the along-wall g Δt in a step).
-        const double slip = std::abs(u(i, j, k)) + 0.5 * std::abs(gravity_[sa]) * dt;
-        cap(i, j, k) = coulombWallViscosityCap(friction, sigma, slip, distance, floor);
-      });
+      forEachWallFace(
+          grid_, *cap_field, normal, row, a,
+          [&](int i, int j, int k, const std::array<int, 3>& left,
+              const std::array<int, 3>& right) {
+            // σ_n: the pressure on the wall, extrapolated linearly from the first two cell rows
+            // (second order; the wall-cell value is half a cell too shallow), averaged over the two
+            // cells the face lies between.
+            const int inward = side % 2 == 0 ? 1 : -1;
+            auto extrapolatedStress = [&](std::array<int, 3> cell) {
+              const double first = normalStress(cell[0], cell[1], cell[2]);
+              if (grid_.cells(normal) < 2) return first;
+              cell[sn] += inward;
+              return 1.5 * first - 0.5 * normalStress(cell[0], cell[1], cell[2]);
+            };
+            const double sigma = 0.5 * (extrapolatedStress(left) + extrapolatedStress(right));
+            const double floor = phases_.regularisation.strain_rate_floor;
+            if (!gravityBeforeViscous()) {
+              // Gravity is added after the viscous step, so a block that the wall holds ends every
+              // step with uⁿ = g_a Δt exactly: that kick is not slip (the wall must see 0 and stay
+              // no-slip). A sliding block (uⁿ well away from the kick) uses uⁿ itself.
+              const double kick = dt * gravity_[sa];
+              const bool held = std::abs(u(i, j, k) - kick) < 0.5 * std::abs(kick);
+              const double slip = held ? u(i, j, k) - kick : u(i, j, k);
+              cap(i, j, k) = coulombWallViscosityCap(friction, sigma, slip, distance, floor);
+              return;
+            }
+            // Stick or slip from the stress the wall carried in the last step, η_w |uⁿ|/(h/2) (η_w
+            // the harmonic mean of the two wall cells, as the viscous operator's wall edge): below
+            // μ_w σ the wall holds (no slip); above it the material slides with the friction
+            // stress, the cap taken at the slip speed expected by the end of the step, |uⁿ| + |g_a|
+            // Δt.
+            const double eta_wall = harmonicFaceViscosity(eta(left[0], left[1], left[2]),
+                                                          eta(right[0], right[1], right[2]));
+            const double carried = eta_wall * std::abs(u(i, j, k)) / distance;
+            if (carried <= coulombWallViscosityCap(friction, sigma, distance, distance, floor)) {
+              cap(i, j, k) = std::numeric_limits<double>::max();
+              return;
+            }
+            // Sliding: the friction stress μ_w σ through the cap at the slip speed of mid-step,
+            // |uⁿ| + ½ |g_a| Δt (the slip changes by at most the along-wall g Δt in a step).
+            const double slip = std::abs(u(i, j, k)) + 0.5 * std::abs(gravity_[sa]) * dt;
+            cap(i, j, k) = coulombWallViscosityCap(friction, sigma, slip, distance, floor);
+          });
     }
   }
 }

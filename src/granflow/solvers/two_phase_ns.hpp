@@ -136,6 +136,11 @@ class TwoPhaseSolver : public Solver {
   // and pⁿ (physics/bed_friction.hpp), for the implicit solve.
   void updateWallFriction(double dt);
   bool hasWallFriction() const;
+  // No-slip sides under a granular heavy phase (solver.granular_wall_stress: wall): the wall-edge
+  // viscosity of every tangential face next to them from the stress at the wall itself, the
+  // grains' normal stress on it, from uⁿ, pⁿ and γ (physics/wall_stress.hpp). Coulomb-slip
+  // sides keep their own cap (updateWallFriction) on the cells' wall viscosity.
+  void updateWallViscosity();
   // u ← (1 − b) u on every partly or fully blocked face.
   void applyBlockedFaces();
   // β_f = (1 − b_f) Δt / ρ_f of the projection (and of the predictor's −Δt ∇pⁿ/ρ_f).
@@ -190,6 +195,10 @@ class TwoPhaseSolver : public Solver {
   PropertyStats last_property_stats_;
   // Per side, per tangential axis: the cap fields of a Coulomb-slip wall (else null).
   std::array<FaceFields, 6> wall_viscosity_cap_;
+  // Per side, per tangential axis: the wall-edge viscosity of a no-slip side (updateWallViscosity;
+  // else null).
+  std::array<FaceFields, 6> wall_viscosity_;
+  bool hasWallViscosity() const;
   // The gate (config_.gate): index of its x-face, lip height above the bed and lip speed.
   int gate_face_ = -1;
   double gate_lip_ = 0.0, gate_lip_velocity_ = 0.0;

@@ -570,6 +570,57 @@ void coulombSlip() {
          line);
 }
 
+// A sheet of grains 0.9 of a cell thick on a no-slip bed sloping at 22° (constant μ = 0.48 >
+// tan 22° = 0.40, 1 cm cells, periodic along the slope), for 0.3 s: the largest speed of its
+// grains. With the wall stress of physics/wall_stress.hpp (granular_wall_stress: wall) the bed
+// holds it with μ σ_n; with the cells' viscosity (cells) it rubs with γ μ p_centre ≈ 0.22 σ_n
+// and slides (docs/validation.md, the Mangeney 22° sheet).
+double sheetOnSlope(const std::string& wall_stress) {
+  const RunOptions options = scratchRun("gf_sheet");
+  const double theta = 22.0 * M_PI / 180.0;
+  char text[900];
+  std::snprintf(text, sizeof text,
+                "name: sheet\ngrid: {extent: [0.08, 0.08], cells: [8, 8]}\n"
+                "time: {end: 0.3, cfl: 0.5, max_dt: 1.0e-3}\n"
+                "physics: {gravity: [%.17g, %.17g]}\n"
+                "materials: {beads: {model: constant_friction, density: 1550, friction_angle_deg: "
+                "25.641}, air: {density: 1.2, viscosity: 1.8e-5}}\n"
+                "initial: {regions: [{type: box, material: beads, min: [0, 0], max: [0.08, "
+                "0.009]}]}\n"
+                "boundaries: {x_min: periodic, x_max: periodic, z_max: open}\n"
+                "output: {fields: [gamma], monitors: [volume]}\n"
+                "solver: {type: two_phase, granular_wall_stress: %s}\n",
+                9.81 * std::sin(theta), -9.81 * std::cos(theta), wall_stress.c_str());
+  Simulation sim(PETSC_COMM_WORLD, parseCase(text, "sheet.yaml"), options);
+  sim.initialise();
+  while (!sim.finished()) sim.step();
+  sim.finish();
+  double fastest = 0.0;
+  const Field& gamma = sim.fields().get("gamma");
+  const Field& u = sim.fields().get("velocity_x");
+  auto g = gamma.readOwned();
+  auto v = u.readOwned();
+  forEach(gamma.owned(), [&](int i, int j, int k) {
+    if (g(i, j, k) > 0.5) fastest = std::max(fastest, std::abs(v(i, j, k)));
+  });
+  return sim.grid().max(fastest);
+}
+
+void sheetOnSlope() {
+  const double held = sheetOnSlope("wall"), sliding = sheetOnSlope("cells");
+  // Held: no faster than the creep of capped grains under the sheet's weight,
+  // ρ g sin θ H² / η_max (physics/rheology.hpp); sliding: accelerated for 0.3 s by more than a
+  // friction of 0.3 would allow, g (sin θ − 0.3 cos θ) 0.3 s = 0.28 m/s, by half.
+  const double creep =
+      creepVelocityScale(1550.0, 9.81 * std::sin(22.0 * M_PI / 180.0), 0.009, kDefaultViscosityMax);
+  char line[300];
+  std::snprintf(line, sizeof line,
+                "sheet a cell thick on a 22 deg no-slip bed (mu 0.48): wall stress at the wall "
+                "max |u| %.2e m/s (<= creep %.2e); cells' viscosity %.3f m/s (> 0.14)",
+                held, creep, sliding);
+  expect(held <= creep && sliding > 0.14, line);
+}
+
 // time.gravity_wave_cfl: with still water the first Δt is the gravity-wave bound C_g sqrt(h/|g|)
 // (C_g = cfl when unset), and still water stays still at C_g = 1.25 (Δt 40 ms at 1 cm).
 void gravityWaveStep() {
@@ -622,6 +673,7 @@ int main(int argc, char** argv) {
     granularGate();
     granularChannel3d();
     coulombSlip();
+    sheetOnSlope();
     gravityWaveStep();
     int rank = 0;
     MPI_Comm_rank(PETSC_COMM_WORLD, &rank);

@@ -34,7 +34,7 @@
 //       eta_e = max(sum eta_c s_c / max(sum s_c, 4 |d_b u_a + d_a u_b|), min eta_c).
 //   Where the shear varies faster than the cells' centred differences can follow (under a free
 //   surface, ‖D‖ ~ sqrt(h - z); the surface cell's ‖D‖ is about 0.7 of its true value) the
-//   cells' mean rate is too low and eta_e too high; the edge rate is exact there. The floor keeps
+//   cells' mean rate is too low and eta_e too high; the edge rate is the local one. The floor keeps
 //   capped (unyielded) cells, whose stress eta_max s_c grows with the rate, at the cap. Bagnold
 //   L2 at 8/16/32 cells: 3.9e-3, 1.0e-3, 2.5e-4 against 1.9e-2, 6.7e-3, 2.1e-3 without the
 //   edge rate (both with the wall stress of physics/wall_stress.hpp).

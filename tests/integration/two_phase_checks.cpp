@@ -609,8 +609,8 @@ double sheetOnSlope(const std::string& wall_stress) {
 void sheetOnSlope() {
   const double held = sheetOnSlope("wall"), sliding = sheetOnSlope("cells");
   // Held: no faster than the creep of capped grains under the sheet's weight,
-  // ρ g sin θ H² / η_max (physics/rheology.hpp); sliding: accelerated for 0.3 s by more than a
-  // friction of 0.3 would allow, g (sin θ − 0.3 cos θ) 0.3 s = 0.28 m/s, by half.
+  // ρ g sin θ H² / η_max (physics/rheology.hpp); sliding: faster than 0.14 m/s after 0.3 s, an
+  // acceleration that only a friction below 0.35 (μ = 0.48) allows, g (sin θ − 0.35 cos θ).
   const double creep =
       creepVelocityScale(1550.0, 9.81 * std::sin(22.0 * M_PI / 180.0), 0.009, kDefaultViscosityMax);
   char line[300];

@@ -496,11 +496,33 @@ void granularGate() {
          line);
 }
 
+// Runs the case `text` to its end; returns the mean x velocity of the heavy phase, Σ γ u / Σ γ,
+// and its max |u|, over the cells with γ ≥ 0.5 (the cells' low x-faces; periodic: all alike).
+std::pair<double, double> heavyPhaseSpeeds(const std::string& text, const std::string& name) {
+  Simulation sim(PETSC_COMM_WORLD, parseCase(text, name + ".yaml"), scratchRun("gf_" + name));
+  sim.initialise();
+  while (!sim.finished()) sim.step();
+  sim.finish();
+  double momentum = 0.0, mass = 0.0, fastest = 0.0;
+  {
+    const Field& gamma = sim.fields().get("gamma");
+    const Field& u = sim.fields().get("velocity_x");
+    auto g = gamma.readOwned();
+    auto v = u.readOwned();
+    forEach(gamma.owned(), [&](int i, int j, int k) {
+      if (g(i, j, k) < 0.5) return;
+      momentum += g(i, j, k) * v(i, j, k);
+      mass += g(i, j, k);
+      fastest = std::max(fastest, std::abs(v(i, j, k)));
+    });
+  }
+  return {sim.grid().sum(momentum) / sim.grid().sum(mass), sim.grid().max(fastest)};
+}
+
 // Mean x velocity of the heavy phase, Σ γ u / Σ γ, after sliding for `end` s on a slope of
 // 20° with bed friction `bed_friction`; also its max |u| anywhere in the heavy phase.
 std::pair<double, double> slidingLayer(double bed_friction, double end,
                                        const std::string& splitting = "standard") {
-  const RunOptions options = scratchRun("gf_slide");
   const double theta = 20.0 * M_PI / 180.0;
   char text[900];
   std::snprintf(text, sizeof text,
@@ -516,24 +538,7 @@ std::pair<double, double> slidingLayer(double bed_friction, double end,
                 "solver: {type: two_phase, pressure_splitting: %s}\n",
                 end, 9.81 * std::sin(theta), -9.81 * std::cos(theta), bed_friction,
                 splitting.c_str());
-  Simulation sim(PETSC_COMM_WORLD, parseCase(text, "slide.yaml"), options);
-  sim.initialise();
-  while (!sim.finished()) sim.step();
-  sim.finish();
-  double momentum = 0.0, mass = 0.0, fastest = 0.0;
-  {
-    const Field& gamma = sim.fields().get("gamma");
-    const Field& u = sim.fields().get("velocity_x");
-    auto g = gamma.readOwned();
-    auto v = u.readOwned();
-    forEach(gamma.owned(), [&](int i, int j, int k) {
-      if (g(i, j, k) < 0.5) return;
-      momentum += g(i, j, k) * v(i, j, k);  // the cell's low face (periodic: all faces alike)
-      mass += g(i, j, k);
-      fastest = std::max(fastest, std::abs(v(i, j, k)));
-    });
-  }
-  return {sim.grid().sum(momentum) / sim.grid().sum(mass), sim.grid().max(fastest)};
+  return heavyPhaseSpeeds(text, "slide");
 }
 
 void coulombSlip() {
@@ -576,7 +581,6 @@ void coulombSlip() {
 // holds it with μ σ_n; with the cells' viscosity (cells) it rubs with γ μ p_centre ≈ 0.22 σ_n
 // and slides (docs/validation.md, the Mangeney 22° sheet).
 double sheetOnSlope(const std::string& wall_stress) {
-  const RunOptions options = scratchRun("gf_sheet");
   const double theta = 22.0 * M_PI / 180.0;
   char text[900];
   std::snprintf(text, sizeof text,
@@ -591,19 +595,7 @@ double sheetOnSlope(const std::string& wall_stress) {
                 "output: {fields: [gamma], monitors: [volume]}\n"
                 "solver: {type: two_phase, granular_wall_stress: %s}\n",
                 9.81 * std::sin(theta), -9.81 * std::cos(theta), wall_stress.c_str());
-  Simulation sim(PETSC_COMM_WORLD, parseCase(text, "sheet.yaml"), options);
-  sim.initialise();
-  while (!sim.finished()) sim.step();
-  sim.finish();
-  double fastest = 0.0;
-  const Field& gamma = sim.fields().get("gamma");
-  const Field& u = sim.fields().get("velocity_x");
-  auto g = gamma.readOwned();
-  auto v = u.readOwned();
-  forEach(gamma.owned(), [&](int i, int j, int k) {
-    if (g(i, j, k) > 0.5) fastest = std::max(fastest, std::abs(v(i, j, k)));
-  });
-  return sim.grid().max(fastest);
+  return heavyPhaseSpeeds(text, "sheet").second;
 }
 
 void sheetOnSlope() {

@@ -288,6 +288,10 @@ void ViscousDiffusion::computeEdgeViscosities() {
       auto ua_access = u_star_[static_cast<std::size_t>(a)]->readGhosted();
       auto ub_access = u_star_[static_cast<std::size_t>(b)]->readGhosted();
       const ConstFieldView ua_view = ua_access.view(), ub_view = ub_access.view();
+      const std::ptrdiff_t uab = ua_view.stride(b), uba = ub_view.stride(a);
+      const double hb = grid.spacing(b), ha = grid.spacing(a);
+      const bool periodic_a = grid.periodic(a), periodic_b = grid.periodic(b);
+      const int cells_a = grid.cells(a), cells_b = grid.cells(b);
       forEachRow(edge.box, [&](int j, int k) {
         const double* r = inverse.pointer(i0, j, k);
         double* e = out.pointer(i0, j, k);
@@ -303,17 +307,25 @@ void ViscousDiffusion::computeEdgeViscosities() {
         // the wall's own rules apply).
         const double* ua = ua_view.pointer(i0, j, k);
         const double* ub = ub_view.pointer(i0, j, k);
-        const std::ptrdiff_t uab = ua_view.stride(b), uba = ub_view.stride(a);
-        const double hb = grid.spacing(b), ha = grid.spacing(a);
-        const int row_a = a == 0 ? i0 : (a == 1 ? j : k);  // a-index of the row (a = 0: of n = 0)
+        // The interior edges of the row: n in [first, last). Along x (a = 0) the row runs along
+        // a; otherwise its a- and b-indices are the row's own.
+        auto inside = [](bool periodic, int index, int cells) {
+          return periodic || (index > 0 && index < cells);
+        };
         const int row_b = b == 1 ? j : k;
-        const bool interior_b = grid.periodic(b) || (row_b > 0 && row_b < grid.cells(b));
+        int first = 0, last = count;
+        if (!inside(periodic_b, row_b, cells_b)) {
+          last = 0;
+        } else if (a == 0 && !periodic_a) {
+          first = std::max(0, 1 - i0);
+          last = std::min(count, cells_a - i0);
+        } else if (a != 0 && !inside(periodic_a, a == 1 ? j : k, cells_a)) {
+          last = 0;
+        }
         for (int n = 0; n < count; ++n) {
           if (e[n] == 0.0) continue;
           double rate = s[n - sa - sb] + s[n - sb] + s[n - sa] + s[n];
-          const int na = a == 0 ? row_a + n : row_a;
-          const bool interior = interior_b && (grid.periodic(a) || (na > 0 && na < grid.cells(a)));
-          if (interior)
+          if (n >= first && n < last)
             rate = std::max(
                 rate, 4.0 * std::abs((ua[n] - ua[n - uab]) / hb + (ub[n] - ub[n - uba]) / ha));
           if (!(rate > 0.0)) continue;

@@ -7,7 +7,9 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <numbers>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "granflow/case/case_parser.hpp"
@@ -411,6 +413,197 @@ TEST(CaseParser, CoulombSlipBoundary) {
   const CaseError advection = errorFor(
       kMinimal2d + "boundaries:\n  z_min: {type: coulomb_slip, friction_coefficient: 0.4}\n");
   EXPECT_EQ(advection.problem(), "coulomb_slip needs solver.type two_phase or coupled_mixture");
+}
+
+// ---------------------------------------------------------------------------------------------
+// Issue 19: line numbers for every key, bounded one-line messages, CR line ends, gravity.
+
+TEST(CaseParser, LineOfEveryKeyAndItsNearestParent) {
+  const CaseConfig c = parseCase(kMinimal2d +        // lines 1-6
+                                     "materials:\n"  // 7
+                                     "  grains: {model: constant_friction, density: 1500,\n"  // 8
+                                     "           friction_angle_deg: 30}\n"                   // 9
+                                     "output:\n"                                              // 10
+                                     "  monitor_interval: 0.1\n"                              // 11
+                                     "  fields: [gamma,\n"                                    // 12
+                                     "           velocity]\n"                                 // 13
+                                     "solver_options:\n"                                      // 14
+                                     "  ns: -ksp_type cg\n",                                  // 15
+                                 "inline.yaml");
+  const std::pair<const char*, int> expected[] = {
+      {"name", 1},
+      {"grid.cells", 4},
+      {"time.end", 6},
+      {"materials.grains", 8},
+      {"materials.grains.friction_angle_deg", 9},
+      {"output.fields", 12},
+      {"output.fields[1]", 13},
+      {"solver_options.ns", 15},
+      // Keys the file does not have: their nearest parent's line.
+      {"materials.grains.mu_s", 8},
+      {"output.checkpoint_keep", 10},
+      {"grid.cells[7]", 4},
+      // Nothing known: line 1 of a parsed case.
+      {"solver", 1},
+      {"", 1}};
+  for (const auto& [key, line] : expected) EXPECT_EQ(c.lineOf(key), line) << key;
+  // A case built in code has no lines at all.
+  CaseConfig in_code = c;
+  in_code.source_path.clear();
+  in_code.key_lines.clear();
+  EXPECT_EQ(in_code.lineOf("grid.cells"), 0);
+}
+
+TEST(CaseParser, LineOfShippedCaseKeys) {
+  const CaseConfig c = loadCase(kDataDir + "/good/zalesak_disk.yaml");
+  EXPECT_EQ(c.lineOf("initial.regions[0]"), c.regions[0].line);
+  EXPECT_EQ(c.lineOf("initial.regions[1]"), c.regions[1].line);
+  for (const auto& [key, line] : c.key_lines) EXPECT_GT(line, 0) << key;
+  EXPECT_GT(c.key_lines.size(), 20u);
+}
+
+// Every message is one line of at most 300 characters: the file and line, a key, the problem.
+void expectOneShortLine(const CaseError& e) {
+  const std::string message = e.what();
+  EXPECT_EQ(message.find('\n'), std::string::npos) << message;
+  EXPECT_EQ(message.find('\r'), std::string::npos) << message;
+  EXPECT_EQ(message.find('\0'), std::string::npos);
+  EXPECT_LE(message.size(), 300u) << message;
+  EXPECT_GT(e.line(), 0) << message;
+  EXPECT_FALSE(e.key().empty()) << message;
+}
+
+TEST(CaseParser, LongKeysAreCutInMessages) {
+  // yaml-cpp refuses keys over 1024 characters as a syntax error, shorter ones are unknown keys.
+  for (const std::size_t length : {std::size_t{1000}, std::size_t{200000}}) {
+    const CaseError e = errorFor(kMinimal2d + std::string(length, 'k') + ": 1\n");
+    SCOPED_TRACE(length);
+    expectOneShortLine(e);
+    EXPECT_EQ(e.line(), 7);
+    const std::string cut =
+        std::string(80, 'k') + "... (" + std::to_string(length) + " characters)";
+    EXPECT_NE(std::string(e.what()).find("inline.yaml:7: " + cut + ": "), std::string::npos)
+        << e.what();
+  }
+  const CaseError unknown = errorFor(kMinimal2d + std::string(1000, 'k') + ": 1\n");
+  EXPECT_NE(std::string(unknown.what()).find("unknown key (allowed: name, description, grid"),
+            std::string::npos)
+      << unknown.what();
+}
+
+TEST(CaseParser, LongValuesAreCutInMessages) {
+  const std::string value(200000, 'v');
+  for (const std::string& text :
+       {kMinimal2d + "boundaries: {z_max: " + value + "}\n",
+        "name: " + value + "!\n" + kMinimal2d.substr(kMinimal2d.find('\n') + 1),
+        kMinimal2d + "solver_options: {ns: " + value + "}\n",
+        kMinimal2d + "output: {monitors: [" + value + "]}\n"}) {
+    const CaseError e = errorFor(text);
+    expectOneShortLine(e);
+    EXPECT_NE(std::string(e.what()).find(std::string(40, 'v') + "... (200"), std::string::npos)
+        << e.what();
+  }
+  // The allowed list stays after the cut value.
+  const CaseError boundary = errorFor(kMinimal2d + "boundaries: {z_max: " + value + "}\n");
+  EXPECT_NE(std::string(boundary.what()).find("(allowed: no_slip, free_slip, open, periodic"),
+            std::string::npos);
+}
+
+TEST(CaseParser, ControlCharactersAreEscapedInMessages) {
+  const CaseError key = errorFor(kMinimal2d + std::string("ab\x01z: 1\n"));
+  expectOneShortLine(key);
+  EXPECT_NE(std::string(key.what()).find("inline.yaml:7: ab\\x01z: unknown key"), std::string::npos)
+      << key.what();
+  const CaseError value =
+      errorFor(kMinimal2d + std::string("boundaries: {z_max: \"we\\nt\\0\\x1b\"}\n"));
+  expectOneShortLine(value);
+  EXPECT_NE(std::string(value.what()).find("unknown value 'we\\nt\\0\\x1b'"), std::string::npos)
+      << value.what();
+  const CaseError nul = errorFor(kMinimal2d + std::string("a\0b: 1\n", 7));
+  expectOneShortLine(nul);
+}
+
+TEST(CaseParser, LongAllowedListsAreShortened) {
+  const CaseError e = errorFor(kMinimal2d + "output: {monitors: [volume, energy]}\n");
+  expectOneShortLine(e);
+  EXPECT_NE(std::string(e.what()).find("unknown value 'energy' (allowed: volume, kinetic_energy, "
+                                       "front"),
+            std::string::npos)
+      << e.what();
+  EXPECT_NE(std::string(e.what()).find(" more (docs/case-format.md))"), std::string::npos);
+}
+
+TEST(CaseParser, CrAndCrLfLineEndings) {
+  const std::string text = kMinimal2d + "physics: {slope_deg: 10}\n";
+  const CaseConfig lf = parseCase(text);
+  for (const std::string ending : {"\r\n", "\r"}) {
+    std::string converted;
+    for (const char c : text) converted += c == '\n' ? ending : std::string(1, c);
+    const CaseConfig c = parseCase(converted, "inline.yaml");
+    EXPECT_EQ(c.name, "minimal");
+    EXPECT_EQ(c.grid.cells, lf.grid.cells);
+    EXPECT_EQ(c.physics.gravity, lf.physics.gravity);
+    EXPECT_EQ(c.lineOf("physics.slope_deg"), 7);
+    // Errors count lines as the editor shows them.
+    std::string broken = converted;
+    broken.replace(broken.find("0.5"), 3, "-1");
+    const CaseError e = errorFor(broken);
+    EXPECT_EQ(e.line(), 6) << e.what();
+    EXPECT_EQ(e.key(), "time.end");
+  }
+}
+
+TEST(CaseParser, SyntaxErrorsNameAKeyAndALine) {
+  struct Broken {
+    std::string text;
+    int line;
+    std::string key;
+  };
+  const Broken cases[] = {
+      // An unclosed '[': yaml-cpp stops at the next key; the key is where the '[' opened.
+      {"name: a\ngrid:\n  extent: [1.0, 1.0\n  cells: [10, 10]\ntime:\n  end: 1\n", 4,
+       "grid.extent"},
+      {"name: a\ngrid:\n  cells: {a: 1\ntime: {end: 1}\n", 4, "grid.cells"},
+      {"name: a\ntime:\n\tend: 1.0\n", 3, "time.end"},
+      {"\n,\nname: x\n", 2, "(top level)"},
+      {"name: a\n&x\n", 2, "name"},
+      {"", 1, "(top level)"},
+      {"just text", 1, "(top level)"},
+      {"name: a\n---\nname: b\n", 2, "(top level)"},
+  };
+  for (const Broken& broken : cases) {
+    SCOPED_TRACE(broken.text);
+    const CaseError e = errorFor(broken.text);
+    expectOneShortLine(e);
+    EXPECT_EQ(e.line(), broken.line) << e.what();
+    EXPECT_EQ(e.key(), broken.key) << e.what();
+  }
+}
+
+TEST(CaseParser, GravityMagnitudeGoesWithSlope) {
+  const CaseConfig scaled =
+      parseCase(kMinimal2d + "physics: {slope_deg: 30, gravity_magnitude: 1}\n");
+  EXPECT_NEAR(scaled.physics.gravity[0], 0.5, 1e-15);
+  EXPECT_NEAR(scaled.physics.gravity[1], -std::sqrt(3.0) / 2.0, 1e-15);
+  const CaseConfig level = parseCase(kMinimal2d + "physics: {gravity_magnitude: 2.5}\n");
+  EXPECT_EQ(level.physics.gravity[0], 0.0);
+  EXPECT_EQ(level.physics.gravity[1], -2.5);
+  // Without it, |g| = 9.81 exactly as before.
+  const double theta = 30.0 * std::numbers::pi / 180.0;
+  const CaseConfig standard = parseCase(kMinimal2d + "physics: {slope_deg: 30}\n");
+  EXPECT_EQ(standard.physics.gravity[0], 9.81 * std::sin(theta));
+  EXPECT_EQ(standard.physics.gravity[1], -9.81 * std::cos(theta));
+  EXPECT_EQ(parseCase(kMinimal2d).physics.gravity[1], -9.81);
+
+  const CaseError both =
+      errorFor(kMinimal2d + "physics:\n  gravity: [0, -1]\n  gravity_magnitude: 1\n");
+  EXPECT_EQ(both.key(), "physics.gravity_magnitude");
+  EXPECT_EQ(both.line(), 9);
+  EXPECT_NE(both.problem().find("slope_deg"), std::string::npos);
+  for (const char* bad : {"0", "-9.81", ".nan", "fast"}) {
+    const CaseError e = errorFor(kMinimal2d + "physics: {gravity_magnitude: " + bad + "}\n");
+    EXPECT_EQ(e.key(), "physics.gravity_magnitude") << bad;
+  }
 }
 
 }  // namespace

@@ -197,6 +197,15 @@ struct CaseConfig {
   std::map<std::string, std::string> solver_options;
   RichardsConfig richards;  // solver type richards only (richards_config.hpp)
   MixtureConfig mixture;    // solver type coupled_mixture only
+
+  // The 1-based line of every key path the parser read, e.g. "grid.cells", "solver_options.ns",
+  // "initial.regions[1]", "materials.grains.mu_s", so that checks made after parsing (by the
+  // solvers) can point at the file.
+  std::map<std::string, int> key_lines;
+  // The line of `key_path` or, if the file does not have it, of its nearest parent that it has
+  // (an output section without fields: "output.fields" gives the line of "output"); 1 when
+  // nothing is known but the case came from a file or text, 0 for a case built in code.
+  int lineOf(const std::string& key_path) const;
 };
 
 // Side index helpers.

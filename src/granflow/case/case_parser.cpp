@@ -32,24 +32,6 @@ namespace granflow {
 
 namespace {
 
-std::string formatCaseError(const std::string& file, int line, const std::string& key,
-                            const std::string& problem) {
-  std::string message = file + ":" + std::to_string(line) + ": ";
-  if (!key.empty()) message += key + ": ";  // errors about the whole file have no key
-  return message + problem;
-}
-
-}  // namespace
-
-CaseError::CaseError(std::string file, int line, std::string key, std::string problem)
-    : std::runtime_error(formatCaseError(file, line, key, problem)),
-      file_(std::move(file)),
-      line_(line),
-      key_(std::move(key)),
-      problem_(std::move(problem)) {}
-
-namespace {
-
 using namespace case_detail;
 using Materials = std::map<std::string, MaterialConfig>;
 
@@ -386,22 +368,27 @@ std::vector<RegionConfig> parseInitial(const Value& v, const GridConfig& grid,
 // ---------------------------------------------------------------------------------------------
 // physics
 
-constexpr std::string_view kPhysicsKeys[] = {"gravity", "slope_deg", "heavy_material",
-                                             "light_material"};
+constexpr std::string_view kPhysicsKeys[] = {"gravity", "slope_deg", "gravity_magnitude",
+                                             "heavy_material", "light_material"};
 
 Vec3 parseGravity(const Map& map, int dimension) {
   const auto n = static_cast<std::size_t>(dimension);
   const auto gravity = map.find("gravity");
   const auto slope = map.find("slope_deg");
+  const auto magnitude = map.find("gravity_magnitude");
   if (gravity && slope) slope->fail("give either physics.gravity or physics.slope_deg, not both");
+  if (gravity && magnitude)
+    magnitude->fail("goes with slope_deg; physics.gravity already gives the vector, not both");
   Vec3 g{0.0, 0.0, 0.0};
   if (gravity) {
     copyInto(g, toNumbers(*gravity, n));
   } else {
-    // A slope tilts gravity in the x-vertical plane; no slope is plain downward gravity.
+    // A slope tilts gravity in the x-vertical plane; no slope is plain downward gravity. Scaled
+    // units (|g| = 1) set the magnitude.
+    const double g_abs = magnitude ? toNumber(*magnitude, kPositive) : kStandardGravity;
     const double theta = slope ? toNumber(*slope, kSlopeRange) * std::numbers::pi / 180.0 : 0.0;
-    g[0] = kStandardGravity * std::sin(theta);
-    g[n - 1] = -kStandardGravity * std::cos(theta);
+    g[0] = g_abs * std::sin(theta);
+    g[n - 1] = -g_abs * std::cos(theta);
   }
   return g;
 }
@@ -817,11 +804,35 @@ CaseConfig parseDocument(const YAML::Node& root, const std::string& file) {
   config.porous = parsePorous(section(top, "porous"), config);
   parseRichardsSection(top, config);
   parseMixtureSection(top, config);
+  config.key_lines = keyLines(root);
   return config;
 }
 
-CaseConfig parseText(const std::string& text, const std::string& file) {
-  return parseDocument(loadSingleDocument(text, file), file);
+// Every refusal names a line and a key: where the parser has neither (the file does not parse, or
+// the error concerns no node), they are found from the text.
+CaseConfig parseText(const std::string& raw_text, const std::string& file) {
+  const std::string text = normaliseLineEndings(raw_text);
+  try {
+    return parseDocument(loadSingleDocument(text, file), file);
+  } catch (const CaseError& e) {
+    if (e.line() > 0 && !e.key().empty()) throw;
+    const int line = std::max(e.line(), 1);
+    throw CaseError(file, line, e.key().empty() ? keyPathAtLine(text, line) : e.key(), e.problem());
+  } catch (const YAML::ParserException& e) {
+    const int line = std::max(markLine(e.mark), 1);
+    // An unclosed '[' or '{' belongs to the key where it opened.
+    const std::optional<int> opened =
+        e.msg.find("flow") != std::string::npos ? unclosedFlowLine(text, line) : std::nullopt;
+    const std::string where =
+        opened && *opened != line ? " (opened on line " + std::to_string(*opened) + ")" : "";
+    throw CaseError(file, line, keyPathAtLine(text, opened.value_or(line)),
+                    "YAML syntax error: " + e.msg + where);
+  } catch (const YAML::Exception& e) {
+    const int line = std::max(markLine(e.mark), 1);
+    throw CaseError(file, line, keyPathAtLine(text, line), "invalid YAML: " + e.msg);
+  } catch (const std::exception& e) {
+    throw CaseError(file, 1, kTopLevel, std::string("cannot read the case: ") + e.what());
+  }
 }
 
 // Runs `read`, turning every exception into a CaseError: callers rely on catching only that.
@@ -831,10 +842,6 @@ CaseConfig withCaseErrors(const std::string& file, Read read) {
     return read();
   } catch (const CaseError&) {
     throw;
-  } catch (const YAML::ParserException& e) {
-    throw CaseError(file, markLine(e.mark), "", "YAML syntax error: " + e.msg);
-  } catch (const YAML::Exception& e) {
-    throw CaseError(file, markLine(e.mark), "", "invalid YAML: " + e.msg);
   } catch (const std::exception& e) {
     throw CaseError(file, 0, "", std::string("cannot read the case: ") + e.what());
   } catch (...) {

@@ -6,6 +6,7 @@
 #include <climits>
 #include <cmath>
 #include <cstdio>
+#include <map>
 #include <sstream>
 #include <system_error>
 
@@ -69,10 +70,9 @@ NumberStatus parseNumber(std::string_view text, double& out) {
   return NumberStatus::Ok;
 }
 
+// CaseError cuts long quoted text and escapes control characters in it.
 std::string quoted(const std::string& text) {
-  constexpr std::size_t kMaxShown = 40;
-  std::string shown = text.size() > kMaxShown ? text.substr(0, kMaxShown) + "..." : text;
-  return "'" + shown + "'";
+  return "'" + text + "'";
 }
 
 // Records where each document starts and ignores the rest.
@@ -106,16 +106,163 @@ YAML::Node loadSingleDocument(const std::string& text, const std::string& file) 
     if (starts.size() >= 2 && starts[starts.size() - 1].pos == starts[starts.size() - 2].pos) {
       const auto pos = static_cast<std::size_t>(std::max(starts.back().pos, 0));
       const std::string token = pos < text.size() ? " '" + text.substr(pos, 1) + "'" : "";
-      throw CaseError(file, lineOf(starts.back(), 0), "", "YAML syntax error: unexpected" + token);
+      const int line = lineOf(starts.back(), 1);
+      throw CaseError(file, line, keyPathAtLine(text, line),
+                      "YAML syntax error: unexpected" + token);
     }
   }
   if (documents.starts.size() > 1)
-    throw CaseError(file, lineOf(documents.starts[1], 0), "",
+    throw CaseError(file, lineOf(documents.starts[1], 1), kTopLevel,
                     "expected one YAML document, found more ('---' starts another)");
   YAML::Node root = YAML::Load(text);
   if (documents.starts.empty() || root.IsNull())
-    throw CaseError(file, 1, "", "the case file is empty");
+    throw CaseError(file, 1, kTopLevel, "the case file is empty");
   return root;
+}
+
+std::string normaliseLineEndings(const std::string& text) {
+  std::string out;
+  out.reserve(text.size());
+  for (std::size_t i = 0; i < text.size(); ++i) {
+    if (text[i] != '\r') {
+      out += text[i];
+    } else if (i + 1 >= text.size() || text[i + 1] != '\n') {
+      out += '\n';  // a lone CR (old Mac files) ends a line; in CRLF the LF does
+    }
+  }
+  return out;
+}
+
+namespace {
+
+// The indentation and key of a block-map line "  key: ..." (also "  - key: ..."); false for
+// other lines (blank, comments, list items without a key, flow-style continuations).
+bool keyOfLine(std::string_view line, std::size_t& indent, std::string& key) {
+  std::size_t i = 0;
+  for (;;) {
+    while (i < line.size() && (line[i] == ' ' || line[i] == '\t')) ++i;  // tabs: a YAML error
+    if (i + 1 < line.size() && line[i] == '-' && line[i + 1] == ' ') {
+      ++i;  // a list item: its key is indented as far as the text after "- "
+      continue;
+    }
+    break;
+  }
+  // The key is the text before the first ": " (or a final ':'), whatever its characters, so a
+  // mangled key is named as written; flow collections and comments are not keys.
+  std::size_t end = i;
+  while (end < line.size() &&
+         !(line[end] == ':' &&
+           (end + 1 == line.size() || line[end + 1] == ' ' || line[end + 1] == '\t')))
+    ++end;
+  if (end == i || end >= line.size()) return false;
+  const std::string_view text = line.substr(i, end - i);
+  if (text.find_first_of("#[]{},") != std::string_view::npos) return false;
+  indent = i;
+  key = std::string(text);
+  return true;
+}
+
+// Openers minus closers of flow collections on a line (quotes and comments are not skipped:
+// this only guides an error message).
+int flowBalance(std::string_view line) {
+  int balance = 0;
+  for (const char c : line) balance += (c == '[' || c == '{') ? 1 : (c == ']' || c == '}') ? -1 : 0;
+  return balance;
+}
+
+std::vector<std::string_view> splitLines(const std::string& text) {
+  std::vector<std::string_view> lines;
+  std::size_t start = 0;
+  while (start <= text.size()) {
+    std::size_t end = text.find('\n', start);
+    if (end == std::string::npos) end = text.size();
+    lines.push_back(std::string_view(text).substr(start, end - start));
+    start = end + 1;
+  }
+  return lines;
+}
+
+std::size_t indentOf(std::string_view line) {
+  std::size_t i = 0;
+  while (i < line.size() && (line[i] == ' ' || line[i] == '\t' || line[i] == '-')) ++i;
+  return i;
+}
+
+bool isBlankOrComment(std::string_view line) {
+  const std::size_t i = line.find_first_not_of(" \t");
+  return i == std::string_view::npos || line[i] == '#';
+}
+
+}  // namespace
+
+std::optional<int> unclosedFlowLine(const std::string& text, int line) {
+  constexpr int kMaxLinesBack = 100;
+  const std::vector<std::string_view> lines = splitLines(text);
+  const int last = std::min(line, static_cast<int>(lines.size()));
+  int balance = 0;
+  for (int i = last; i >= 1 && i > last - kMaxLinesBack; --i) {
+    balance += flowBalance(lines[static_cast<std::size_t>(i - 1)]);
+    if (balance > 0) return i;
+  }
+  return std::nullopt;
+}
+
+std::string keyPathAtLine(const std::string& text, int line) {
+  const std::vector<std::string_view> lines = splitLines(text);
+  // yaml-cpp may report the line after the last one; start from the last line with text.
+  std::size_t index = std::min(static_cast<std::size_t>(std::max(line, 1)), lines.size()) - 1;
+  while (index > 0 && isBlankOrComment(lines[index])) --index;
+  // The key on that line or the nearest one above at most as deep, then its parents: the
+  // nearest lines above with a key less deep.
+  std::size_t limit = indentOf(lines[index]) + 1;
+  std::vector<std::string> keys;
+  for (std::size_t i = index + 1; i-- > 0;) {
+    std::size_t indent = 0;
+    std::string key;
+    if (!keyOfLine(lines[i], indent, key) || indent >= limit) continue;
+    keys.push_back(key);
+    if (indent == 0) break;
+    limit = indent;
+  }
+  if (keys.empty()) return kTopLevel;
+  std::string path;
+  for (auto key = keys.rbegin(); key != keys.rend(); ++key)
+    path += (path.empty() ? "" : ".") + *key;
+  return path;
+}
+
+namespace {
+
+// Walks at most this deep and records at most this many keys, so that aliases cannot make the
+// walk long (a valid case is far smaller).
+constexpr int kMaxKeyDepth = 32;
+constexpr std::size_t kMaxKeysRecorded = 100000;
+
+void recordKeyLines(const YAML::Node& node, const std::string& path, int depth,
+                    std::map<std::string, int>& lines) {
+  if (depth > kMaxKeyDepth || lines.size() > kMaxKeysRecorded) return;
+  if (node.IsMap()) {
+    for (auto it = node.begin(); it != node.end(); ++it) {
+      if (!it->first.IsScalar()) continue;
+      const std::string child = path.empty() ? it->first.Scalar() : path + "." + it->first.Scalar();
+      lines.emplace(child, lineOf(it->first, 1));
+      recordKeyLines(it->second, child, depth + 1, lines);
+    }
+  } else if (node.IsSequence()) {
+    for (std::size_t i = 0; i < node.size(); ++i) {
+      const std::string child = path + "[" + std::to_string(i) + "]";
+      lines.emplace(child, lineOf(node[i], 1));
+      recordKeyLines(node[i], child, depth + 1, lines);
+    }
+  }
+}
+
+}  // namespace
+
+std::map<std::string, int> keyLines(const YAML::Node& root) {
+  std::map<std::string, int> lines;
+  recordKeyLines(root, "", 0, lines);
+  return lines;
 }
 
 void Value::fail(const std::string& problem) const {
@@ -149,8 +296,18 @@ std::string Range::describe() const {
 }
 
 std::string allowedSuffix(Names allowed) {
+  // Lists longer than this (the output fields and monitors) would not leave a message of one
+  // short line: their first names, and the count of the rest.
+  constexpr std::size_t kMaxListShown = 150;
   std::string list;
-  for (const auto name : allowed) list += (list.empty() ? "" : ", ") + std::string(name);
+  std::size_t shown = 0;
+  for (const auto name : allowed) {
+    if (list.size() + name.size() + 2 > kMaxListShown) break;
+    list += (list.empty() ? "" : ", ") + std::string(name);
+    ++shown;
+  }
+  if (shown < allowed.size())
+    list += ", ... and " + std::to_string(allowed.size() - shown) + " more (docs/case-format.md)";
   return " (allowed: " + list + ")";
 }
 

@@ -7,6 +7,7 @@
 #include <yaml-cpp/yaml.h>
 
 #include <cstddef>
+#include <map>
 #include <optional>
 #include <span>
 #include <string>
@@ -23,6 +24,25 @@ using Names = std::span<const std::string_view>;
 // other syntax errors. Never calls YAML::LoadAll, which loops forever, allocating, on some
 // malformed input in yaml-cpp 0.7 (e.g. a stray ',' at the top level: jbeder/yaml-cpp#1040).
 YAML::Node loadSingleDocument(const std::string& text, const std::string& file);
+
+// The key path of errors about the whole document, which has no key of its own.
+inline const std::string kTopLevel = "(top level)";
+
+// `text` with CRLF and lone CR (old Mac files) line ends turned into LF. yaml-cpp reads a lone CR
+// as part of a line, so a CR-only file would be one long comment or scalar line.
+std::string normaliseLineEndings(const std::string& text);
+
+// The dotted path of block-map keys that encloses 1-based `line` of `text` (the key on that line
+// or the nearest above, and their parents), found from the indentation alone: for errors where
+// yaml-cpp cannot parse the file and so gives no node. kTopLevel where no key encloses it.
+std::string keyPathAtLine(const std::string& text, int line);
+// The line, at or above `line`, of a '[' or '{' not closed by then: yaml-cpp reports an unclosed
+// flow collection where it gave up, often the next key, not where the collection starts.
+std::optional<int> unclosedFlowLine(const std::string& text, int line);
+
+// The 1-based line of every map key and list element below `root`, by dotted path
+// ("grid.cells", "grid.cells[1]", "initial.regions[0].type").
+std::map<std::string, int> keyLines(const YAML::Node& root);
 
 // A node together with where it sits in the file.
 struct Value {

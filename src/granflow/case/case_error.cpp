@@ -1,0 +1,98 @@
+// CaseError's message: "<file>:<line>: <key path>: <problem>", always one line of bounded length,
+// whatever the case file holds (keys and values are copied into messages).
+
+#include <algorithm>
+#include <cstddef>
+#include <cstdio>
+#include <string>
+#include <utility>
+
+#include "granflow/case/case_parser.hpp"
+
+namespace granflow {
+
+namespace {
+
+constexpr std::size_t kMaxKeyShown = 80;      // characters of a key path shown before "..."
+constexpr std::size_t kMaxQuotedShown = 40;   // of a quoted value in the problem
+constexpr std::size_t kMaxMessageBody = 260;  // key path and problem together
+
+// Control characters would split the message or hide in a terminal: C-style escapes instead.
+std::string escapeControls(const std::string& text) {
+  std::string out;
+  out.reserve(text.size());
+  for (const char c : text) {
+    const auto byte = static_cast<unsigned char>(c);
+    if (byte >= 0x20 && byte != 0x7f) {
+      out += c;
+    } else if (c == '\0') {
+      out += "\\0";
+    } else if (c == '\n') {
+      out += "\\n";
+    } else if (c == '\r') {
+      out += "\\r";
+    } else if (c == '\t') {
+      out += "\\t";
+    } else {
+      char code[8];
+      std::snprintf(code, sizeof code, "\\x%02x", byte);
+      out += code;
+    }
+  }
+  return out;
+}
+
+// The first `limit` bytes of `text`, moved back so as not to split a UTF-8 character.
+std::string prefixOf(const std::string& text, std::size_t limit) {
+  std::size_t end = std::min(limit, text.size());
+  while (end > 0 && end < text.size() && (static_cast<unsigned char>(text[end]) & 0xC0) == 0x80)
+    --end;
+  return text.substr(0, end);
+}
+
+// `text` cut to `limit` characters, with "..." and its length.
+std::string shortened(const std::string& text, std::size_t limit) {
+  if (text.size() <= limit) return text;
+  return prefixOf(text, limit) + "... (" + std::to_string(text.size()) + " characters)";
+}
+
+// Cuts every single-quoted run of the problem ('value') to kMaxQuotedShown characters, so a
+// huge value copied into a message leaves the rest of it (such as an allowed list) readable.
+std::string shortenQuoted(const std::string& problem) {
+  std::string out;
+  std::size_t pos = 0;
+  while (pos < problem.size()) {
+    const std::size_t open = problem.find('\'', pos);
+    const std::size_t close = open == std::string::npos ? open : problem.find('\'', open + 1);
+    if (close == std::string::npos) {
+      out += problem.substr(pos);
+      break;
+    }
+    out += problem.substr(pos, open + 1 - pos);
+    out += shortened(problem.substr(open + 1, close - open - 1), kMaxQuotedShown);
+    out += '\'';
+    pos = close + 1;
+  }
+  return out;
+}
+
+std::string formatCaseError(const std::string& file, int line, const std::string& key,
+                            const std::string& problem) {
+  const std::string shown_key = shortened(escapeControls(key), kMaxKeyShown);
+  std::string body = shown_key.empty() ? "" : shown_key + ": ";
+  body += shortenQuoted(escapeControls(problem));
+  // The last resort, for many long parts at once; an allowed list that fits is kept whole.
+  if (body.size() > kMaxMessageBody) body = prefixOf(body, kMaxMessageBody - 3) + "...";
+  return escapeControls(file) + ":" + std::to_string(line) + ": " + body;
+}
+
+}  // namespace
+
+CaseError::CaseError(std::string file, int line, std::string key, std::string problem)
+    : std::runtime_error(formatCaseError(file, line, key, problem)),
+      file_(std::move(file)),
+      line_(line),
+      key_(std::move(key)),
+      problem_(std::move(problem)) {}
+
+}  // namespace granflow

@@ -1,23 +1,27 @@
 // granflow command-line front end: a thin layer over the library (src/granflow/).
 //
-//   granflow run CASE.yaml [--output DIR] [--force] [--restart CHECKPOINT] [PETSc options]
+//   granflow run CASE.yaml [--output DIR] [--force] [--restart CHECKPOINT]
+//                [--accept-changed-settings] [--progress-interval S] [PETSc options]
 //   granflow check CASE.yaml
 //   granflow --help | --version
 //
 // Exit codes: 0 success, 1 run-time failure, 2 bad input (case file or command line),
-// 3 the run diverged, 128 + signal when stopped by SIGINT/SIGTERM.
+// 3 the run diverged, 128 + signal when stopped by SIGINT/SIGTERM/SIGHUP/SIGPIPE.
 
 #include <petscsys.h>
 #include <petscversion.h>
 
 #include <csignal>
 #include <cstdio>
+#include <cstdlib>
 #include <iostream>
 #include <string>
 #include <vector>
 
 #include "granflow/case/case_parser.hpp"
+#include "granflow/sim/case_check.hpp"
 #include "granflow/sim/simulation.hpp"
+#include "granflow/util/input_error.hpp"
 #include "granflow/util/petsc_error.hpp"
 #include "granflow/util/stop_signals.hpp"
 #include "granflow/version.hpp"
@@ -41,7 +45,13 @@ commands:
 options:
   --output DIR           run folder (default runs/<case name>)
   --force                empty an existing run folder first (only a granflow run folder)
-  --restart CHECKPOINT   continue from a checkpoint (.h5 in a run's checkpoints/ folder)
+  --restart CHECKPOINT   continue from a checkpoint (.h5 in a run's checkpoints/ folder), in
+                         that run's folder (the default) or in a new one (--output)
+  --accept-changed-settings
+                         with --restart: continue although the case's physics settings differ
+                         from the checkpoint's (time, output and solver_options may always
+                         change; every change is recorded in the manifest)
+  --progress-interval S  without a terminal, a progress line in run.log every S s (default 10)
   -<petsc_option> value  any PETSc option, e.g. -log_view, -ns_ksp_monitor
 
 parallel: mpirun -np N granflow run CASE.yaml
@@ -77,6 +87,16 @@ Arguments parseArguments(int argc, char** argv) {
       args.options.force = true;
     } else if (a == "--restart") {
       args.options.restart_from = value(a);
+    } else if (a == "--accept-changed-settings") {
+      args.options.accept_changed_settings = true;
+    } else if (a == "--progress-interval") {
+      const std::string text = value(a);
+      char* end = nullptr;
+      const double seconds = std::strtod(text.c_str(), &end);
+      if (end == text.c_str() || *end != '\0' || !(seconds > 0) || seconds > 1e6)
+        throw std::invalid_argument("--progress-interval " + text +
+                                    ": not a number of seconds in (0, 1e6]");
+      args.options.progress_log_interval = seconds;
     } else if (a.rfind("--", 0) == 0) {
       throw std::invalid_argument("unknown option " + a + " (see granflow --help)");
     } else if (a.size() > 1 && a[0] == '-') {
@@ -94,6 +114,8 @@ Arguments parseArguments(int argc, char** argv) {
   if (args.command != "run" && args.command != "check")
     throw std::invalid_argument("unknown command '" + args.command + "' (allowed: run, check)");
   if (args.case_file.empty()) throw std::invalid_argument(args.command + " needs a case file");
+  if (args.options.accept_changed_settings && !args.options.restart_from)
+    throw std::invalid_argument("--accept-changed-settings goes with --restart");
   if (args.command == "check" &&
       (args.options.restart_from || args.options.force || !args.options.output_folder.empty()))
     throw std::invalid_argument("check takes only a case file");
@@ -115,12 +137,15 @@ int rankZero() {
 int runCommand(const Arguments& args) {
   const granflow::CaseConfig config = granflow::loadCase(args.case_file);
   if (args.command == "check") {
-    // Building the simulation validates what only the solver knows (e.g. its output fields).
-    granflow::Simulation simulation(PETSC_COMM_WORLD, config, args.options);
+    // Everything but the grid: check allocates nothing, so a case too large is refused at once.
+    const granflow::CaseEstimate estimate = granflow::checkCase(PETSC_COMM_WORLD, config);
+    std::string memory = "memory needed about " + granflow::formatBytes(estimate.bytes);
+    if (estimate.available_bytes > 0)
+      memory += " (" + granflow::formatBytes(estimate.available_bytes) + " available here)";
     if (rankZero())
-      std::printf("%s: valid case '%s' (%s solver, %d-D, %lld cells)\n", args.case_file.c_str(),
+      std::printf("%s: valid case '%s' (%s solver, %d-D, %lld cells); %s\n", args.case_file.c_str(),
                   config.name.c_str(), config.solver.type.c_str(), config.grid.dimension,
-                  simulation.grid().totalCells());
+                  estimate.cells, memory.c_str());
     return 0;
   }
   granflow::Simulation simulation(PETSC_COMM_WORLD, config, args.options);
@@ -130,7 +155,7 @@ int runCommand(const Arguments& args) {
     case granflow::RunStatus::Diverged:
       return kExitDiverged;
     case granflow::RunStatus::Interrupted:
-      return 128 + granflow::pendingStopSignal();
+      return 128 + granflow::agreedStopSignal();
   }
   return kExitFailure;
 }
@@ -163,6 +188,9 @@ int main(int argc, char** argv) {
   try {
     code = runCommand(args);
   } catch (const granflow::CaseError& error) {
+    if (rankZero()) std::fprintf(stderr, "granflow: error: %s\n", error.what());
+    code = kExitBadInput;
+  } catch (const granflow::InputError& error) {
     if (rankZero()) std::fprintf(stderr, "granflow: error: %s\n", error.what());
     code = kExitBadInput;
   } catch (const std::exception& error) {

@@ -11,6 +11,15 @@
 #   --np     MPI ranks per run (default 1)
 #   --list   print each figure's cases and stop
 #   --check  check that every case exists and lists each profile time its figure draws; stop
+#   --run-case CASE.yaml   run (or resume) just that case into RUNS/<file name without .yaml>,
+#            through the same code as the figures' cases, and draw nothing (the tests use it)
+#
+# Stopping and resuming: Ctrl-C (SIGINT), SIGTERM or SIGHUP stops the running case cleanly
+# (granflow writes a checkpoint); the script says it was interrupted and exits 128 + the signal
+# (130, 143, 129). Run it again and each case whose folder is "interrupted" (or still "running",
+# from a harder kill, with a checkpoint) continues from its newest checkpoint in the same folder
+# (granflow run --restart CKPT --output FOLDER); a completed run is used as it is; any other
+# folder (failed, diverged, or no checkpoint) is run again from scratch with --force.
 #
 # Cost, serial on this project's 2-core machines: all figures about 25 minutes (the Rebillout
 # runs 45-90 s each, the Mangeney runs about 50 s, the saturated runs about 90 s). The experiments'
@@ -19,7 +28,7 @@
 set -euo pipefail
 here=$(cd "$(dirname "$0")/.." && pwd)
 granflow="$here/build/granflow"
-runs=runs out=figures np=1 list=0 check=0 figures=()
+runs=runs out=figures np=1 list=0 check=0 single_case='' figures=()
 while [ $# -gt 0 ]; do
   case "$1" in
     --runs) runs=$2; shift 2 ;;
@@ -27,11 +36,19 @@ while [ $# -gt 0 ]; do
     --np) np=$2; shift 2 ;;
     --list) list=1; shift ;;
     --check) check=1; shift ;;
-    -h|--help) sed -n '2,18p' "$0" | sed 's/^# \{0,1\}//'; exit 0 ;;
+    --run-case) single_case=$2; shift 2 ;;
+    -h|--help) sed -n '2,27p' "$0" | sed 's/^# \{0,1\}//'; exit 0 ;;
     -*) echo "dissertation_figures.sh: error: unknown option $1" >&2; exit 2 ;;
     *) figures+=("$1"); shift ;;
   esac
 done
+if [ -n "$single_case" ]; then
+  if [ ${#figures[@]} -gt 0 ] || [ "$list" = 1 ] || [ "$check" = 1 ]; then
+    echo "dissertation_figures.sh: error: --run-case runs one case: no FIGURE, --list or --check with it" >&2
+    exit 2
+  fi
+  [ -f "$single_case" ] || { echo "dissertation_figures.sh: error: --run-case $single_case: no such file" >&2; exit 2; }
+fi
 [ ${#figures[@]} -gt 0 ] || figures=(4.5 4.8 4.10 4.11 4.13 4.14 4.15 6.7 6.11)
 [[ "$np" =~ ^[1-9][0-9]*$ ]] || { echo "dissertation_figures.sh: error: --np $np: not a rank count" >&2; exit 2; }
 
@@ -87,28 +104,84 @@ if [ "$check" = 1 ]; then
   exit 0
 fi
 [ -x "$granflow" ] || { echo "dissertation_figures.sh: error: no $granflow (build first: ./setup.sh)" >&2; exit 1; }
-mkdir -p "$runs" "$out"
+mkdir -p "$runs"
 
-run_case() {  # runs cases/NAME.yaml into RUNS/NAME unless a completed run is there
-  local name=$1 folder="$runs/$1"
-  if [ -f "$folder/manifest.yaml" ] && grep -q '^status: "completed"' "$folder/manifest.yaml"; then
+# Ctrl-C reaches granflow from the terminal as well, but a SIGTERM sent to this script alone
+# would not: granflow runs in the background and a trap passes the signal on as SIGTERM (a
+# background job of a script ignores SIGINT until granflow installs its handler, SIGTERM never),
+# waits for granflow's checkpoint and says "interrupted" instead of "failed".
+child='' current=''
+on_signal() {  # on_signal NAME EXIT_CODE
+  trap '' INT TERM HUP  # a second Ctrl-C must not cut the checkpoint short
+  if [ -n "$child" ]; then
+    kill -TERM "$child" 2> /dev/null || true
+    wait "$child" 2> /dev/null || true
+  fi
+  echo "dissertation_figures.sh: interrupted by SIG$1${current:+ while running $current}; run the same command again to resume from its newest checkpoint" >&2
+  exit "$2"
+}
+trap 'on_signal INT 130' INT
+trap 'on_signal TERM 143' TERM
+trap 'on_signal HUP 129' HUP  # a closed terminal: granflow stops on SIGHUP the same way
+
+newest_checkpoint() {  # newest_checkpoint FOLDER: the highest-numbered checkpoints/step_*.h5, or nothing
+  # step_N is zero-padded, so the names sort in step order; only complete files have this name.
+  [ -d "$1/checkpoints" ] || return 0
+  find "$1/checkpoints" -maxdepth 1 -name 'step_*.h5' 2> /dev/null | sort | tail -n 1
+}
+
+run_case() {  # run_case NAME CASE_FILE: runs CASE_FILE into RUNS/NAME unless a completed run is there
+  local name=$1 file=$2 folder="$runs/$1" status='' checkpoint=''
+  if [ -f "$folder/manifest.yaml" ]; then
+    status=$(sed -n 's/^status: "\(.*\)"$/\1/p' "$folder/manifest.yaml")
+  fi
+  if [ "$status" = completed ]; then
     echo "dissertation_figures.sh: $name: using the completed run in $folder"
     return
   fi
-  echo "dissertation_figures.sh: $name: running into $folder"
-  local command=("$granflow" run "$here/cases/$name.yaml" --output "$folder" --force)
+  local why=${status:+ from scratch (it was \"$status\")}
+  if [ "$status" = interrupted ] || [ "$status" = running ]; then
+    checkpoint=$(newest_checkpoint "$folder")
+    why=" from scratch (it was \"$status\", no checkpoint to resume from)"
+  fi
+  local command=("$granflow" run "$file" --output "$folder")
+  if [ -n "$checkpoint" ]; then
+    echo "dissertation_figures.sh: $name: resuming the $status run in $folder from $checkpoint"
+    command+=(--restart "$checkpoint")
+  else
+    # --force only ever empties a granflow run folder (one with manifest.yaml), never other data.
+    echo "dissertation_figures.sh: $name: running into $folder$why"
+    command+=(--force)
+  fi
   [ "$np" -gt 1 ] && command=(mpirun -np "$np" "${command[@]}")
-  "${command[@]}" > "$runs/$name.out" 2>&1 || {
-    echo "dissertation_figures.sh: error: $name failed; see $runs/$name.out" >&2
+  # Appended, so that the output of an interrupted attempt stays with the one that resumed it.
+  echo "== $(date -u +%FT%TZ): ${command[*]}" >> "$runs/$name.out"
+  current=$name
+  "${command[@]}" >> "$runs/$name.out" 2>&1 &
+  child=$!
+  local code=0
+  wait "$child" || code=$?
+  child='' current=''
+  if [ "$code" -eq 130 ] || [ "$code" -eq 143 ]; then  # stopped by a signal sent to granflow itself
+    echo "dissertation_figures.sh: $name: interrupted (granflow exit $code); run again to resume it; see $runs/$name.out" >&2
+    exit "$code"
+  elif [ "$code" -ne 0 ]; then
+    echo "dissertation_figures.sh: error: $name failed (granflow exit $code); see $runs/$name.out" >&2
     exit 1
-  }
+  fi
 }
 
+if [ -n "$single_case" ]; then
+  run_case "$(basename "$single_case" .yaml)" "$single_case"
+  exit 0
+fi
+
+mkdir -p "$out"
 for figure in "${figures[@]}"; do
   IFS='|' read -r cases options title <<< "$(describe "$figure")"
   folders=()
   for name in $cases; do
-    run_case "$name"
+    run_case "$name" "$here/cases/$name.yaml"
     folders+=("$runs/$name")
   done
   # shellcheck disable=SC2086  # options holds several words on purpose

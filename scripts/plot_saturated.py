@@ -14,6 +14,9 @@ organises its figures:
 
   scripts/plot_saturated.py RUN [--xlim X0,X1]
 
+A run whose solver (manifest.yaml's `solver`, else case.yaml's solver.type) is not
+coupled_mixture is refused with a one-line error, exit status 2, and nothing is written.
+
 Reads profiles/{profile,phreatic,free_surface}_t*.csv and monitors.csv (monitors upstream_volume,
 downstream_volume, gate_discharge, water_gate_discharge, front, mixture_max_speed; those missing
 are left out) and the VTK frames (fields.pvd; velocity.png is skipped, with a message, where no
@@ -42,6 +45,27 @@ def profile_times(run):
     return sorted(times, key=float)
 
 
+def run_solver(run):
+    """The solver type of a run folder: manifest.yaml's `solver`, else case.yaml's solver.type;
+    None when neither says."""
+    path = os.path.join(run, "manifest.yaml")
+    if os.path.exists(path):
+        with open(path) as f:
+            match = re.search(r'^solver: "([^"]*)"', f.read(), re.MULTILINE)
+        if match:
+            return match.group(1)
+    path = os.path.join(run, "case.yaml")
+    if os.path.exists(path):
+        import yaml
+
+        with open(path) as f:
+            case = yaml.safe_load(f)
+        solver = case.get("solver") if isinstance(case, dict) else None
+        if isinstance(solver, dict) and solver.get("type"):
+            return str(solver["type"])
+    return None
+
+
 def panel_grid(count):
     """A figure of `count` profile-like panels in up to two columns: (fig, axes, columns)."""
     columns = min(count, 2)
@@ -66,6 +90,15 @@ def main():
     parser.add_argument("--xlim", default=None, help="x0,x1 of the profile panels")
     args = parser.parse_args()
     run = args.run.rstrip("/")
+    # Refuse anything but a coupled run before writing a file: a dry run's profiles would give
+    # three plausible-looking PNGs with no pore water in them.
+    if not os.path.isdir(run):
+        fail(f"{run}: no such run folder")
+    solver = run_solver(run)
+    if solver != "coupled_mixture":
+        what = f'its solver is "{solver}"' if solver else "it has no manifest.yaml or case.yaml naming its solver"
+        fail(f"{run}: not a coupled-mixture run ({what}; this script plots solver coupled_mixture "
+             "only, scripts/plot_run.py plots the others); nothing written")
     times = profile_times(run)
     if not times:
         fail(f"{run}: no profiles/profile_t*.csv (set output.profile_times)")

@@ -30,14 +30,20 @@ endforeach()
 add_executable(vtk_compare ${CMAKE_SOURCE_DIR}/tests/tools/vtk_compare.cpp)
 target_link_libraries(vtk_compare PRIVATE granflow_warnings)
 
-foreach(scenario help_version check run_outputs parallel_identical restart sigterm divergence example
-                 coupled_restart plot_saturated figures)
-  add_test(NAME cli_${scenario}
-           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_test.sh ${scenario} ${CMAKE_BINARY_DIR}
-                   ${CMAKE_SOURCE_DIR})
-  set_tests_properties(cli_${scenario} PROPERTIES LABELS "cli" ENVIRONMENT "${GRANFLOW_MPI_ENV}"
-                       TIMEOUT 300)
-endforeach()
+# One CTest test PREFIX_SCENARIO per scenario of the end-to-end script PREFIX_test.sh (label
+# "cli"); a scenario that exits 77 is reported as skipped.
+function(granflow_script_tests prefix)
+  foreach(scenario ${ARGN})
+    add_test(NAME ${prefix}_${scenario}
+             COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/${prefix}_test.sh ${scenario}
+                     ${CMAKE_BINARY_DIR} ${CMAKE_SOURCE_DIR})
+    set_tests_properties(${prefix}_${scenario} PROPERTIES LABELS "cli" ENVIRONMENT
+                         "${GRANFLOW_MPI_ENV}" TIMEOUT 300 SKIP_RETURN_CODE 77)
+  endforeach()
+endfunction()
+
+granflow_script_tests(cli help_version check run_outputs parallel_identical restart sigterm
+                      divergence example coupled_restart plot_saturated figures)
 
 add_executable(dambreak_compare ${CMAKE_SOURCE_DIR}/tests/tools/dambreak_compare.cpp)
 target_link_libraries(dambreak_compare PRIVATE granflow_warnings)
@@ -158,3 +164,13 @@ add_test(NAME validation_bagnold_incline_64
                  --cells 8,16,32,64 --check 3.4e-3 1.8 1e-5)
 set_tests_properties(validation_bagnold_incline_64 PROPERTIES LABELS "validation;long" ENVIRONMENT
                      "${GRANFLOW_MPI_ENV}" TIMEOUT 1200)
+
+# The helper scripts and tools (issue 19): dissertation_figures.sh interrupted and resumed, the
+# plot scripts' refusals and left-out panels, dambreak_compare's --n2 (seconds each, 15 s at most).
+granflow_script_tests(scripts figures_interrupt_resume figures_rerun_choice plot_run_no_front
+                      plot_saturated_dry dambreak_compare)
+
+# Run folders, checkpoints, signals and errors through the program (issue 19: items 1-16).
+# disk_full mounts a small tmpfs (root in a container that allows it; else skipped, code 77).
+granflow_script_tests(reliability checkpoint_identity restart_folders folder_lock large_end_time
+                      hangup_pipe stop_in_substeps mpirun_signals disk_full input_errors)

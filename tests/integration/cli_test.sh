@@ -2,27 +2,8 @@
 # End-to-end tests of the granflow program, one scenario per CTest test:
 #   cli_test.sh SCENARIO BUILD_DIR SOURCE_DIR
 # Each scenario works in its own scratch folder and exits non-zero with a message on failure.
-set -euo pipefail
-scenario=$1
-build=$(cd "$2" && pwd)
-source_dir=$(cd "$3" && pwd)
-granflow="$build/granflow"
+source "$(dirname "$0")/../support/cli_harness.sh" "$@"
 compare="$build/tests/integration/vtk_compare"
-cases="$source_dir/tests/data/cases"
-mpirun_cmd=(mpirun --oversubscribe -np)
-work=$(mktemp -d "${TMPDIR:-/tmp}/granflow-$scenario.XXXXXX")
-trap 'rm -rf "$work"' EXIT
-cd "$work"
-
-fail() { echo "FAIL ($scenario): $*" >&2; exit 1; }
-expect_code() {  # expect_code CODE command...
-  local want=$1; shift
-  set +e; "$@" >out.txt 2>err.txt; local got=$?; set -e
-  [ "$got" -eq "$want" ] || { cat out.txt err.txt >&2; fail "'$*' exited $got, expected $want"; }
-}
-expect_text() {  # expect_text FILE TEXT
-  grep -qF -- "$2" "$1" || { cat "$1" >&2; fail "'$2' not found in $1"; }
-}
 
 case "$scenario" in
 help_version)
@@ -63,11 +44,11 @@ run_outputs)
     "$run/monitors.csv" || fail "volume not conserved"
   # An existing run folder is never overwritten without --force ...
   before=$(stat -c %Y "$run/manifest.yaml")
-  expect_code 1 "$granflow" run "$cases/vortex_small.yaml"; expect_text err.txt "already exists"
+  expect_code 2 "$granflow" run "$cases/vortex_small.yaml"; expect_text err.txt "already exists"
   [ "$(stat -c %Y "$run/manifest.yaml")" = "$before" ] || fail "existing run was touched"
   # ... and --force never empties a folder that is not a run folder.
   mkdir -p precious && echo data > precious/thesis.txt
-  expect_code 1 "$granflow" run "$cases/vortex_small.yaml" --output precious --force
+  expect_code 2 "$granflow" run "$cases/vortex_small.yaml" --output precious --force
   expect_text err.txt "not a granflow run folder"; [ -f precious/thesis.txt ] || fail "deleted user data"
   expect_code 0 "$granflow" run "$cases/vortex_small.yaml" --force
   ;;
@@ -97,7 +78,7 @@ restart)
   expect_code 0 "$granflow" run "$cases/vortex_small.yaml" --output again --restart "$checkpoint"
   [ "$(wc -l < again/monitors.csv)" -eq "$(wc -l < full/monitors.csv)" ] || fail "monitor rows lost or doubled"
   diff <(cut -d, -f1-4 full/monitors.csv) <(cut -d, -f1-4 again/monitors.csv) || fail "monitors differ"
-  expect_code 1 "$granflow" run "$cases/vortex_small.yaml" --output x --restart nothere.h5
+  expect_code 2 "$granflow" run "$cases/vortex_small.yaml" --output x --restart nothere.h5
   expect_text err.txt "nothere.h5"
   ;;
 sigterm)

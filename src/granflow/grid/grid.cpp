@@ -1,4 +1,5 @@
 #include "granflow/grid/grid.hpp"
+#include <algorithm>
 
 #include <stdexcept>
 #include <vector>
@@ -42,6 +43,7 @@ Grid::Grid(MPI_Comm comm, const GridSpec& spec) : spec_(spec), comm_(comm) {
 
   const int dim = spec_.dimension;
   const PetscInt width = spec_.ghost_width;
+  if (ranks_ > 1) checkDecomposition();
   DM cell = nullptr;
   if (dim == 2) {
     GF_PETSC(DMDACreate2d(comm_, boundaryType(spec_.periodic[0]), boundaryType(spec_.periodic[1]),
@@ -90,6 +92,47 @@ Grid::Grid(MPI_Comm comm, const GridSpec& spec) : spec_(spec), comm_(comm) {
     dms_[1 + a] = face;
   }
   for (int s = 0; s < 1 + dim; ++s) readBoxes(dms_[s], owned_[s], ghosted_[s]);
+}
+
+// PETSc checks each rank's block against the ghost width on that rank alone, so a grid split
+// too finely fails on some ranks while the others wait in a collective call for ever. The
+// split does not depend on the ghost width: a probe without ghosts shows it to every rank.
+void Grid::checkDecomposition() const {
+  const int dim = spec_.dimension;
+  DM probe = nullptr;
+  if (dim == 2)
+    GF_PETSC(DMDACreate2d(comm_, boundaryType(spec_.periodic[0]), boundaryType(spec_.periodic[1]),
+                          DMDA_STENCIL_STAR, spec_.cells[0], spec_.cells[1], PETSC_DECIDE,
+                          PETSC_DECIDE, 1, 0, nullptr, nullptr, &probe));
+  else
+    GF_PETSC(DMDACreate3d(comm_, boundaryType(spec_.periodic[0]), boundaryType(spec_.periodic[1]),
+                          boundaryType(spec_.periodic[2]), DMDA_STENCIL_STAR, spec_.cells[0],
+                          spec_.cells[1], spec_.cells[2], PETSC_DECIDE, PETSC_DECIDE, PETSC_DECIDE,
+                          1, 0, nullptr, nullptr, nullptr, &probe));
+  std::string problem;
+  try {
+    GF_PETSC(DMSetUp(probe));
+    PetscInt procs[3] = {1, 1, 1};
+    GF_PETSC(DMDAGetInfo(probe, nullptr, nullptr, nullptr, nullptr, &procs[0], &procs[1], &procs[2],
+                         nullptr, nullptr, nullptr, nullptr, nullptr, nullptr));
+    const PetscInt* ranges[3] = {nullptr, nullptr, nullptr};
+    GF_PETSC(DMDAGetOwnershipRanges(probe, &ranges[0], &ranges[1], &ranges[2]));
+    for (int a = 0; a < dim && problem.empty(); ++a) {
+      if (procs[a] == 1 && !spec_.periodic[a]) continue;
+      const PetscInt thinnest = *std::min_element(ranges[a], ranges[a] + procs[a]);
+      if (thinnest < spec_.ghost_width)
+        problem = std::to_string(ranks_) + " ranks split the grid into " +
+                  std::to_string(procs[a]) + " blocks along axis " + std::to_string(a) + ", some " +
+                  std::to_string(thinnest) +
+                  " cell(s) wide, fewer than the ghost "
+                  "width (" +
+                  std::to_string(spec_.ghost_width) + "): run on fewer ranks";
+    }
+  } catch (const PetscFailure& failure) {  // "partition too fine": said on every rank
+    problem = std::to_string(ranks_) + " ranks are too many for this grid (" + failure.what() + ")";
+  }
+  DMDestroy(&probe);
+  if (!problem.empty()) throw std::invalid_argument(problem);
 }
 
 Grid::~Grid() {

@@ -41,6 +41,8 @@ struct Location {
 
 class Grid {
  public:
+  // Throws std::invalid_argument (on every rank) for a grid split by the ranks into blocks
+  // thinner than the ghost width.
   Grid(MPI_Comm comm, const GridSpec& spec);
   ~Grid();
   Grid(const Grid&) = delete;
@@ -83,6 +85,7 @@ class Grid {
 
  private:
   static int slot(Location where) { return where.face ? 1 + where.axis : 0; }
+  void checkDecomposition() const;
 
   GridSpec spec_;
   MPI_Comm comm_;

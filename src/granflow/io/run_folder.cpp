@@ -1,13 +1,21 @@
 #include "granflow/io/run_folder.hpp"
 
+#include <fcntl.h>
+#include <sys/file.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cerrno>
 #include <chrono>
 #include <cstdio>
+#include <cstring>
 #include <ctime>
 #include <iostream>
 #include <sstream>
 #include <stdexcept>
 
 #include "granflow/io/atomic_file.hpp"
+#include "granflow/util/input_error.hpp"
 
 namespace granflow {
 namespace fs = std::filesystem;
@@ -15,25 +23,41 @@ namespace fs = std::filesystem;
 namespace {
 
 // Rank 0 decides; everyone gets the same verdict (an empty string means success).
-std::string prepareOnRankZero(const fs::path& folder, bool force, bool resume) {
+std::string checkOnRankZero(const fs::path& folder, bool force, bool resume) {
   std::error_code ec;
-  if (fs::exists(folder, ec)) {
-    if (!fs::is_directory(folder)) return folder.string() + " exists and is not a folder";
-    if (resume) return "";
-    if (!force)
-      return "run folder " + folder.string() +
-             " already exists; use --force to overwrite it or --output to choose another";
-    const bool empty = fs::is_empty(folder, ec);
-    if (!empty && !fs::exists(folder / "manifest.yaml"))
-      return "refusing to empty " + folder.string() +
-             " with --force: it is not a granflow run folder (no manifest.yaml)";
-    for (const auto& entry : fs::directory_iterator(folder)) fs::remove_all(entry.path(), ec);
-    if (ec) return "cannot empty " + folder.string() + ": " + ec.message();
-    return "";
-  }
-  fs::create_directories(folder, ec);
-  if (ec) return "cannot create run folder " + folder.string() + ": " + ec.message();
+  if (!fs::exists(folder, ec)) return "";
+  if (!fs::is_directory(folder, ec)) return folder.string() + " exists and is not a folder";
+  if (resume || fs::is_empty(folder, ec)) return "";
+  if (!force)
+    return "run folder " + folder.string() +
+           " already exists; use --force to overwrite it or --output to choose another";
+  if (!fs::exists(folder / "manifest.yaml"))
+    return "refusing to empty " + folder.string() +
+           " with --force: it is not a granflow run folder (no manifest.yaml)";
   return "";
+}
+
+std::string emptyOnRankZero(const fs::path& folder) {
+  std::error_code ec;
+  for (const auto& entry : fs::directory_iterator(folder, ec))
+    if (entry.path().filename() != RunFolderLock::kFileName) fs::remove_all(entry.path(), ec);
+  if (ec) return "cannot empty " + folder.string() + ": " + ec.message();
+  return "";
+}
+
+// Rank 0's verdict, thrown as InputError on every rank if it is not empty.
+void agree(MPI_Comm comm, std::string verdict) {
+  int length = static_cast<int>(verdict.size());
+  MPI_Bcast(&length, 1, MPI_INT, 0, comm);
+  verdict.resize(static_cast<std::size_t>(length));
+  MPI_Bcast(verdict.data(), length, MPI_CHAR, 0, comm);
+  if (!verdict.empty()) throw InputError(verdict);
+}
+
+int rankOf(MPI_Comm comm) {
+  int rank = 0;
+  MPI_Comm_rank(comm, &rank);
+  return rank;
 }
 
 std::string quoted(const std::string& text) {
@@ -57,16 +81,82 @@ std::string formatNumber(double value) {
 
 }  // namespace
 
-void prepareRunFolder(MPI_Comm comm, const fs::path& folder, bool force, bool resume) {
-  int rank = 0;
-  MPI_Comm_rank(comm, &rank);
-  std::string verdict;
-  if (rank == 0) verdict = prepareOnRankZero(folder, force, resume);
-  int length = static_cast<int>(verdict.size());
+void checkRunFolder(MPI_Comm comm, const fs::path& folder, bool force, bool resume) {
+  agree(comm, rankOf(comm) == 0 ? checkOnRankZero(folder, force, resume) : "");
+}
+
+void prepareRunFolder(MPI_Comm comm, const fs::path& folder, bool force) {
+  if (force) agree(comm, rankOf(comm) == 0 ? emptyOnRankZero(folder) : "");
+}
+
+std::string readManifestValue(MPI_Comm comm, const fs::path& folder, const std::string& key) {
+  std::string value;
+  if (rankOf(comm) == 0 && fs::is_regular_file(folder / "manifest.yaml")) {
+    std::istringstream text(readFile(folder / "manifest.yaml"));
+    std::string line;
+    while (std::getline(text, line))
+      if (line.rfind(key + ": ", 0) == 0) {
+        value = line.substr(key.size() + 2);
+        if (value.size() >= 2 && value.front() == '"' && value.back() == '"')
+          value = value.substr(1, value.size() - 2);
+      }
+  }
+  int length = static_cast<int>(value.size());
   MPI_Bcast(&length, 1, MPI_INT, 0, comm);
-  verdict.resize(static_cast<std::size_t>(length));
-  MPI_Bcast(verdict.data(), length, MPI_CHAR, 0, comm);
-  if (!verdict.empty()) throw std::runtime_error(verdict);
+  value.resize(static_cast<std::size_t>(length));
+  MPI_Bcast(value.data(), length, MPI_CHAR, 0, comm);
+  return value;
+}
+
+RunFolderLock::RunFolderLock(MPI_Comm comm, const fs::path& folder)
+    : rank_(rankOf(comm)), path_(folder / kFileName) {
+  std::string verdict;
+  if (rank_ == 0) {
+    std::error_code ec;
+    fs::create_directories(folder, ec);
+    if (ec) verdict = "cannot create run folder " + folder.string() + ": " + ec.message();
+    if (verdict.empty()) {
+      descriptor_ = ::open(path_.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
+      if (descriptor_ < 0)
+        verdict = "cannot create the lock file " + path_.string() + ": " + std::strerror(errno);
+    }
+    if (verdict.empty()) {
+      std::string holder;
+      char buffer[256] = {};
+      const ssize_t got = ::pread(descriptor_, buffer, sizeof buffer - 1, 0);
+      if (got > 0) holder.assign(buffer, static_cast<std::size_t>(got));
+      while (!holder.empty() && (holder.back() == '\n' || holder.back() == ' ')) holder.pop_back();
+      if (::flock(descriptor_, LOCK_EX | LOCK_NB) != 0) {
+        ::close(descriptor_);
+        descriptor_ = -1;
+        verdict = "run folder " + folder.string() + " is in use by another run (" +
+                  (holder.empty() ? "holder unknown" : holder) +
+                  "); wait for it to end or choose another folder with --output";
+      } else {
+        stale_holder_ = holder;  // a lock file nobody holds: its run died without cleaning up
+        char host[128] = {};
+        gethostname(host, sizeof host - 1);
+        const std::string me = "pid " + std::to_string(::getpid()) + " on " + host + ", started " +
+                               isoTimestampNow() + "\n";
+        if (::ftruncate(descriptor_, 0) != 0 ||
+            ::pwrite(descriptor_, me.data(), me.size(), 0) != static_cast<ssize_t>(me.size()))
+          verdict = "cannot write the lock file " + path_.string() + ": " + std::strerror(errno);
+      }
+    }
+  }
+  agree(comm, verdict);
+  int length = static_cast<int>(stale_holder_.size());
+  MPI_Bcast(&length, 1, MPI_INT, 0, comm);
+  stale_holder_.resize(static_cast<std::size_t>(length));
+  MPI_Bcast(stale_holder_.data(), length, MPI_CHAR, 0, comm);
+}
+
+RunFolderLock::~RunFolderLock() {
+  if (descriptor_ < 0) return;
+  std::error_code ignored;
+  fs::remove(path_, ignored);  // before the unlock, so no other run's fresh lock is removed
+  ::flock(descriptor_, LOCK_UN);
+  ::close(descriptor_);
 }
 
 std::string isoTimestampNow() {
@@ -101,9 +191,60 @@ void RunLog::warn(const std::string& line) {
   if (rank_ == 0) std::cerr << "warning: " << line << std::endl;
 }
 
+void RunLog::error(const std::string& line) {
+  write("error", line);
+}
+
+void RunLog::record(const std::string& line) {
+  write("info", line);
+}
+
 MonitorTable::MonitorTable(MPI_Comm comm, fs::path path, std::vector<std::string> columns)
     : path_(std::move(path)), columns_(std::move(columns)) {
   MPI_Comm_rank(comm, &rank_);
+}
+
+void MonitorTable::open(std::ios::openmode mode) {
+  out_.open(path_, mode);
+  if (!out_) throw std::runtime_error("cannot open " + path_.string() + " for writing");
+}
+
+std::string MonitorTable::headerLine() const {
+  std::string header = "time,dt,step";
+  for (const auto& c : columns_) {
+    header += ',';
+    header += c;
+  }
+  return header + '\n';
+}
+
+void MonitorTable::start() {
+  if (rank_ != 0) return;
+  writeFileAtomically(path_, headerLine());
+  open(std::ios::app);
+}
+
+void MonitorTable::resume(double time) {
+  if (rank_ != 0) return;
+  std::string kept = headerLine();
+  if (fs::exists(path_)) {
+    const std::string text = readFile(path_);
+    std::istringstream lines(text);
+    std::string line;
+    std::getline(lines, line);  // the old header: the columns are this case's now
+    const auto commas = static_cast<long>(columns_.size()) + 2;
+    std::size_t consumed = line.size() + 1;
+    while (std::getline(lines, line)) {
+      consumed += line.size() + 1;
+      // A row cut short by a crash has fewer fields or no newline: it is dropped.
+      if (consumed > text.size() || std::count(line.begin(), line.end(), ',') != commas) continue;
+      char* end = nullptr;
+      const double t = std::strtod(line.c_str(), &end);
+      if (end != line.c_str() && t <= time) kept += line + '\n';
+    }
+  }
+  writeFileAtomically(path_, kept);
+  open(std::ios::app);
 }
 
 void MonitorTable::add(double time, double dt, long long step, const std::vector<double>& values) {
@@ -117,30 +258,12 @@ void MonitorTable::add(double time, double dt, long long step, const std::vector
     row += ',';  // appended piecewise: GCC 12 warns falsely on "," + std::string
     row += formatNumber(v);
   }
-  rows_.push_back(std::move(row));
-}
-
-void MonitorTable::flush() const {
-  if (rank_ != 0) return;
-  std::string text = "time,dt,step";
-  for (const auto& c : columns_) {
-    text += ',';
-    text += c;
-  }
-  text += '\n';
-  for (const auto& row : rows_) text += row + '\n';
-  writeFileAtomically(path_, text);
-}
-
-void MonitorTable::resume(double time) {
-  rows_.clear();
-  if (rank_ != 0 || !fs::exists(path_)) return;
-  std::istringstream text(readFile(path_));
-  std::string line;
-  std::getline(text, line);  // header
-  while (std::getline(text, line)) {
-    if (line.empty()) continue;
-    if (std::stod(line.substr(0, line.find(','))) <= time) rows_.push_back(line);
+  row += '\n';
+  out_ << row << std::flush;
+  if (!out_) {
+    const std::string cause = describeWriteFailure(path_, errno);
+    throw std::runtime_error("cannot append to " + path_.string() + ": " +
+                             (cause.empty() ? "write error" : cause));
   }
 }
 

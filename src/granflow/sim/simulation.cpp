@@ -1,20 +1,25 @@
 #include "granflow/sim/simulation.hpp"
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <limits>
+#include <random>
 #include <sstream>
 
+#include "granflow/case/case_digest.hpp"
 #include "granflow/case/case_parser.hpp"
 #include "granflow/io/atomic_file.hpp"
 #include "granflow/io/checkpoint.hpp"
 #include "granflow/io/run_folder.hpp"
 #include "granflow/io/vtk_writer.hpp"
+#include "granflow/sim/case_check.hpp"
 #include "granflow/sim/diagnostics.hpp"
 #include "granflow/sim/porous_surfaces.hpp"
 #include "granflow/sim/progress_line.hpp"
 #include "granflow/sim/regions.hpp"
+#include "granflow/sim/time_schedule.hpp"
 #include "granflow/util/petsc_error.hpp"
 #include "granflow/util/petsc_options.hpp"
 #include "granflow/util/stop_signals.hpp"
@@ -25,12 +30,14 @@ namespace fs = std::filesystem;
 
 struct Simulation::Outputs {
   Outputs(const Grid& grid, const fs::path& folder, const std::vector<std::string>& columns,
-          bool echo, bool progress, double start, double end)
-      : log(grid.comm(), folder / "run.log", echo),
+          const RunOptions& options, double start, double end)
+      : log(grid.comm(), folder / "run.log", options.echo_log),
         frames(grid, folder),
         monitors(grid.comm(), folder / "monitors.csv", columns),
         manifest(grid.comm(), folder / "manifest.yaml"),
-        progress_line(progress && grid.rank() == 0, start, end) {}
+        progress_line(
+            options.progress && grid.rank() == 0, start, end,
+            [this](const std::string& line) { log.record(line); }, options.progress_log_interval) {}
   RunLog log;
   VtkSeriesWriter frames;
   MonitorTable monitors;
@@ -119,25 +126,83 @@ CellArray cellVector(const FieldSet& fields, const std::string& name) {
   return array;
 }
 
+// The grid as a checkpoint label: a checkpoint of another grid must not load.
+std::string describeGrid(const Grid& grid) {
+  std::string text = std::to_string(grid.dimension()) + "-D, cells";
+  char number[40];
+  for (int a = 0; a < grid.dimension(); ++a)
+    text += (a ? " x " : " ") + std::to_string(grid.cells(a));
+  text += ", origin";
+  for (int a = 0; a < grid.dimension(); ++a) {
+    std::snprintf(number, sizeof number, " %.17g", grid.origin(a));
+    text += number;
+  }
+  text += ", spacing";
+  for (int a = 0; a < grid.dimension(); ++a) {
+    std::snprintf(number, sizeof number, " %.17g", grid.spacing(a));
+    text += number;
+  }
+  return text;
+}
+
+// A fresh run's identity: 64 random bits from rank 0, the same on every rank.
+std::string newRunId(MPI_Comm comm) {
+  unsigned long long id = 0;
+  int rank = 0;
+  MPI_Comm_rank(comm, &rank);
+  if (rank == 0) {
+    std::random_device device;
+    id = (static_cast<unsigned long long>(device()) << 32) ^ device() ^
+         static_cast<unsigned long long>(
+             std::chrono::system_clock::now().time_since_epoch().count());
+  }
+  MPI_Bcast(&id, 1, MPI_UNSIGNED_LONG_LONG, 0, comm);
+  char text[24];
+  std::snprintf(text, sizeof text, "%016llx", id);
+  return text;
+}
+
+std::string joined(const std::vector<std::string>& names) {
+  std::string text;
+  for (const auto& name : names) text += (text.empty() ? "" : ", ") + name;
+  return text;
+}
+
+bool sameFolder(const fs::path& a, const fs::path& b) {
+  std::error_code ec;
+  return fs::equivalent(a, b, ec);
+}
+
 }  // namespace
+
+// What a validated restart brings into initialise(): the checkpoint's header and the settings
+// that differ from those it was written with.
+struct Simulation::Restart {
+  fs::path checkpoint;
+  CheckpointHeader header;
+  std::vector<std::string> changed_sections;
+  bool own_folder = false;  // continues the folder (or a copy of it) the checkpoint belongs to
+};
 
 Simulation::Simulation(MPI_Comm comm, CaseConfig config, RunOptions options)
     : config_(std::move(config)), options_(std::move(options)), comm_(comm) {
   folder_ =
       options_.output_folder.empty() ? fs::path("runs") / config_.name : options_.output_folder;
-  applyCaseSolverOptions(config_.solver_options);
-  grid_ = std::make_unique<Grid>(comm_, gridSpecOf(config_));
+  const CaseEstimate estimate = checkCase(comm_, config_);  // before anything is allocated
+  try {
+    grid_ = std::make_unique<Grid>(comm_, gridSpecOf(config_));
+  } catch (const std::invalid_argument& error) {  // too many ranks for the cells
+    throw CaseError(config_.source_path, config_.lineOf("grid.cells"), "grid.cells", error.what());
+  } catch (const PetscFailure& failure) {  // PETSc's own words, with the key and the likely cause
+    throw CaseError(
+        config_.source_path, config_.lineOf("grid.cells"), "grid.cells",
+        std::string(failure.code() == PETSC_ERR_MEM
+                        ? "out of memory (the run needs about " + formatBytes(estimate.bytes) + ")"
+                        : "PETSc cannot lay out this grid") +
+            ": " + std::string(failure.what()).substr(0, 100));
+  }
   fields_ = std::make_unique<FieldSet>(*grid_);
   solver_ = makeSolver(config_, *fields_);
-  const auto available = solver_->outputFields();
-  for (const std::string& name : config_.output.fields)
-    if (std::find(available.begin(), available.end(), name) == available.end()) {
-      std::string allowed;
-      for (const auto& a : available) allowed += (allowed.empty() ? "" : ", ") + a;
-      throw CaseError(config_.source_path, 0, "output.fields",
-                      "field '" + name + "' is not produced by solver '" + config_.solver.type +
-                          "' (allowed: " + allowed + ")");
-    }
   solver_->attach(pipeline_);
   PetscInt inject = -1;
   PetscBool set = PETSC_FALSE;
@@ -147,6 +212,10 @@ Simulation::Simulation(MPI_Comm comm, CaseConfig config, RunOptions options)
 
 Simulation::~Simulation() = default;
 
+double Simulation::eps() const {
+  return timeTolerance(config_.time.end, config_.time.max_dt);
+}
+
 std::vector<std::string> Simulation::monitorColumns() const {
   return config_.output.monitors;
 }
@@ -154,12 +223,25 @@ std::vector<std::string> Simulation::monitorColumns() const {
 void Simulation::initialise() {
   if (initialised_) throw std::logic_error("Simulation::initialise called twice");
   wall_start_ = MPI_Wtime();
-  const bool resume = options_.restart_from.has_value();
-  prepareRunFolder(comm_, folder_, options_.force, resume);
+  const fs::path case_file =
+      !options_.case_file.empty() ? options_.case_file : fs::path(config_.source_path);
+  std::error_code ec;
+  if (fs::is_regular_file(case_file, ec)) case_text_ = readFile(case_file);
+  for (const std::string& name : solver_->stateFields())
+    rollback_.push_back(std::make_unique<Field>(*grid_, fields_->get(name).location(), name));
+
+  // Everything that can refuse the run is checked before the folder is touched.
+  std::optional<Restart> restart;
+  if (options_.restart_from) restart = validateRestart(*options_.restart_from);
+  checkRunFolder(comm_, folder_, options_.force, restart.has_value());
+  lock_ = std::make_unique<RunFolderLock>(comm_, folder_);
+  prepareRunFolder(comm_, folder_, options_.force);
+
   if (grid_->rank() == 0 && !options_.case_file.empty())
     writeFileAtomically(folder_ / "case.yaml", readFile(options_.case_file));
-  outputs_ = std::make_unique<Outputs>(*grid_, folder_, monitorColumns(), options_.echo_log,
-                                       options_.progress, 0.0, config_.time.end);
+  outputs_ =
+      std::make_unique<Outputs>(*grid_, folder_, monitorColumns(), options_, 0.0, config_.time.end);
+  run_id_ = restart && restart->own_folder ? restart->header.labels.at("run_id") : newRunId(comm_);
   Manifest& manifest = outputs_->manifest;
   manifest.set("granflow_version", std::string(kVersion));
   manifest.set("git_commit", std::string(kGitCommit));
@@ -170,6 +252,7 @@ void Simulation::initialise() {
   manifest.set("command_line", options_.command_line);
   manifest.set("ranks", static_cast<long long>(grid_->ranks()));
   manifest.set("solver", config_.solver.type);
+  manifest.set("run_id", run_id_);
   manifest.set("petsc_options", allPetscOptions());
   manifest.set("started", isoTimestampNow());
   manifest.set("status", std::string("running"));
@@ -180,18 +263,19 @@ void Simulation::initialise() {
          << grid_->totalCells() << " cells, " << grid_->ranks() << " rank(s), solver "
          << config_.solver.type << ", output " << folder_.string();
   outputs_->log.info(header.str());
+  if (!lock_->staleHolder().empty())
+    outputs_->log.warn("found the lock of a run that did not end cleanly (" + lock_->staleHolder() +
+                       "): its last outputs may be incomplete");
   for (const std::string& line : pipeline_.describe()) outputs_->log.info("  stage " + line);
 
-  for (const std::string& name : solver_->stateFields())
-    rollback_.push_back(std::make_unique<Field>(*grid_, fields_->get(name).location(), name));
-
-  if (resume) {
-    restartFrom(*options_.restart_from);
+  if (restart) {
+    resumeOutputs(*restart);
   } else {
     setInitialState();
     solver_->prepare(time_);
     next_monitor_time_ = 0.0;
     next_profile_ = 0;
+    outputs_->monitors.start();
     writeDueOutputs();
   }
   initialised_ = true;
@@ -202,12 +286,78 @@ void Simulation::setInitialState() {
   fillInitialFraction(fields_->get("gamma"), config_.regions, config_.physics.heavy_material);
 }
 
-void Simulation::restartFrom(const fs::path& checkpoint) {
-  std::vector<Field*> state;
-  for (const std::string& name : solver_->stateFields()) state.push_back(&fields_->get(name));
+std::map<std::string, std::string> Simulation::checkpointLabels() const {
+  std::map<std::string, std::string> labels{{"grid", describeGrid(*grid_)},
+                                            {"solver", config_.solver.type},
+                                            {"run_id", run_id_},
+                                            {"case_name", config_.name}};
+  if (!case_text_.empty())
+    labels["settings"] = encodeDigests(caseSectionDigests(case_text_, config_.source_path));
+  return labels;
+}
+
+Simulation::Restart Simulation::validateRestart(const fs::path& checkpoint) {
+  Restart restart;
+  restart.checkpoint = checkpoint;
   std::vector<std::string> scalars;
   for (const auto& entry : solver_->checkpointScalars()) scalars.push_back(entry.first);
-  const CheckpointHeader header = readCheckpoint(checkpoint, state, scalars);
+  restart.header = readCheckpointHeader(checkpoint, comm_, scalars);
+  const CheckpointHeader& header = restart.header;
+  const std::string where = checkpoint.string() + ": ";
+  const auto label = [&](const std::string& key) {
+    const auto found = header.labels.find(key);
+    return found == header.labels.end() ? std::string() : found->second;
+  };
+  if (label("grid").empty() || label("run_id").empty())
+    throw CheckpointError(where +
+                          "the checkpoint does not say which grid and run it belongs to (an "
+                          "earlier granflow wrote it), so it cannot be checked and is not loaded");
+  if (label("solver") != config_.solver.type)
+    throw CheckpointError(where + "the checkpoint is of solver '" + label("solver") +
+                          "', this case (solver.type) is '" + config_.solver.type + "'");
+  if (label("grid") != describeGrid(*grid_))
+    throw CheckpointError(where + "the checkpoint's grid (" + label("grid") +
+                          ") is not this case's (" + describeGrid(*grid_) + ")");
+  if (!case_text_.empty() && !label("settings").empty()) {
+    restart.changed_sections = changedSections(decodeDigests(label("settings")),
+                                               caseSectionDigests(case_text_, config_.source_path));
+    std::vector<std::string> physics;
+    for (const auto& section : restart.changed_sections)
+      if (!sectionMayChangeAtRestart(section)) physics.push_back(section);
+    if (!physics.empty() && !options_.accept_changed_settings)
+      throw CheckpointError(where + "the case's " + joined(physics) +
+                            " settings differ from those the checkpoint was written with; "
+                            "restart with the case it came from, or pass "
+                            "--accept-changed-settings to continue with the new ones");
+  }
+  if (header.time >= config_.time.end - eps())
+    throw CheckpointError(where + "the checkpoint is at t = " + formatTime(header.time) +
+                          " s, not before the case's time.end = " + formatTime(config_.time.end) +
+                          " s: nothing is left to run (raise time.end to continue)");
+
+  // The folder: a restart continues its own run folder (or a copy of it, which has the same
+  // run_id) or goes to a new one; it never writes into another run's folder.
+  const fs::path own = checkpoint.parent_path().parent_path();
+  if (options_.output_folder.empty() && fs::is_regular_file(own / "manifest.yaml")) folder_ = own;
+  std::error_code ec;
+  const bool occupied = fs::exists(folder_, ec) && !fs::is_empty(folder_, ec);
+  restart.own_folder =
+      sameFolder(folder_, own) || readManifestValue(comm_, folder_, "run_id") == label("run_id");
+  if (occupied && !restart.own_folder)
+    throw CheckpointError("run folder " + folder_.string() +
+                          " holds another run than the checkpoint's (" + own.string() +
+                          "); continue that run with --output " + own.string() +
+                          " or give a new folder");
+
+  // Last, the fields themselves: checksums and finite values.
+  std::vector<Field*> state;
+  for (const std::string& name : solver_->stateFields()) state.push_back(&fields_->get(name));
+  readCheckpointFields(checkpoint, state);
+  return restart;
+}
+
+void Simulation::resumeOutputs(const Restart& restart) {
+  const CheckpointHeader& header = restart.header;
   time_ = header.time;
   step_ = header.step;
   last_dt_ = header.dt;
@@ -215,32 +365,38 @@ void Simulation::restartFrom(const fs::path& checkpoint) {
   solver_->prepare(time_);
   outputs_->frames.resumeSeries(time_);
   outputs_->monitors.resume(time_);
+  outputs_->progress_line.restartAt(time_);
   const double interval = config_.output.monitor_interval;
   next_monitor_time_ = interval > 0 ? nextEventAfter(time_, interval) : time_;
-  const double eps = 1e-10 * config_.time.end;
   next_profile_ = 0;
   while (next_profile_ < config_.output.profile_times.size() &&
-         config_.output.profile_times[next_profile_] <= time_ + eps)
+         config_.output.profile_times[next_profile_] <= time_ + eps())
     ++next_profile_;
-  outputs_->manifest.set("restarted_from", fs::absolute(checkpoint).string());
-  outputs_->manifest.write();
-  outputs_->log.info("restarted from " + checkpoint.string() + " at t = " + formatTime(time_) +
-                     " s, step " + std::to_string(step_));
+  Manifest& manifest = outputs_->manifest;
+  manifest.set("restarted_from", fs::absolute(restart.checkpoint).string());
+  if (!restart.own_folder) manifest.set("continues_run_id", header.labels.at("run_id"));
+  if (!restart.changed_sections.empty()) {
+    manifest.set("restart_changed_settings", joined(restart.changed_sections));
+    outputs_->log.info("settings changed since the checkpoint: " +
+                       joined(restart.changed_sections));
+  }
+  manifest.write();
+  outputs_->log.info("restarted from " + restart.checkpoint.string() +
+                     " at t = " + formatTime(time_) + " s, step " + std::to_string(step_));
 }
 
 bool Simulation::finished() const {
-  return time_ >= config_.time.end - 1e-10 * config_.time.end;
+  return time_ >= config_.time.end - eps();
 }
 
 bool Simulation::isEventTime(double at_time, double interval) const {
   if (interval <= 0) return false;
   const double k = std::round(at_time / interval);
-  return std::abs(at_time - k * interval) <= 1e-10 * config_.time.end;
+  return std::abs(at_time - k * interval) <= eps();
 }
 
 double Simulation::nextEventAfter(double at_time, double interval) const {
-  const double eps = 1e-10 * config_.time.end;
-  return (std::floor((at_time + eps) / interval) + 1.0) * interval;
+  return (std::floor((at_time + eps()) / interval) + 1.0) * interval;
 }
 
 int Simulation::frameIndex(double at_time) const {
@@ -262,8 +418,7 @@ double Simulation::chooseDt() const {
   if (next_profile_ < config_.output.profile_times.size())
     targets.push_back(config_.output.profile_times[next_profile_]);
   const double target = *std::min_element(targets.begin(), targets.end());
-  if (time_ + dt >= target - 1e-10 * config_.time.end) dt = target - time_;
-  return dt;
+  return stepTowards(time_, target, dt);
 }
 
 void Simulation::saveRollbackState() {
@@ -285,11 +440,19 @@ void Simulation::step() {
   if (!initialised_) throw std::logic_error("Simulation::step before initialise");
   if (finished()) return;
   const double dt = chooseDt();
+  if (!(time_ + dt > time_))
+    throw std::runtime_error("the time step " + formatTime(dt) +
+                             " s no longer advances t = " + formatTime(time_) +
+                             " s in double precision: time.end = " + formatTime(config_.time.end) +
+                             " s is too long for steps this short");
   saveRollbackState();
   const StepContext context{time_, dt, step_ + 1};
   try {
     pipeline_.run(context);
   } catch (const DivergenceError&) {
+    rollback();
+    throw;
+  } catch (const StopRequested&) {  // a stop signal seen inside the step: back to its start
     rollback();
     throw;
   }
@@ -315,21 +478,18 @@ void Simulation::step() {
 void Simulation::writeDueOutputs() {
   const bool at_end = finished();
   const double monitor_interval = config_.output.monitor_interval;
-  if (monitor_interval <= 0 || time_ >= next_monitor_time_ - 1e-10 * config_.time.end || at_end) {
+  if (monitor_interval <= 0 || time_ >= next_monitor_time_ - eps() || at_end) {
     recordMonitors();
     if (monitor_interval > 0) next_monitor_time_ = nextEventAfter(time_, monitor_interval);
   }
-  const double eps = 1e-10 * config_.time.end;
   while (next_profile_ < config_.output.profile_times.size() &&
-         config_.output.profile_times[next_profile_] <= time_ + eps) {
+         config_.output.profile_times[next_profile_] <= time_ + eps()) {
     writeProfile(config_.output.profile_times[next_profile_]);
     ++next_profile_;
   }
   if (step_ == 0 || isEventTime(time_, config_.output.field_interval) || at_end) writeFrameNow();
-  if (isEventTime(time_, config_.output.checkpoint_interval) && step_ > 0 && !at_end) {
+  if (isEventTime(time_, config_.output.checkpoint_interval) && step_ > 0 && !at_end)
     writeCheckpointNow();
-    outputs_->monitors.flush();
-  }
 }
 
 void Simulation::recordMonitors() {
@@ -404,9 +564,12 @@ fs::path Simulation::writeCheckpointNow() {
   const fs::path path = folder_ / "checkpoints" / name;
   std::vector<const Field*> state;
   for (const std::string& field : solver_->stateFields()) state.push_back(&fields_->get(field));
-  writeCheckpoint(path, CheckpointHeader{time_, step_, last_dt_, solver_->checkpointScalars()},
-                  state);
+  writeCheckpoint(
+      path,
+      CheckpointHeader{time_, step_, last_dt_, solver_->checkpointScalars(), checkpointLabels()},
+      state);
   last_checkpoint_ = path;
+  last_checkpoint_step_ = step_;
   outputs_->log.info("checkpoint " + path.string() + " (t = " + formatTime(time_) + " s)");
   outputs_->manifest.set("last_checkpoint", path.string());
   outputs_->manifest.write();
@@ -426,40 +589,64 @@ void Simulation::pruneCheckpoints() {
   for (std::size_t i = 0; i + keep < existing.size(); ++i) fs::remove(existing[i]);
 }
 
+void Simulation::recordFailure(const std::string& status, const std::string& message) {
+  outputs_->manifest.set("status", status);
+  outputs_->manifest.set("error", message);
+  outputs_->manifest.set("steps", step_);
+  outputs_->manifest.set("simulated_time_s", time_);
+  outputs_->manifest.set("wall_time_s", MPI_Wtime() - wall_start_);
+  outputs_->manifest.set("finished", isoTimestampNow());
+  try {
+    outputs_->manifest.write();
+  } catch (const std::exception& error) {  // a full disk: the log line may still get through
+    outputs_->log.error(std::string("cannot record the failure in the manifest: ") + error.what());
+  }
+}
+
 RunStatus Simulation::run() {
   if (!initialised_) initialise();
   installStopSignalHandlers();
   try {
-    while (!finished()) {
-      int signal_number = pendingStopSignal(), any_signal = 0;
-      MPI_Allreduce(&signal_number, &any_signal, 1, MPI_INT, MPI_MAX, comm_);
-      if (any_signal) {
-        outputs_->progress_line.finish();
-        outputs_->log.warn("stopped by signal " + std::to_string(any_signal) +
-                           " at t = " + formatTime(time_) + " s, step " + std::to_string(step_));
-        writeCheckpointNow();
-        outputs_->monitors.flush();
-        outputs_->manifest.set("status", std::string("interrupted"));
-        outputs_->manifest.set("wall_time_s", MPI_Wtime() - wall_start_);
-        outputs_->manifest.write();
-        return RunStatus::Interrupted;
+    try {
+      while (!finished()) {
+        if (stopRequested(comm_)) throw StopRequested();
+        step();
       }
-      step();
+    } catch (const StopRequested&) {
+      // A stop inside a step (sub-steps, nonlinear loops) has rolled the state back already.
+      const int signal_number = agreedStopSignal();
+      outputs_->progress_line.finish();
+      outputs_->log.warn("stopped by signal " + std::to_string(signal_number) + " (" +
+                         signalName(signal_number) + ") at t = " + formatTime(time_) + " s, step " +
+                         std::to_string(step_));
+      if (last_checkpoint_step_ != step_) writeCheckpointNow();  // else it is on disk already
+      outputs_->manifest.set("status", std::string("interrupted"));
+      outputs_->manifest.set("stop_signal", static_cast<long long>(signal_number));
+      outputs_->manifest.set("steps", step_);
+      outputs_->manifest.set("simulated_time_s", time_);
+      outputs_->manifest.set("wall_time_s", MPI_Wtime() - wall_start_);
+      outputs_->manifest.write();
+      return RunStatus::Interrupted;
+    } catch (const DivergenceError& error) {
+      outputs_->progress_line.finish();
+      outputs_->log.warn(std::string("run diverged: ") + error.what());
+      const fs::path good = writeCheckpointNow();
+      outputs_->log.warn("last good state (t = " + formatTime(time_) + " s, step " +
+                         std::to_string(step_) + ") kept in " + good.string());
+      recordFailure("diverged", error.what());
+      return RunStatus::Diverged;
     }
-  } catch (const DivergenceError& error) {
+    finish();
+  } catch (const std::exception& error) {
+    // Any other failure (a full disk, a solver error): said in the log and the manifest, and
+    // the last good checkpoint, if any, is named there.
     outputs_->progress_line.finish();
-    outputs_->log.warn(std::string("run diverged: ") + error.what());
-    const fs::path good = writeCheckpointNow();
-    outputs_->log.warn("last good state (t = " + formatTime(time_) + " s, step " +
-                       std::to_string(step_) + ") kept in " + good.string());
-    outputs_->monitors.flush();
-    outputs_->manifest.set("status", std::string("diverged"));
-    outputs_->manifest.set("error", std::string(error.what()));
-    outputs_->manifest.set("wall_time_s", MPI_Wtime() - wall_start_);
-    outputs_->manifest.write();
-    return RunStatus::Diverged;
+    outputs_->log.error(error.what());
+    if (!last_checkpoint_.empty())
+      outputs_->log.error("the last good checkpoint is " + last_checkpoint_.string());
+    recordFailure("failed", error.what());
+    throw;
   }
-  finish();
   return RunStatus::Completed;
 }
 
@@ -467,7 +654,6 @@ void Simulation::finish() {
   if (!initialised_) throw std::logic_error("Simulation::finish before initialise");
   outputs_->progress_line.finish();
   writeCheckpointNow();
-  outputs_->monitors.flush();
   const double wall = MPI_Wtime() - wall_start_;
   Manifest& manifest = outputs_->manifest;
   manifest.set("status", std::string(finished() ? "completed" : "stopped"));

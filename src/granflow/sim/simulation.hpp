@@ -6,13 +6,21 @@
 //   sim.initialise();                       // run folder, initial state, first outputs
 //   while (!sim.finished()) { sim.step(); /* read or change sim.fields() */ }
 //   sim.finish();                           // final frame, checkpoint, manifest
-// and `granflow run` calls run(), which adds checkpoints on SIGINT/SIGTERM and divergence checks.
+// and `granflow run` calls run(), which adds checkpoints on stop signals and divergence checks.
+//
+// A restart is validated whole before the run folder is touched: the checkpoint must be intact
+// (checksums, finite values), of this grid, solver and fields, of the same physics settings
+// (unless accept_changed_settings; changed time, output and solver options are allowed and
+// recorded in the manifest), before the case's end time, and it may continue only its own run
+// folder (or a copy of it: the same run_id in the manifest) or go to a new one. The run holds
+// an advisory lock on its folder from start to end.
 //
 // Output schedule: frames at k·field_interval (and the end), monitors every step or every
 // monitor_interval, profiles at profile_times, checkpoints at k·checkpoint_interval and the end.
 // Δt is shortened to land exactly on frame, profile, checkpoint and end times.
 
 #include <filesystem>
+#include <map>
 #include <memory>
 #include <optional>
 #include <string>
@@ -25,14 +33,18 @@
 
 namespace granflow {
 
+class RunFolderLock;
+
 struct RunOptions {
-  std::filesystem::path output_folder;                // empty: runs/<case name>
-  bool force = false;                                 // empty an existing run folder
+  std::filesystem::path output_folder;  // empty: runs/<case name>, or a restart's own folder
+  bool force = false;                   // empty an existing run folder
   std::optional<std::filesystem::path> restart_from;  // checkpoint to continue from
-  std::filesystem::path case_file;  // copied into the run folder as case.yaml, if set
-  bool echo_log = true;             // log lines also on standard output (rank 0)
-  bool progress = true;             // progress line when standard output is a terminal
-  std::string command_line;         // recorded in the manifest
+  bool accept_changed_settings = false;  // restart with other physics than the checkpoint's
+  std::filesystem::path case_file;       // copied into the run folder as case.yaml, if set
+  bool echo_log = true;                  // log lines also on standard output (rank 0)
+  bool progress = true;                  // progress line when standard output is a terminal
+  double progress_log_interval = 10;     // else a progress record in run.log this often (s)
+  std::string command_line;              // recorded in the manifest
 };
 
 enum class RunStatus { Completed, Interrupted, Diverged };
@@ -74,7 +86,12 @@ class Simulation {
   void recordMonitors();
   void writeProfile(double at_time);
   void setInitialState();
-  void restartFrom(const std::filesystem::path& checkpoint);
+  struct Restart;
+  Restart validateRestart(const std::filesystem::path& checkpoint);
+  void resumeOutputs(const Restart& restart);
+  std::map<std::string, std::string> checkpointLabels() const;
+  void recordFailure(const std::string& status, const std::string& message);
+  double eps() const;
   std::vector<std::string> monitorColumns() const;
   void pruneCheckpoints();
   void saveRollbackState();
@@ -102,8 +119,12 @@ class Simulation {
   std::size_t next_profile_ = 0;
   double wall_start_ = 0.0;
   bool initialised_ = false;
+  std::string run_id_;
+  std::string case_text_;  // the case file's text ("" when the case did not come from a file)
+  std::unique_ptr<RunFolderLock> lock_;
   long long inject_nan_step_ = -1;  // fault injection for tests: -granflow_inject_nan_step N
   std::filesystem::path last_checkpoint_;
+  long long last_checkpoint_step_ = -1;
 };
 
 // Builds the solver named by config.solver.type on `fields` (throws std::invalid_argument).

@@ -411,8 +411,8 @@ std::optional<double> CoupledMixtureSolver::monitor(const std::string& name) con
   return mixture_->monitor(name);
 }
 
-std::vector<std::string> CoupledMixtureSolver::outputFields() const {
-  std::vector<std::string> names = mixture_->outputFields();
+std::vector<std::string> CoupledMixtureSolver::outputFieldsFor(const CaseConfig& config) {
+  std::vector<std::string> names = TwoPhaseSolver::outputFieldsFor(config);  // as mixture_
   names.insert(names.end(), {"water_gamma", "pore_pressure", "effective_pressure",
                              "mixture_porosity", "mixture_permeability", "water_velocity"});
   return names;

@@ -51,7 +51,8 @@ class CoupledMixtureSolver : public Solver {
   void prepare(double time) override;
   double stableDt(double cfl) const override;
   std::vector<std::string> stateFields() const override;
-  std::vector<std::string> outputFields() const override;
+  std::vector<std::string> outputFields() const override { return outputFieldsFor(config_); }
+  static std::vector<std::string> outputFieldsFor(const CaseConfig& config);
   std::optional<double> monitor(const std::string& name) const override;
   // The mixture's counters, and the water's with the prefix water_.
   std::map<std::string, long long> runCounters() const override;

@@ -31,7 +31,8 @@ class KinematicVofSolver : public Solver {
   void prepare(double time) override;
   double stableDt(double cfl) const override;
   std::vector<std::string> stateFields() const override { return {"gamma"}; }
-  std::vector<std::string> outputFields() const override {
+  std::vector<std::string> outputFields() const override { return outputFieldsFor(config_); }
+  static std::vector<std::string> outputFieldsFor(const CaseConfig&) {
     return {"gamma", "velocity", "density", "viscosity"};
   }
   std::optional<double> monitor(const std::string& name) const override;

@@ -9,6 +9,7 @@
 #include "granflow/io/atomic_file.hpp"
 #include "granflow/util/divergence_error.hpp"
 #include "granflow/util/petsc_error.hpp"
+#include "granflow/util/stop_signals.hpp"
 
 namespace granflow {
 
@@ -645,7 +646,17 @@ void RichardsSolver::advance(const StepContext& context) {
   double dt_try = std::min(dt_next_, context.dt);
   step_nonlinear_ = step_linear_ = step_substeps_ = 0;
   last_step_ = Balance{};
+  // A step may take thousands of substeps (minutes): a stop signal is looked at before each,
+  // and the counters of a step abandoned for it are put back (the driver restores the state).
+  const long long substeps_before = substeps_total_, rejected_before = rejected_total_,
+                  nonlinear_before = nonlinear_total_;
   while (t < end - 1e-12 * std::max(1.0, std::fabs(end))) {
+    if (stopRequested(grid_.comm())) {
+      substeps_total_ = substeps_before;
+      rejected_total_ = rejected_before;
+      nonlinear_total_ = nonlinear_before;
+      throw StopRequested();
+    }
     double sub = std::min(dt_try, end - t);
     if (end - t - sub < 0.25 * sub) sub = end - t;  // no sliver at the end of the step
     const long long before = step_nonlinear_;

@@ -55,7 +55,8 @@ class RichardsSolver : public Solver {
   std::vector<std::string> stateFields() const override { return {"h", "h_previous"}; }
   std::map<std::string, double> checkpointScalars() const override;
   void restoreCheckpointScalars(const std::map<std::string, double>& scalars) override;
-  std::vector<std::string> outputFields() const override {
+  std::vector<std::string> outputFields() const override { return outputFieldsFor(config_); }
+  static std::vector<std::string> outputFieldsFor(const CaseConfig&) {
     return {"h", "total_head", "theta", "saturation", "conductivity", "darcy_flux"};
   }
   std::optional<double> monitor(const std::string& name) const override;

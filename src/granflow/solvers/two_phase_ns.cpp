@@ -951,11 +951,12 @@ int TwoPhaseSolver::solveProjection(double dt, bool increment) {
   return iterations;
 }
 
-std::vector<std::string> TwoPhaseSolver::outputFields() const {
+std::vector<std::string> TwoPhaseSolver::outputFieldsFor(const CaseConfig& config) {
   std::vector<std::string> names{"gamma", "velocity", "pressure", "density", "viscosity"};
-  if (phases_.heavy_rheology)
+  if (phasePairOf(config).heavy_rheology)
     names.insert(names.end(), {"strain_rate", "inertial_number", "yield_function"});
-  if (porous_) names.insert(names.end(), {"porosity", "permeability", "porous_mask"});
+  if (!config.porous.regions.empty() || config.porous.external)  // as the constructor decides
+    names.insert(names.end(), {"porosity", "permeability", "porous_mask"});
   return names;
 }
 

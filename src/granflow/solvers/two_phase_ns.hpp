@@ -67,7 +67,9 @@ class TwoPhaseSolver : public Solver {
   void prepare(double time) override;
   double stableDt(double cfl) const override;
   std::vector<std::string> stateFields() const override;
-  std::vector<std::string> outputFields() const override;
+  std::vector<std::string> outputFields() const override { return outputFieldsFor(config_); }
+  // The same from the case alone, without building a solver (granflow check).
+  static std::vector<std::string> outputFieldsFor(const CaseConfig& config);
   std::optional<double> monitor(const std::string& name) const override;
   // viscous_multigrid_fallbacks: implicit viscous solves the structured V-cycle failed and
   // BoomerAMG redid (numerics/viscous_diffusion.hpp); momentum_upwind_fallbacks: face updates of

@@ -12,7 +12,7 @@ void throwPetscFailure(PetscErrorCode code, const char* expression, const char* 
   if (text) message += std::string(" (") + text + ")";
   if (specific && *specific) message += std::string(": ") + specific;
   message += std::string(" in ") + expression + " at " + file + ":" + std::to_string(line);
-  throw PetscFailure(message);
+  throw PetscFailure(message, code);
 }
 
 void usePetscExceptions() {

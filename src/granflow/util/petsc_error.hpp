@@ -11,7 +11,12 @@ namespace granflow {
 
 class PetscFailure : public std::runtime_error {
  public:
-  using std::runtime_error::runtime_error;
+  PetscFailure(const std::string& message, PetscErrorCode code)
+      : std::runtime_error(message), code_(code) {}
+  PetscErrorCode code() const { return code_; }
+
+ private:
+  PetscErrorCode code_;
 };
 
 [[noreturn]] void throwPetscFailure(PetscErrorCode code, const char* expression, const char* file,

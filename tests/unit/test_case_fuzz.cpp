@@ -179,9 +179,14 @@ TEST(CaseFuzz, MutantsParseOrThrowCaseError) {
       ++parsed;
     } catch (const CaseError& e) {
       ++rejected;
-      // Every message names the source and a line, whatever went wrong.
-      ASSERT_EQ(std::string(e.what()).rfind("fuzz.yaml:", 0), 0u) << e.what();
-      ASSERT_GE(e.line(), 0);
+      // Every message names the source, a line > 0 and a key, whatever went wrong, on one line
+      // of at most 300 characters (issue 19).
+      const std::string message = e.what();
+      ASSERT_EQ(message.rfind("fuzz.yaml:", 0), 0u) << message;
+      ASSERT_GT(e.line(), 0) << message;
+      ASSERT_FALSE(e.key().empty()) << message;
+      ASSERT_EQ(message.find_first_of(std::string("\n\r\0", 3)), std::string::npos) << message;
+      ASSERT_LE(message.size(), 300u) << message;
       // The parser's last-resort conversion of foreign exceptions means a bug (such as bad_alloc
       // from a yaml-cpp loop).
       ASSERT_EQ(e.problem().rfind("cannot read the case", 0), std::string::npos)

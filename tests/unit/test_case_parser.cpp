@@ -521,6 +521,11 @@ TEST(CaseParser, ControlCharactersAreEscapedInMessages) {
       << value.what();
   const CaseError nul = errorFor(kMinimal2d + std::string("a\0b: 1\n", 7));
   expectOneShortLine(nul);
+  // A quoted key with spaces or ": " is shown quoted, so the message still reads one way.
+  const CaseError spaced = errorFor(kMinimal2d + "\"  grid: [1]\": 1\n");
+  EXPECT_NE(std::string(spaced.what()).find("inline.yaml:7: \"  grid: [1]\": unknown key"),
+            std::string::npos)
+      << spaced.what();
 }
 
 TEST(CaseParser, LongAllowedListsAreShortened) {

@@ -13,9 +13,12 @@ namespace granflow {
 
 namespace {
 
-constexpr std::size_t kMaxKeyShown = 80;      // characters of a key path shown before "..."
-constexpr std::size_t kMaxQuotedShown = 40;   // of a quoted value in the problem
-constexpr std::size_t kMaxMessageBody = 260;  // key path and problem together
+constexpr std::size_t kMaxKeyShown = 80;     // characters of a key path shown before "..."
+constexpr std::size_t kMaxQuotedShown = 40;  // of a quoted value in the problem
+// The whole message is at most this long (so "granflow: error: " and it fit 300 characters)
+// unless the file's own name is long; key path and problem then still get kMinMessageBody.
+constexpr std::size_t kMaxMessage = 280;
+constexpr std::size_t kMinMessageBody = 160;
 
 // Control characters would split the message or hide in a terminal: C-style escapes instead.
 std::string escapeControls(const std::string& text) {
@@ -76,14 +79,30 @@ std::string shortenQuoted(const std::string& problem) {
   return out;
 }
 
+// A key with spaces at either end or a ": " inside (a quoted YAML key) is shown in double quotes,
+// so that "FILE:LINE: KEY: problem" still reads one way.
+std::string shownKey(const std::string& key) {
+  const std::string shown = shortened(escapeControls(key), kMaxKeyShown);
+  const bool plain =
+      shown.empty() || (shown.front() != ' ' && shown.back() != ' ' &&
+                        shown.find(": ") == std::string::npos && shown.front() != '"');
+  if (plain) return shown;
+  std::string out = "\"";
+  for (const char c : shown) out += c == '"' ? std::string("\\\"") : std::string(1, c);
+  return out + "\"";
+}
+
 std::string formatCaseError(const std::string& file, int line, const std::string& key,
                             const std::string& problem) {
-  const std::string shown_key = shortened(escapeControls(key), kMaxKeyShown);
+  const std::string shown_key = shownKey(key);
   std::string body = shown_key.empty() ? "" : shown_key + ": ";
   body += shortenQuoted(escapeControls(problem));
   // The last resort, for many long parts at once; an allowed list that fits is kept whole.
-  if (body.size() > kMaxMessageBody) body = prefixOf(body, kMaxMessageBody - 3) + "...";
-  return escapeControls(file) + ":" + std::to_string(line) + ": " + body;
+  const std::string where = escapeControls(file) + ":" + std::to_string(line) + ": ";
+  const std::size_t max_body =
+      std::max(kMinMessageBody, kMaxMessage - std::min(kMaxMessage, where.size()));
+  if (body.size() > max_body) body = prefixOf(body, max_body - 3) + "...";
+  return where + body;
 }
 
 }  // namespace

@@ -158,3 +158,17 @@ add_test(NAME validation_bagnold_incline_64
                  --cells 8,16,32,64 --check 3.4e-3 1.8 1e-5)
 set_tests_properties(validation_bagnold_incline_64 PROPERTIES LABELS "validation;long" ENVIRONMENT
                      "${GRANFLOW_MPI_ENV}" TIMEOUT 1200)
+
+# Fuzz test of `granflow check` through the real program (issue 19): 2000 random mutants of the
+# shipped cases, two at a time (about 3 minutes on 2 cores); each exits 0 or 2, within 20 s, and a
+# refusal is one line "granflow: error: FILE:LINE: KEY: ..." with LINE > 0. The seed varies per
+# run and is printed; GRANFLOW_FUZZ_SEED replays it (tests/integration/case_fuzz_cli.py).
+find_package(Python3 COMPONENTS Interpreter)
+if(Python3_Interpreter_FOUND)
+  add_test(NAME case_fuzz_cli
+           COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/case_fuzz_cli.py
+                   $<TARGET_FILE:granflow_cli> ${CMAKE_SOURCE_DIR}
+                   ${CMAKE_CURRENT_BINARY_DIR}/case_fuzz_cli)
+  set_tests_properties(case_fuzz_cli PROPERTIES LABELS "fuzz;cli" ENVIRONMENT "${GRANFLOW_MPI_ENV}"
+                       TIMEOUT 600)
+endif()

@@ -26,6 +26,7 @@ import re
 import shutil
 import subprocess
 import sys
+import tempfile
 import time
 from pathlib import Path
 
@@ -224,8 +225,9 @@ def judge(path_name, returncode, stderr):
         return None
     if returncode != 2:
         return f"exit code {returncode} (expected 0 or 2)"
-    lines = [line for line in stderr.split("\n") if line.strip()]
-    too_long = [line for line in stderr.split("\n") if len(line) > MAX_LINE]
+    # splitlines() also breaks at U+2028, U+0085, form feeds...: what a terminal may show so.
+    lines = [line for line in stderr.splitlines() if line.strip()]
+    too_long = [line for line in stderr.splitlines() if len(line) > MAX_LINE]
     if too_long:
         return f"a stderr line of {len(too_long[0])} characters (at most {MAX_LINE})"
     if len(lines) != 1:
@@ -243,14 +245,21 @@ def judge(path_name, returncode, stderr):
 
 
 def check_once(granflow, scratch, env, name):
+    # Lone Open MPI processes started with ess_singleton_isolated share one session directory
+    # name (/tmp/ompi.HOST.UID/jf.0); one that ends removes it under another that starts. Each
+    # check gets a session directory of its own.
+    session = tempfile.mkdtemp(prefix="gfz")
     try:
-        done = subprocess.run([granflow, "check", name], cwd=scratch, env=env,
+        done = subprocess.run([granflow, "check", name], cwd=scratch,
+                              env=dict(env, OMPI_MCA_orte_tmpdir_base=session),
                               capture_output=True, timeout=PER_FILE_TIMEOUT_S)
         stderr = done.stderr.decode("utf-8", "backslashreplace")
         return done.returncode, stderr, judge(name, done.returncode, stderr)
     except subprocess.TimeoutExpired as timeout:
         stderr = (timeout.stderr or b"").decode("utf-8", "backslashreplace")
         return None, stderr, f"no result within {PER_FILE_TIMEOUT_S} s (hang?)"
+    finally:
+        shutil.rmtree(session, ignore_errors=True)
 
 
 def run_one(granflow, scratch, env, index, text):
@@ -258,8 +267,8 @@ def run_one(granflow, scratch, env, index, text):
     name = f"m{index:05d}.yaml"
     (scratch / name).write_bytes(text.encode("utf-8", "surrogateescape"))
     returncode, stderr, problem = check_once(granflow, scratch, env, name)
-    # Open MPI, rarely, fails to start a process on this busy machine before granflow reads
-    # anything; that says nothing about the case, so such a run is repeated once (and counted).
+    # Should Open MPI still fail to start a process before granflow reads anything, that says
+    # nothing about the case: such a run is repeated once (and reported).
     mpi_flake = returncode == 1 and "before MPI_INIT completed" in stderr
     if mpi_flake:
         (scratch / "failures" / (name + ".mpi_start.stderr")).write_text(stderr)

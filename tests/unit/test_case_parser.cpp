@@ -521,6 +521,11 @@ TEST(CaseParser, ControlCharactersAreEscapedInMessages) {
       << value.what();
   const CaseError nul = errorFor(kMinimal2d + std::string("a\0b: 1\n", 7));
   expectOneShortLine(nul);
+  // Unicode line and paragraph separators, C1 controls and the invisible BOM are escaped too.
+  const CaseError unicode = errorFor(kMinimal2d + "\u2028na\u0085me\ufeff: 1\n");
+  EXPECT_NE(std::string(unicode.what()).find("inline.yaml:7: \\u2028na\\u0085me\\ufeff: unknown"),
+            std::string::npos)
+      << unicode.what();
   // A quoted key with spaces or ": " is shown quoted, so the message still reads one way.
   const CaseError spaced = errorFor(kMinimal2d + "\"  grid: [1]\": 1\n");
   EXPECT_NE(std::string(spaced.what()).find("inline.yaml:7: \"  grid: [1]\": unknown key"),

@@ -20,26 +20,62 @@ constexpr std::size_t kMaxQuotedShown = 40;  // of a quoted value in the problem
 constexpr std::size_t kMaxMessage = 280;
 constexpr std::size_t kMinMessageBody = 160;
 
+// The escape of one ASCII control character: "\0", "\n", ... or "\x01".
+std::string asciiEscape(unsigned char byte) {
+  switch (byte) {
+    case '\0':
+      return "\\0";
+    case '\n':
+      return "\\n";
+    case '\r':
+      return "\\r";
+    case '\t':
+      return "\\t";
+    default: {
+      char code[8];
+      std::snprintf(code, sizeof code, "\\x%02x", byte);
+      return code;
+    }
+  }
+}
+
+// The UTF-8 length of a Unicode line break, C1 control or byte-order mark at `text[i]` (U+0085
+// and U+2028/9 end a line in some terminals and editors, U+FEFF is invisible), else 0.
+std::size_t unicodeControlAt(const std::string& text, std::size_t i, unsigned& code_point) {
+  const auto at = [&](std::size_t k) {
+    return k < text.size() ? static_cast<unsigned char>(text[k]) : 0u;
+  };
+  if (at(i) == 0xC2 && at(i + 1) >= 0x80 && at(i + 1) <= 0x9F) {
+    code_point = at(i + 1);
+    return 2;
+  }
+  if (at(i) == 0xE2 && at(i + 1) == 0x80 && (at(i + 2) == 0xA8 || at(i + 2) == 0xA9)) {
+    code_point = 0x2000 + (at(i + 2) - 0x80);
+    return 3;
+  }
+  if (at(i) == 0xEF && at(i + 1) == 0xBB && at(i + 2) == 0xBF) {
+    code_point = 0xFEFF;
+    return 3;
+  }
+  return 0;
+}
+
 // Control characters would split the message or hide in a terminal: C-style escapes instead.
 std::string escapeControls(const std::string& text) {
   std::string out;
   out.reserve(text.size());
-  for (const char c : text) {
-    const auto byte = static_cast<unsigned char>(c);
-    if (byte >= 0x20 && byte != 0x7f) {
-      out += c;
-    } else if (c == '\0') {
-      out += "\\0";
-    } else if (c == '\n') {
-      out += "\\n";
-    } else if (c == '\r') {
-      out += "\\r";
-    } else if (c == '\t') {
-      out += "\\t";
-    } else {
-      char code[8];
-      std::snprintf(code, sizeof code, "\\x%02x", byte);
+  for (std::size_t i = 0; i < text.size(); ++i) {
+    const auto byte = static_cast<unsigned char>(text[i]);
+    unsigned code_point = 0;
+    if (const std::size_t length = unicodeControlAt(text, i, code_point)) {
+      char code[12];
+      std::snprintf(code, sizeof code, "\\u%04x", code_point);
       out += code;
+      i += length - 1;
+    } else if (byte < 0x20 || byte == 0x7f) {
+      out += asciiEscape(byte);
+    } else {
+      out += text[i];
     }
   }
   return out;

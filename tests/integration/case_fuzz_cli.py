@@ -20,6 +20,7 @@ Standard library only.
 """
 
 import concurrent.futures
+import itertools
 import os
 import random
 import re
@@ -309,24 +310,34 @@ def main():
           f"{len(seeds)} cases, {jobs} at a time, scratch {scratch}", flush=True)
 
     def mutants():
-        indices = [int(only)] if only is not None else range(count)
+        """(index, seed case, text) of the mutants to check: `count` of them, not counting those
+        skipped for their size."""
+        if only is not None:
+            indices = [int(only)]
+        else:
+            indices = itertools.count()
+        wanted = 1 if only is not None else count
         for index in indices:
             rng = random.Random(f"{seed}:{index}")
             seed_index = rng.randrange(len(texts))
             text = mutate(rng, texts[seed_index])
+            if cell_count(text) > MAX_CELLS:
+                skipped[0] += 1
+                continue
             yield index, seed_index, text
+            wanted -= 1
+            if wanted == 0:
+                return
 
     start = time.monotonic()
-    accepted = refused = skipped = 0
+    accepted = refused = 0
+    skipped = [0]  # counted by mutants()
     failures = []
     stopped_early = 0
     origin = {}
     with concurrent.futures.ThreadPoolExecutor(max_workers=jobs) as pool:
         pending = set()
         for index, seed_index, text in mutants():
-            if cell_count(text) > MAX_CELLS:
-                skipped += 1
-                continue
             if time.monotonic() - start > budget:
                 stopped_early += 1
                 continue
@@ -344,7 +355,8 @@ def main():
     seconds = time.monotonic() - start
     ran = accepted + refused + len(failures)
     print(f"case_fuzz_cli: {ran} mutants checked in {seconds:.1f} s: {accepted} accepted, "
-          f"{refused} refused, {len(failures)} failed; {skipped} skipped (over {MAX_CELLS} cells)"
+          f"{refused} refused, {len(failures)} failed; {skipped[0]} more skipped (over "
+          f"{MAX_CELLS} cells)"
           + (f", {stopped_early} not run (time budget {budget:.0f} s spent)" if stopped_early
              else ""), flush=True)
     if failures:

@@ -174,3 +174,17 @@ granflow_script_tests(scripts figures_interrupt_resume figures_rerun_choice plot
 # disk_full mounts a small tmpfs (root in a container that allows it; else skipped, code 77).
 granflow_script_tests(reliability checkpoint_identity restart_folders folder_lock large_end_time
                       hangup_pipe stop_in_substeps mpirun_signals disk_full input_errors)
+
+# Fuzz test of `granflow check` through the real program (issue 19): 2000 random mutants of the
+# shipped cases, two at a time (about 3 minutes on 2 cores); each exits 0 or 2, within 20 s, and a
+# refusal is one line "granflow: error: FILE:LINE: KEY: ..." with LINE > 0. The seed varies per
+# run and is printed; GRANFLOW_FUZZ_SEED replays it (tests/integration/case_fuzz_cli.py).
+find_package(Python3 COMPONENTS Interpreter)
+if(Python3_Interpreter_FOUND)
+  add_test(NAME case_fuzz_cli
+           COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/case_fuzz_cli.py
+                   $<TARGET_FILE:granflow_cli> ${CMAKE_SOURCE_DIR}
+                   ${CMAKE_CURRENT_BINARY_DIR}/case_fuzz_cli)
+  set_tests_properties(case_fuzz_cli PROPERTIES LABELS "fuzz;cli" ENVIRONMENT "${GRANFLOW_MPI_ENV}"
+                       TIMEOUT 600)
+endif()

@@ -22,6 +22,8 @@ if [ "${GRANFLOW_SKIP_SANITIZERS:-0}" != 1 ]; then
     -DGRANFLOW_WERROR=ON >/dev/null
   cmake --build build-sanitize -j"$jobs"
   # OpenMPI keeps allocations until exit by design: leak reports would be its, not ours.
+  # The fuzz test checks 400 mutants here (2000 in the Release pass): ASan runs are slower.
   ASAN_OPTIONS=detect_leaks=0:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
+    GRANFLOW_FUZZ_COUNT=400 \
     ctest --test-dir build-sanitize -j"$jobs" --output-on-failure -LE 'long|validation'
 fi

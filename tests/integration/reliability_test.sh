@@ -191,8 +191,8 @@ stop_in_substeps)
   # Item 8: a stop signal is seen inside a step's sub-steps, so even a run whose single driver
   # step is thousands of Richards substeps stops within seconds (it ignored SIGTERM for 400 s).
   # Celia problem 2 at 0.2 mm cells, with substeps that fail beyond 3 Newton iterations and a
-  # step that grows 50-fold after each success: its third driver step takes 727 substeps and
-  # 7380 rejected ones (tens of seconds), the fourth more.
+  # step that grows 50-fold after each success: its first driver step takes about 4 s (3408
+  # Newton iterations), its second about 17 s. The signal comes 1 s into the second.
   sed -e 's/cells: \[1, 120\]/cells: [1, 3000]/' -e 's/max_dt: 2000/max_dt: 95000/' \
       -e 's/field_interval: 19000/field_interval: 0/' -e 's/profile_times: \[.*\]/profile_times: []/' \
       -e 's/^    iteration: newton$/    iteration: newton\n    max_iterations: 3\n    dt_increase: 50\n    min_dt: 1.0e-9/' \
@@ -200,8 +200,13 @@ stop_in_substeps)
   grep -q "dt_increase: 50" one_step.yaml || fail "cannot set the numerics in the case copy"
   "$granflow" run one_step.yaml --output slow >slow.out 2>&1 &
   pid=$!
-  sleep 4
-  kill -0 "$pid" 2>/dev/null || fail "the one-step run ended before it could be stopped"
+  for _ in $(seq 1 300); do
+    [ -f slow/monitors.csv ] && [ "$(awk -F, 'END { print $3 }' slow/monitors.csv)" = 1 ] && break
+    sleep 0.1
+  done
+  [ "$(awk -F, 'END { print $3 }' slow/monitors.csv)" = 1 ] || fail "step 1 not done within 30 s"
+  sleep 1
+  kill -0 "$pid" 2>/dev/null || fail "the run ended before it could be stopped"
   start=$(date +%s.%N)
   kill -TERM "$pid"; set +e; wait "$pid"; code=$?; set -e
   took=$(echo "$(date +%s.%N) - $start" | bc)

@@ -1,11 +1,12 @@
-// Small parts of the driver: PETSc option splitting, stage pipeline, phase properties,
-// diagnostics on known fields.
+// Small parts of the driver: PETSc option splitting, stage pipeline, time schedule, phase
+// properties, diagnostics on known fields.
 #include <gtest/gtest.h>
 #include <petscsys.h>
 
 #include "granflow/physics/phase_properties.hpp"
 #include "granflow/sim/diagnostics.hpp"
 #include "granflow/sim/stage_pipeline.hpp"
+#include "granflow/sim/time_schedule.hpp"
 #include "granflow/util/petsc_options.hpp"
 
 using namespace granflow;
@@ -114,4 +115,30 @@ TEST(Diagnostics, VolumeFrontResidualHeightAndProfileOfAStep) {
   EXPECT_NEAR(h[0], 0.4, 1e-14);
   EXPECT_NEAR(h[5], 0.03, 1e-14);
   EXPECT_NEAR(h[19], 0.0, 1e-14);
+}
+
+// Issue 19, item 5: with time.end = 1e9 the old tolerance (1e-10 · end = 0.1 s) made every event
+// within 0.1 s look reached, and the step to it exceeded max_dt 20-fold.
+TEST(TimeSchedule, ToleranceScalesWithTheStepNotTheEndTime) {
+  EXPECT_LT(timeTolerance(1e9, 0.005), 1e-5);                  // far below the step ...
+  EXPECT_GT(timeTolerance(1e9, 0.005), 4 * 1.2e-7);            // ... above the ulp of t near 1e9
+  EXPECT_DOUBLE_EQ(timeTolerance(0.4, 0.005), 1e-10 * 0.005);  // usual cases: 1e-10 max_dt
+  EXPECT_GT(timeTolerance(1e15, 0.005), 0.125);  // the ulp of 1e15: times stay distinguishable
+}
+
+TEST(TimeSchedule, AStepNeverExceedsItsBoundByMoreThanRoundOff) {
+  const double max_dt = 0.005;
+  // Far from the event: the bound.
+  EXPECT_EQ(stepTowards(0.0, 1e9, max_dt), max_dt);
+  EXPECT_EQ(stepTowards(0.1, 0.2, max_dt), max_dt);
+  // Within reach: the whole way, shortened.
+  EXPECT_EQ(stepTowards(0.198, 0.2, max_dt), 0.2 - 0.198);
+  // Times summed in steps of the bound land on the event instead of leaving a sliver.
+  double t = 0.0;
+  for (int i = 0; i < 39; ++i) t += max_dt;
+  const double last = stepTowards(t, 0.2, max_dt);
+  EXPECT_EQ(t + last, 0.2);
+  EXPECT_LE(last, max_dt * (1 + 1e-12));
+  // But never more than that: 1e-9 beyond the bound is a step of the bound.
+  EXPECT_EQ(stepTowards(0.0, max_dt * (1 + 1e-9), max_dt), max_dt);
 }

@@ -11,6 +11,7 @@
 
 #include "granflow/io/atomic_file.hpp"
 #include "granflow/util/petsc_error.hpp"
+#include "granflow/util/text.hpp"
 
 namespace granflow {
 namespace {
@@ -71,12 +72,6 @@ std::string readString(PetscViewer viewer, const std::string& name) {
   return value;
 }
 
-std::string fieldList(const std::vector<std::string>& names) {
-  std::string list;
-  for (const auto& name : names) list += (list.empty() ? "" : ",") + name;
-  return list;
-}
-
 }  // namespace
 
 std::uint64_t fieldChecksum(const Field& field, bool& all_finite) {
@@ -132,7 +127,7 @@ void writeCheckpoint(const std::filesystem::path& path, const CheckpointHeader& 
     GF_PETSC(PetscViewerHDF5WriteAttribute(viewer.get(), kHeaderGroup, "dt", PETSC_DOUBLE, &dt));
     GF_PETSC(PetscViewerHDF5WriteAttribute(viewer.get(), kHeaderGroup, "step", PETSC_INT, &step));
     GF_PETSC(PetscViewerHDF5WriteAttribute(viewer.get(), kHeaderGroup, "ranks", PETSC_INT, &ranks));
-    writeString(viewer.get(), "fields", fieldList(names));
+    writeString(viewer.get(), "fields", joinedNames(names, ","));
     for (std::size_t f = 0; f < names.size(); ++f)
       writeString(viewer.get(), "checksum_" + names[f], checksums[f]);
     for (const auto& [name, value] : header.labels) {
@@ -210,9 +205,9 @@ void readCheckpointFields(const std::filesystem::path& path, const std::vector<F
   try {
     ViewerGuard viewer(grid.comm(), path.string(), FILE_MODE_READ);
     const std::string stored = readString(viewer.get(), "fields");
-    if (!stored.empty() && stored != fieldList(names))
+    if (!stored.empty() && stored != joinedNames(names, ","))
       throw CheckpointError(path.string() + ": the checkpoint holds the fields " + stored +
-                            ", this run needs " + fieldList(names));
+                            ", this run needs " + joinedNames(names, ","));
     for (Field* field : fields) {
       PetscBool has = PETSC_FALSE;
       GF_PETSC(PetscViewerHDF5HasObject(viewer.get(),

@@ -2,6 +2,7 @@
 
 #include <fcntl.h>
 #include <sys/file.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -45,13 +46,49 @@ std::string emptyOnRankZero(const fs::path& folder) {
   return "";
 }
 
-// Rank 0's verdict, thrown as InputError on every rank if it is not empty.
-void agree(MPI_Comm comm, std::string verdict) {
-  int length = static_cast<int>(verdict.size());
+// Rank 0's `text`, on every rank.
+std::string fromRankZero(MPI_Comm comm, std::string text) {
+  int length = static_cast<int>(text.size());
   MPI_Bcast(&length, 1, MPI_INT, 0, comm);
-  verdict.resize(static_cast<std::size_t>(length));
-  MPI_Bcast(verdict.data(), length, MPI_CHAR, 0, comm);
-  if (!verdict.empty()) throw InputError(verdict);
+  text.resize(static_cast<std::size_t>(length));
+  MPI_Bcast(text.data(), length, MPI_CHAR, 0, comm);
+  return text;
+}
+
+// Rank 0's verdict, thrown as InputError on every rank if it is not empty.
+void agree(MPI_Comm comm, const std::string& verdict) {
+  const std::string agreed = fromRankZero(comm, verdict);
+  if (!agreed.empty()) throw InputError(agreed);
+}
+
+// Opens `path` (creating it) and takes its flock: the descriptor, or -1 when another process
+// holds the lock (or `problem` says why not). `holder` gets what the file says of its holder.
+// The holder may unlink the file between our open and our lock; the lock is then on a file
+// nobody else looks at, so it is taken again on the file now at `path`.
+int openLocked(const fs::path& path, std::string& holder, std::string& problem) {
+  for (int attempt = 0; attempt < 5; ++attempt) {
+    const int fd = ::open(path.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
+    if (fd < 0) {
+      problem = "cannot create the lock file " + path.string() + ": " + std::strerror(errno);
+      return -1;
+    }
+    char buffer[256] = {};
+    const ssize_t got = ::pread(fd, buffer, sizeof buffer - 1, 0);
+    holder.assign(buffer, got > 0 ? static_cast<std::size_t>(got) : 0);
+    while (!holder.empty() && (holder.back() == '\n' || holder.back() == ' ')) holder.pop_back();
+    if (::flock(fd, LOCK_EX | LOCK_NB) != 0) {
+      ::close(fd);
+      return -1;
+    }
+    struct stat locked {
+    }, named{};
+    if (::fstat(fd, &locked) == 0 && ::stat(path.c_str(), &named) == 0 &&
+        locked.st_ino == named.st_ino)
+      return fd;
+    ::close(fd);
+  }
+  problem = "cannot lock " + path.string() + ": it keeps being replaced";
+  return -1;
 }
 
 int rankOf(MPI_Comm comm) {
@@ -101,11 +138,7 @@ std::string readManifestValue(MPI_Comm comm, const fs::path& folder, const std::
           value = value.substr(1, value.size() - 2);
       }
   }
-  int length = static_cast<int>(value.size());
-  MPI_Bcast(&length, 1, MPI_INT, 0, comm);
-  value.resize(static_cast<std::size_t>(length));
-  MPI_Bcast(value.data(), length, MPI_CHAR, 0, comm);
-  return value;
+  return fromRankZero(comm, value);
 }
 
 RunFolderLock::RunFolderLock(MPI_Comm comm, const fs::path& folder)
@@ -115,40 +148,25 @@ RunFolderLock::RunFolderLock(MPI_Comm comm, const fs::path& folder)
     std::error_code ec;
     fs::create_directories(folder, ec);
     if (ec) verdict = "cannot create run folder " + folder.string() + ": " + ec.message();
-    if (verdict.empty()) {
-      descriptor_ = ::open(path_.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
-      if (descriptor_ < 0)
-        verdict = "cannot create the lock file " + path_.string() + ": " + std::strerror(errno);
-    }
-    if (verdict.empty()) {
-      std::string holder;
-      char buffer[256] = {};
-      const ssize_t got = ::pread(descriptor_, buffer, sizeof buffer - 1, 0);
-      if (got > 0) holder.assign(buffer, static_cast<std::size_t>(got));
-      while (!holder.empty() && (holder.back() == '\n' || holder.back() == ' ')) holder.pop_back();
-      if (::flock(descriptor_, LOCK_EX | LOCK_NB) != 0) {
-        ::close(descriptor_);
-        descriptor_ = -1;
-        verdict = "run folder " + folder.string() + " is in use by another run (" +
-                  (holder.empty() ? "holder unknown" : holder) +
-                  "); wait for it to end or choose another folder with --output";
-      } else {
-        stale_holder_ = holder;  // a lock file nobody holds: its run died without cleaning up
-        char host[128] = {};
-        gethostname(host, sizeof host - 1);
-        const std::string me = "pid " + std::to_string(::getpid()) + " on " + host + ", started " +
-                               isoTimestampNow() + "\n";
-        if (::ftruncate(descriptor_, 0) != 0 ||
-            ::pwrite(descriptor_, me.data(), me.size(), 0) != static_cast<ssize_t>(me.size()))
-          verdict = "cannot write the lock file " + path_.string() + ": " + std::strerror(errno);
-      }
+    std::string holder;
+    if (verdict.empty()) descriptor_ = openLocked(path_, holder, verdict);
+    if (descriptor_ >= 0) {
+      stale_holder_ = holder;  // a lock file nobody held: its run died without cleaning up
+      char host[128] = {};
+      gethostname(host, sizeof host - 1);
+      const std::string me = "pid " + std::to_string(::getpid()) + " on " + host + ", started " +
+                             isoTimestampNow() + "\n";
+      if (::ftruncate(descriptor_, 0) != 0 ||
+          ::pwrite(descriptor_, me.data(), me.size(), 0) != static_cast<ssize_t>(me.size()))
+        verdict = "cannot write the lock file " + path_.string() + ": " + std::strerror(errno);
+    } else if (verdict.empty()) {
+      verdict = "run folder " + folder.string() + " is in use by another run (" +
+                (holder.empty() ? "holder unknown" : holder) +
+                "); wait for it to end or choose another folder with --output";
     }
   }
   agree(comm, verdict);
-  int length = static_cast<int>(stale_holder_.size());
-  MPI_Bcast(&length, 1, MPI_INT, 0, comm);
-  stale_holder_.resize(static_cast<std::size_t>(length));
-  MPI_Bcast(stale_holder_.data(), length, MPI_CHAR, 0, comm);
+  stale_holder_ = fromRankZero(comm, stale_holder_);
 }
 
 RunFolderLock::~RunFolderLock() {

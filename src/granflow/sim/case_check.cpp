@@ -15,6 +15,7 @@
 #include "granflow/solvers/two_phase_ns.hpp"
 #include "granflow/util/petsc_error.hpp"
 #include "granflow/util/petsc_options.hpp"
+#include "granflow/util/text.hpp"
 
 namespace granflow {
 namespace {
@@ -41,12 +42,6 @@ double availableMemory() {
   while (meminfo >> key >> kilobytes >> unit)
     if (key == "MemAvailable:") return kilobytes * 1024.0;
   return 0.0;
-}
-
-std::string joined(const std::vector<std::string>& names) {
-  std::string text;
-  for (const auto& name : names) text += (text.empty() ? "" : ", ") + name;
-  return text;
 }
 
 // The first line of a PETSc message, without our " in EXPRESSION at FILE:LINE" tail.
@@ -122,7 +117,7 @@ CaseEstimate checkCase(MPI_Comm comm, const CaseConfig& config) {
     if (std::find(available.begin(), available.end(), name) == available.end())
       throw CaseError(config.source_path, config.lineOf("output.fields"), "output.fields",
                       "field '" + name + "' is not produced by solver '" + config.solver.type +
-                          "' (allowed: " + joined(available) + ")");
+                          "' (allowed: " + joinedNames(available) + ")");
   applyCaseSolverOptions(config.solver_options);
   checkSolverOptions(config);
 

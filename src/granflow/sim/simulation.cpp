@@ -23,6 +23,7 @@
 #include "granflow/util/petsc_error.hpp"
 #include "granflow/util/petsc_options.hpp"
 #include "granflow/util/stop_signals.hpp"
+#include "granflow/util/text.hpp"
 #include "granflow/version.hpp"
 
 namespace granflow {
@@ -57,12 +58,6 @@ GridSpec gridSpecOf(const CaseConfig& config) {
     spec.periodic[a] =
         config.boundaries[sideOf(a, false, spec.dimension)].kind == BoundaryKind::Periodic;
   return spec;
-}
-
-std::string formatTime(double t) {
-  char buffer[32];
-  std::snprintf(buffer, sizeof buffer, "%.6g", t);
-  return buffer;
 }
 
 std::string petscVersionString() {
@@ -126,25 +121,6 @@ CellArray cellVector(const FieldSet& fields, const std::string& name) {
   return array;
 }
 
-// The grid as a checkpoint label: a checkpoint of another grid must not load.
-std::string describeGrid(const Grid& grid) {
-  std::string text = std::to_string(grid.dimension()) + "-D, cells";
-  char number[40];
-  for (int a = 0; a < grid.dimension(); ++a)
-    text += (a ? " x " : " ") + std::to_string(grid.cells(a));
-  text += ", origin";
-  for (int a = 0; a < grid.dimension(); ++a) {
-    std::snprintf(number, sizeof number, " %.17g", grid.origin(a));
-    text += number;
-  }
-  text += ", spacing";
-  for (int a = 0; a < grid.dimension(); ++a) {
-    std::snprintf(number, sizeof number, " %.17g", grid.spacing(a));
-    text += number;
-  }
-  return text;
-}
-
 // A fresh run's identity: 64 random bits from rank 0, the same on every rank.
 std::string newRunId(MPI_Comm comm) {
   unsigned long long id = 0;
@@ -162,27 +138,7 @@ std::string newRunId(MPI_Comm comm) {
   return text;
 }
 
-std::string joined(const std::vector<std::string>& names) {
-  std::string text;
-  for (const auto& name : names) text += (text.empty() ? "" : ", ") + name;
-  return text;
-}
-
-bool sameFolder(const fs::path& a, const fs::path& b) {
-  std::error_code ec;
-  return fs::equivalent(a, b, ec);
-}
-
 }  // namespace
-
-// What a validated restart brings into initialise(): the checkpoint's header and the settings
-// that differ from those it was written with.
-struct Simulation::Restart {
-  fs::path checkpoint;
-  CheckpointHeader header;
-  std::vector<std::string> changed_sections;
-  bool own_folder = false;  // continues the folder (or a copy of it) the checkpoint belongs to
-};
 
 Simulation::Simulation(MPI_Comm comm, CaseConfig config, RunOptions options)
     : config_(std::move(config)), options_(std::move(options)), comm_(comm) {
@@ -286,76 +242,6 @@ void Simulation::setInitialState() {
   fillInitialFraction(fields_->get("gamma"), config_.regions, config_.physics.heavy_material);
 }
 
-std::map<std::string, std::string> Simulation::checkpointLabels() const {
-  std::map<std::string, std::string> labels{{"grid", describeGrid(*grid_)},
-                                            {"solver", config_.solver.type},
-                                            {"run_id", run_id_},
-                                            {"case_name", config_.name}};
-  if (!case_text_.empty())
-    labels["settings"] = encodeDigests(caseSectionDigests(case_text_, config_.source_path));
-  return labels;
-}
-
-Simulation::Restart Simulation::validateRestart(const fs::path& checkpoint) {
-  Restart restart;
-  restart.checkpoint = checkpoint;
-  std::vector<std::string> scalars;
-  for (const auto& entry : solver_->checkpointScalars()) scalars.push_back(entry.first);
-  restart.header = readCheckpointHeader(checkpoint, comm_, scalars);
-  const CheckpointHeader& header = restart.header;
-  const std::string where = checkpoint.string() + ": ";
-  const auto label = [&](const std::string& key) {
-    const auto found = header.labels.find(key);
-    return found == header.labels.end() ? std::string() : found->second;
-  };
-  if (label("grid").empty() || label("run_id").empty())
-    throw CheckpointError(where +
-                          "the checkpoint does not say which grid and run it belongs to (an "
-                          "earlier granflow wrote it), so it cannot be checked and is not loaded");
-  if (label("solver") != config_.solver.type)
-    throw CheckpointError(where + "the checkpoint is of solver '" + label("solver") +
-                          "', this case (solver.type) is '" + config_.solver.type + "'");
-  if (label("grid") != describeGrid(*grid_))
-    throw CheckpointError(where + "the checkpoint's grid (" + label("grid") +
-                          ") is not this case's (" + describeGrid(*grid_) + ")");
-  if (!case_text_.empty() && !label("settings").empty()) {
-    restart.changed_sections = changedSections(decodeDigests(label("settings")),
-                                               caseSectionDigests(case_text_, config_.source_path));
-    std::vector<std::string> physics;
-    for (const auto& section : restart.changed_sections)
-      if (!sectionMayChangeAtRestart(section)) physics.push_back(section);
-    if (!physics.empty() && !options_.accept_changed_settings)
-      throw CheckpointError(where + "the case's " + joined(physics) +
-                            " settings differ from those the checkpoint was written with; "
-                            "restart with the case it came from, or pass "
-                            "--accept-changed-settings to continue with the new ones");
-  }
-  if (header.time >= config_.time.end - eps())
-    throw CheckpointError(where + "the checkpoint is at t = " + formatTime(header.time) +
-                          " s, not before the case's time.end = " + formatTime(config_.time.end) +
-                          " s: nothing is left to run (raise time.end to continue)");
-
-  // The folder: a restart continues its own run folder (or a copy of it, which has the same
-  // run_id) or goes to a new one; it never writes into another run's folder.
-  const fs::path own = checkpoint.parent_path().parent_path();
-  if (options_.output_folder.empty() && fs::is_regular_file(own / "manifest.yaml")) folder_ = own;
-  std::error_code ec;
-  const bool occupied = fs::exists(folder_, ec) && !fs::is_empty(folder_, ec);
-  restart.own_folder =
-      sameFolder(folder_, own) || readManifestValue(comm_, folder_, "run_id") == label("run_id");
-  if (occupied && !restart.own_folder)
-    throw CheckpointError("run folder " + folder_.string() +
-                          " holds another run than the checkpoint's (" + own.string() +
-                          "); continue that run with --output " + own.string() +
-                          " or give a new folder");
-
-  // Last, the fields themselves: checksums and finite values.
-  std::vector<Field*> state;
-  for (const std::string& name : solver_->stateFields()) state.push_back(&fields_->get(name));
-  readCheckpointFields(checkpoint, state);
-  return restart;
-}
-
 void Simulation::resumeOutputs(const Restart& restart) {
   const CheckpointHeader& header = restart.header;
   time_ = header.time;
@@ -376,9 +262,9 @@ void Simulation::resumeOutputs(const Restart& restart) {
   manifest.set("restarted_from", fs::absolute(restart.checkpoint).string());
   if (!restart.own_folder) manifest.set("continues_run_id", header.labels.at("run_id"));
   if (!restart.changed_sections.empty()) {
-    manifest.set("restart_changed_settings", joined(restart.changed_sections));
+    manifest.set("restart_changed_settings", joinedNames(restart.changed_sections));
     outputs_->log.info("settings changed since the checkpoint: " +
-                       joined(restart.changed_sections));
+                       joinedNames(restart.changed_sections));
   }
   manifest.write();
   outputs_->log.info("restarted from " + restart.checkpoint.string() +
@@ -604,9 +490,9 @@ void Simulation::recordFailure(const std::string& status, const std::string& mes
 }
 
 RunStatus Simulation::run() {
-  if (!initialised_) initialise();
   installStopSignalHandlers();
   try {
+    if (!initialised_) initialise();
     try {
       while (!finished()) {
         if (stopRequested(comm_)) throw StopRequested();
@@ -639,7 +525,9 @@ RunStatus Simulation::run() {
     finish();
   } catch (const std::exception& error) {
     // Any other failure (a full disk, a solver error): said in the log and the manifest, and
-    // the last good checkpoint, if any, is named there.
+    // the last good checkpoint, if any, is named there. Before the outputs exist (a refused
+    // case or restart) nothing has been written and nothing is recorded.
+    if (!outputs_) throw;
     outputs_->progress_line.finish();
     outputs_->log.error(error.what());
     if (!last_checkpoint_.empty())

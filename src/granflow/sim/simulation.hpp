@@ -28,6 +28,7 @@
 
 #include "granflow/case/case_config.hpp"
 #include "granflow/grid/grid.hpp"
+#include "granflow/io/checkpoint.hpp"
 #include "granflow/solvers/solver.hpp"
 #include "granflow/util/divergence_error.hpp"
 
@@ -86,7 +87,14 @@ class Simulation {
   void recordMonitors();
   void writeProfile(double at_time);
   void setInitialState();
-  struct Restart;
+  // What a validated restart brings into initialise(): the checkpoint's header and the
+  // settings that differ from those it was written with (sim/simulation_restart.cpp).
+  struct Restart {
+    std::filesystem::path checkpoint;
+    CheckpointHeader header;
+    std::vector<std::string> changed_sections;
+    bool own_folder = false;  // continues the folder (or a copy of it) the checkpoint belongs to
+  };
   Restart validateRestart(const std::filesystem::path& checkpoint);
   void resumeOutputs(const Restart& restart);
   std::map<std::string, std::string> checkpointLabels() const;

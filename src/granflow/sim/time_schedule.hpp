@@ -8,6 +8,8 @@
 
 #include <algorithm>
 #include <cfloat>
+#include <cstdio>
+#include <string>
 
 namespace granflow {
 
@@ -25,6 +27,13 @@ inline double stepTowards(double time, double target, double bound) {
   const double remaining = target - time;
   if (remaining <= bound * (1.0 + 1e-12)) return remaining;
   return bound;
+}
+
+// A time in messages and logs: "0.25", "1e+09".
+inline std::string formatTime(double t) {
+  char buffer[32];
+  std::snprintf(buffer, sizeof buffer, "%.6g", t);
+  return buffer;
 }
 
 }  // namespace granflow

@@ -6,7 +6,7 @@
 //   granflow --help | --version
 //
 // Exit codes: 0 success, 1 run-time failure, 2 bad input (case file or command line),
-// 3 the run diverged, 128 + signal when stopped by SIGINT/SIGTERM/SIGHUP/SIGPIPE.
+// 3 the run diverged, 128 + signal when stopped by SIGINT/SIGTERM/SIGHUP/SIGPIPE/SIGUSR2.
 
 #include <petscsys.h>
 #include <petscversion.h>

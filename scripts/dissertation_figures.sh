@@ -153,7 +153,8 @@ run_case() {  # run_case NAME CASE_FILE: runs CASE_FILE into RUNS/NAME unless a 
     echo "dissertation_figures.sh: $name: running into $folder$why"
     command+=(--force)
   fi
-  [ "$np" -gt 1 ] && command=(mpirun -np "$np" "${command[@]}")
+  # granflow-mpirun: plain mpirun exits 1 when signalled, whatever its ranks did.
+  [ "$np" -gt 1 ] && command=("$here/scripts/granflow-mpirun" -np "$np" "${command[@]}")
   # Appended, so that the output of an interrupted attempt stays with the one that resumed it.
   echo "== $(date -u +%FT%TZ): ${command[*]}" >> "$runs/$name.out"
   current=$name

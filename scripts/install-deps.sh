@@ -3,7 +3,8 @@
 # present are left alone. Run as root or with sudo.
 set -euo pipefail
 packages=(build-essential cmake pkg-config git clang-format libpetsc-real-dev libyaml-cpp-dev libgtest-dev
-          libgmock-dev libhdf5-mpi-dev openmpi-bin python3 python3-matplotlib python3-numpy python3-yaml)
+          libgmock-dev libhdf5-mpi-dev openmpi-bin python3 python3-matplotlib python3-numpy python3-yaml
+          procps time)
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")

@@ -209,7 +209,7 @@ stop_in_substeps)
   kill -0 "$pid" 2>/dev/null || fail "the run ended before it could be stopped"
   start=$(date +%s.%N)
   kill -TERM "$pid"; set +e; wait "$pid"; code=$?; set -e
-  took=$(echo "$(date +%s.%N) - $start" | bc)
+  took=$(awk -v a="$start" -v b="$(date +%s.%N)" 'BEGIN { printf "%.2f", b - a }')
   echo "stopped $took s after SIGTERM"
   [ "$code" -eq 143 ] || { cat slow.out >&2; fail "exited $code, expected 143"; }
   awk -v t="$took" 'BEGIN { exit !(t < 3) }' || fail "took $took s to stop (limit 3 s)"

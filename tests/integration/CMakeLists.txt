@@ -27,6 +27,17 @@ foreach(program pressure_ranks viscous_ranks)
   endforeach()
 endforeach()
 
+# A write that fails on one rank makes every rank throw (issue 19): 2 and 3 ranks.
+add_executable(collective_write collective_write.cpp)
+target_link_libraries(collective_write PRIVATE granflow granflow_warnings)
+target_include_directories(collective_write PRIVATE ${CMAKE_SOURCE_DIR}/tests)
+foreach(ranks 2 3)
+  add_test(NAME collective_write_np${ranks}
+           COMMAND ${MPIEXEC_EXECUTABLE} --oversubscribe -np ${ranks} $<TARGET_FILE:collective_write>)
+  set_tests_properties(collective_write_np${ranks} PROPERTIES LABELS "mpi" ENVIRONMENT
+                       "${GRANFLOW_MPI_ENV}" TIMEOUT 60)
+endforeach()
+
 add_executable(vtk_compare ${CMAKE_SOURCE_DIR}/tests/tools/vtk_compare.cpp)
 target_link_libraries(vtk_compare PRIVATE granflow_warnings)
 

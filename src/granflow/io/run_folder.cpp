@@ -16,6 +16,7 @@
 #include <stdexcept>
 
 #include "granflow/io/atomic_file.hpp"
+#include "granflow/io/collective_write.hpp"
 #include "granflow/util/input_error.hpp"
 
 namespace granflow {
@@ -218,7 +219,7 @@ void RunLog::record(const std::string& line) {
 }
 
 MonitorTable::MonitorTable(MPI_Comm comm, fs::path path, std::vector<std::string> columns)
-    : path_(std::move(path)), columns_(std::move(columns)) {
+    : comm_(comm), path_(std::move(path)), columns_(std::move(columns)) {
   MPI_Comm_rank(comm, &rank_);
 }
 
@@ -237,12 +238,18 @@ std::string MonitorTable::headerLine() const {
 }
 
 void MonitorTable::start() {
-  if (rank_ != 0) return;
-  writeFileAtomically(path_, headerLine());
-  open(std::ios::app);
+  collectively(comm_, [&] {
+    if (rank_ != 0) return;
+    writeFileAtomically(path_, headerLine());
+    open(std::ios::app);
+  });
 }
 
 void MonitorTable::resume(double time) {
+  collectively(comm_, [&] { resumeOnRankZero(time); });
+}
+
+void MonitorTable::resumeOnRankZero(double time) {
   if (rank_ != 0) return;
   std::string kept = headerLine();
   if (fs::exists(path_)) {
@@ -266,6 +273,11 @@ void MonitorTable::resume(double time) {
 }
 
 void MonitorTable::add(double time, double dt, long long step, const std::vector<double>& values) {
+  collectively(comm_, [&] { appendOnRankZero(time, dt, step, values); });
+}
+
+void MonitorTable::appendOnRankZero(double time, double dt, long long step,
+                                    const std::vector<double>& values) {
   if (rank_ != 0) return;
   std::string row = formatNumber(time);
   row += ',';
@@ -285,7 +297,7 @@ void MonitorTable::add(double time, double dt, long long step, const std::vector
   }
 }
 
-Manifest::Manifest(MPI_Comm comm, fs::path path) : path_(std::move(path)) {
+Manifest::Manifest(MPI_Comm comm, fs::path path) : comm_(comm), path_(std::move(path)) {
   MPI_Comm_rank(comm, &rank_);
 }
 
@@ -309,6 +321,10 @@ void Manifest::set(const std::string& key, long long value) {
 }
 
 void Manifest::write() const {
+  collectively(comm_, [&] { writeOnRankZero(); });
+}
+
+void Manifest::writeOnRankZero() const {
   if (rank_ != 0) return;
   std::string text = "# granflow run manifest\n";
   for (const auto& [k, v] : entries_) text += k + ": " + v + "\n";

@@ -87,6 +87,9 @@ class MonitorTable {
  private:
   void open(std::ios::openmode mode);
   std::string headerLine() const;
+  void resumeOnRankZero(double time);
+  void appendOnRankZero(double time, double dt, long long step, const std::vector<double>& values);
+  MPI_Comm comm_;
   int rank_ = 0;
   std::filesystem::path path_;
   std::vector<std::string> columns_;
@@ -100,10 +103,13 @@ class Manifest {
   void set(const std::string& key, const std::string& value);
   void set(const std::string& key, double value);
   void set(const std::string& key, long long value);
-  void write() const;  // rank 0, atomic
+  void write() const;  // collective: rank 0 writes atomically, every rank throws if that fails
+  // Rank 0 alone, for a failure path where the other ranks may not come.
+  void writeOnRankZero() const;
 
  private:
   void setRaw(const std::string& key, std::string text);
+  MPI_Comm comm_;
   int rank_ = 0;
   std::filesystem::path path_;
   std::vector<std::pair<std::string, std::string>> entries_;  // in insertion order

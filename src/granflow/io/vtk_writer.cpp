@@ -8,6 +8,7 @@
 #include <stdexcept>
 
 #include "granflow/io/atomic_file.hpp"
+#include "granflow/io/collective_write.hpp"
 
 namespace granflow {
 namespace {
@@ -99,14 +100,16 @@ void VtkSeriesWriter::writeFrame(int frame, double time, const std::vector<CellA
   const auto fields_dir = folder_ / "fields";
   if (grid_.rank() == 0) std::filesystem::create_directories(fields_dir);
   MPI_Barrier(grid_.comm());
-  writePiece(fields_dir / pieceName(frame, grid_.rank()), arrays);
+  collectively(grid_.comm(),
+               [&] { writePiece(fields_dir / pieceName(frame, grid_.rank()), arrays); });
 
   // Rank 0 needs every piece's extent for the .pvtr.
   const IndexBox& mine = grid_.ownedCells();
   int local[6] = {mine.lo[0], mine.lo[1], mine.lo[2], mine.size[0], mine.size[1], mine.size[2]};
   std::vector<int> all(6 * static_cast<std::size_t>(grid_.ranks()));
   MPI_Gather(local, 6, MPI_INT, all.data(), 6, MPI_INT, 0, grid_.comm());
-  if (grid_.rank() == 0) {
+  collectively(grid_.comm(), [&] {
+    if (grid_.rank() != 0) return;
     const int dim = grid_.dimension();
     IndexBox whole;
     for (int a = 0; a < dim; ++a) whole.size[a] = grid_.cells(a);
@@ -138,8 +141,7 @@ void VtkSeriesWriter::writeFrame(int frame, double time, const std::vector<CellA
     std::erase_if(entries_, [&](const Entry& e) { return e.file == file || e.time >= time; });
     entries_.push_back({time, file});
     writeIndex();
-  }
-  MPI_Barrier(grid_.comm());
+  });
 }
 
 void VtkSeriesWriter::writeIndex() const {

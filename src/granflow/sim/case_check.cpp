@@ -21,8 +21,9 @@ namespace granflow {
 namespace {
 
 // Peak resident bytes per cell, measured on 2-D runs of 40k and 160k cells (the slope between
-// the two; bench/README.md "Memory per cell"), with a margin of a quarter for the larger
-// ghost share of small blocks. 3-D has three face grids and wider stencils: half as much again.
+// the two: bench/memory_per_cell.py, figures in bench/README.md), with a margin of a quarter for
+// the larger ghost share of small blocks. 3-D (three face grids, wider stencils; measured 3224
+// for mu(I)): half as much again.
 double bytesPerCell(const CaseConfig& config) {
   double measured = 2100;  // two_phase, granular (newtonian: 1900)
   if (config.solver.type == "advection") measured = 400;
@@ -44,7 +45,7 @@ double availableMemory() {
   return 0.0;
 }
 
-// The first line of a PETSc message, without our " in EXPRESSION at FILE:LINE" tail.
+// A PETSc message without our " in EXPRESSION at FILE:LINE" tail.
 std::string petscReason(const PetscFailure& failure) {
   std::string text = failure.what();
   const auto tail = text.find(" in ");
@@ -52,6 +53,7 @@ std::string petscReason(const PetscFailure& failure) {
   return text;
 }
 
+// PETSc's KSPCreate / SNESCreate on one rank, with the object type named for tryOptions below.
 template <typename T>
 struct Maker {
   using Object = T;

@@ -12,6 +12,7 @@
 #include "granflow/case/case_parser.hpp"
 #include "granflow/io/atomic_file.hpp"
 #include "granflow/io/checkpoint.hpp"
+#include "granflow/io/collective_write.hpp"
 #include "granflow/io/run_folder.hpp"
 #include "granflow/io/vtk_writer.hpp"
 #include "granflow/sim/case_check.hpp"
@@ -193,8 +194,10 @@ void Simulation::initialise() {
   lock_ = std::make_unique<RunFolderLock>(comm_, folder_);
   prepareRunFolder(comm_, folder_, options_.force);
 
-  if (grid_->rank() == 0 && !options_.case_file.empty())
-    writeFileAtomically(folder_ / "case.yaml", readFile(options_.case_file));
+  collectively(comm_, [&] {
+    if (grid_->rank() == 0 && !options_.case_file.empty())
+      writeFileAtomically(folder_ / "case.yaml", readFile(options_.case_file));
+  });
   outputs_ =
       std::make_unique<Outputs>(*grid_, folder_, monitorColumns(), options_, 0.0, config_.time.end);
   run_id_ = restart && restart->own_folder ? restart->header.labels.at("run_id") : newRunId(comm_);
@@ -416,6 +419,10 @@ void Simulation::writeProfile(double at_time) {
   if (solver_->writeProfile(at_time, folder_)) return;
   if (fields_->has("porous_mask")) writeSurfaceProfiles(*fields_, config_, folder_, at_time, time_);
   const std::vector<double> h = interfaceHeightProfile(fields_->get("gamma"));
+  collectively(comm_, [&] { writeHeightProfileOnRankZero(at_time, h); });
+}
+
+void Simulation::writeHeightProfileOnRankZero(double at_time, const std::vector<double>& h) const {
   if (grid_->rank() != 0) return;
   std::string text =
       "# interface height h(x) = z0 + sum(gamma dz) at t = " + formatTime(time_) + " s\nx,h\n";
@@ -464,15 +471,17 @@ fs::path Simulation::writeCheckpointNow() {
 }
 
 void Simulation::pruneCheckpoints() {
-  if (grid_->rank() != 0) return;
-  std::vector<fs::path> existing;
-  for (const auto& entry : fs::directory_iterator(folder_ / "checkpoints"))
-    if (entry.path().extension() == ".h5" &&
-        entry.path().filename().string().rfind("step_", 0) == 0)
-      existing.push_back(entry.path());
-  std::sort(existing.begin(), existing.end());
-  const std::size_t keep = static_cast<std::size_t>(config_.output.checkpoint_keep);
-  for (std::size_t i = 0; i + keep < existing.size(); ++i) fs::remove(existing[i]);
+  collectively(comm_, [&] {
+    if (grid_->rank() != 0) return;
+    std::vector<fs::path> existing;
+    for (const auto& entry : fs::directory_iterator(folder_ / "checkpoints"))
+      if (entry.path().extension() == ".h5" &&
+          entry.path().filename().string().rfind("step_", 0) == 0)
+        existing.push_back(entry.path());
+    std::sort(existing.begin(), existing.end());
+    const std::size_t keep = static_cast<std::size_t>(config_.output.checkpoint_keep);
+    for (std::size_t i = 0; i + keep < existing.size(); ++i) fs::remove(existing[i]);
+  });
 }
 
 void Simulation::recordFailure(const std::string& status, const std::string& message) {
@@ -483,7 +492,7 @@ void Simulation::recordFailure(const std::string& status, const std::string& mes
   outputs_->manifest.set("wall_time_s", MPI_Wtime() - wall_start_);
   outputs_->manifest.set("finished", isoTimestampNow());
   try {
-    outputs_->manifest.write();
+    outputs_->manifest.writeOnRankZero();  // the other ranks may not be here (a local failure)
   } catch (const std::exception& error) {  // a full disk: the log line may still get through
     outputs_->log.error(std::string("cannot record the failure in the manifest: ") + error.what());
   }

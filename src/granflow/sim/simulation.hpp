@@ -86,6 +86,7 @@ class Simulation {
   void writeDueOutputs();
   void recordMonitors();
   void writeProfile(double at_time);
+  void writeHeightProfileOnRankZero(double at_time, const std::vector<double>& h) const;
   void setInitialState();
   // What a validated restart brings into initialise(): the checkpoint's header and the
   // settings that differ from those it was written with (sim/simulation_restart.cpp).

@@ -109,9 +109,12 @@ restart_folders)
   expect_code 2 "$granflow" run shorter.yaml --restart first/checkpoints/step_00000050.h5
   expect_text err.txt "the checkpoint is at t = 0.5 s, not before the case's time.end = 0.4 s"
   [ "$(tree_digest first)" = "$mine" ] || fail "a refused restart changed the completed run"
-  # A copy of the folder is the same run (same run_id): it may be continued.
+  # A copy of the folder is the same run (same run_id): it may be continued, and --force with
+  # --restart does not empty it (the frames before the checkpoint stay).
   cp -r first copy
-  expect_code 0 "$granflow" run "$vortex" --restart first/checkpoints/step_00000050.h5 --output copy
+  expect_code 0 "$granflow" run "$vortex" --restart first/checkpoints/step_00000050.h5 --output copy --force
+  [ -s copy/fields/frame_00001_p0000.vtr ] || fail "a restart with --force emptied its folder"
+  [ "$(wc -l < copy/monitors.csv)" -eq "$(wc -l < first/monitors.csv)" ] || fail "monitor rows lost"
   # A new folder continues the run under a new run_id and says which it continues.
   expect_code 0 "$granflow" run "$vortex" --restart first/checkpoints/step_00000050.h5 --output new
   id=$(sed -n 's/^run_id: "\(.*\)"$/\1/p' first/manifest.yaml)

@@ -192,7 +192,7 @@ void Simulation::initialise() {
   if (options_.restart_from) restart = validateRestart(*options_.restart_from);
   checkRunFolder(comm_, folder_, options_.force, restart.has_value());
   lock_ = std::make_unique<RunFolderLock>(comm_, folder_);
-  prepareRunFolder(comm_, folder_, options_.force);
+  prepareRunFolder(comm_, folder_, options_.force && !restart);  // a restart never empties it
 
   collectively(comm_, [&] {
     if (grid_->rank() == 0 && !options_.case_file.empty())

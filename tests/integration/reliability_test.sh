@@ -297,6 +297,10 @@ input_errors)
   expect_code 2 "$granflow" check bad_ksp.yaml
   expect_text err.txt 'bad_ksp.yaml:26: solver_options.vof: PETSc refuses the options "-ksp_type no_such_ksp"'
   expect_text err.txt "KSP type no_such_ksp"
+  # The same options on the command line: refused before anything is allocated, exit 2.
+  expect_code 2 "$granflow" run "$vortex" --output cl -viscous_pc_type no_such_pc
+  expect_text err.txt "PETSc refuses the command line's -viscous_... options: PETSc error 86: Unable to find requested PC type no_such_pc"
+  [ ! -e cl ] || fail "a refused run wrote output"
   sed 's/cells: \[40, 32\]/cells: [3, 3]/' "$vortex" > tiny.yaml
   expect_code 2 timeout 60 "${mpirun_cmd[@]}" 4 "$granflow" run tiny.yaml --output tiny
   expect_text err.txt "tiny.yaml:5: grid.cells: 4 ranks split the grid into 2 blocks along axis 0, some 1 cell(s) wide"

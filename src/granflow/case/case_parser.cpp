@@ -730,6 +730,14 @@ GateConfig parseGate(const Value& v, const GridConfig& grid, const SolverConfig&
 constexpr std::string_view kOptionPrefixes[] = {"ns",     "vof",      "viscous",      "richards",
                                                 "porous", "water_ns", "water_viscous"};
 
+}  // namespace
+
+std::vector<std::string> solverOptionPrefixes() {
+  return {std::begin(kOptionPrefixes), std::end(kOptionPrefixes)};
+}
+
+namespace {
+
 // Catches a value that lost its dashes, e.g. "ksp_type cg"; PETSc itself checks the rest.
 bool startsWithOption(const std::string& text) {
   std::istringstream words(text);

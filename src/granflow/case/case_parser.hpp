@@ -3,6 +3,7 @@
 
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 #include "granflow/case/case_config.hpp"
 
@@ -29,6 +30,10 @@ class CaseError : public std::runtime_error {
 // Parses and validates a case file. Throws CaseError on any problem (including a missing or
 // unreadable file, and YAML syntax errors); never returns a partially valid case.
 CaseConfig loadCase(const std::string& path);
+
+// The option prefixes of the solvers' PETSc objects, the keys solver_options accepts ("ns" is
+// -ns_ksp_type ...).
+std::vector<std::string> solverOptionPrefixes();
 
 // The same for text already in memory; `source_name` stands in for the file name in errors.
 CaseConfig parseCase(const std::string& yaml_text, const std::string& source_name = "<string>");

@@ -13,6 +13,7 @@
 #include "granflow/solvers/kinematic_vof.hpp"
 #include "granflow/solvers/richards.hpp"
 #include "granflow/solvers/two_phase_ns.hpp"
+#include "granflow/util/input_error.hpp"
 #include "granflow/util/petsc_error.hpp"
 #include "granflow/util/petsc_options.hpp"
 #include "granflow/util/text.hpp"
@@ -45,11 +46,16 @@ double availableMemory() {
   return 0.0;
 }
 
-// A PETSc message without our " in EXPRESSION at FILE:LINE" tail.
+// A PETSc message without our " in EXPRESSION at FILE:LINE" tail and, where it says something
+// specific, without PETSc's generic text: "PETSc error 86: Unable to find requested KSP type x".
 std::string petscReason(const PetscFailure& failure) {
   std::string text = failure.what();
   const auto tail = text.find(" in ");
   if (tail != std::string::npos) text.resize(tail);
+  const auto generic = text.find(" (");
+  const auto specific = text.find("): ", generic == std::string::npos ? 0 : generic);
+  if (generic != std::string::npos && specific != std::string::npos)
+    text.erase(generic, specific + 1 - generic);
   return text;
 }
 
@@ -61,10 +67,11 @@ struct Maker {
   PetscErrorCode make(T* object) const { return create(PETSC_COMM_SELF, object); }
 };
 
-// Sets the options' solver up from them, as the run will: an unknown KSP, PC or SNES type is
-// refused here, before anything is allocated.
+// Sets a solver object of each prefix up from PETSc's options, as the run will: an unknown KSP,
+// PC or SNES type is refused here, before anything is allocated, naming the case's
+// solver_options entry or, for an option given on the command line, the option.
 void checkSolverOptions(const CaseConfig& config) {
-  for (const auto& [prefix, text] : config.solver_options) {
+  for (const std::string& prefix : solverOptionPrefixes()) {
     const std::string with_underscore = prefix + "_";
     // Creates a solver object with the prefix, reads the options into it, destroys it.
     const auto tryOptions = [&](auto create, auto set_prefix, auto from_options, auto destroy) {
@@ -81,9 +88,14 @@ void checkSolverOptions(const CaseConfig& config) {
       else
         tryOptions(Maker<KSP>{KSPCreate}, KSPSetOptionsPrefix, KSPSetFromOptions, KSPDestroy);
     } catch (const PetscFailure& failure) {
-      throw CaseError(config.source_path, config.lineOf("solver_options." + prefix),
-                      "solver_options." + prefix,
-                      "PETSc refuses the options \"" + text + "\": " + petscReason(failure));
+      const auto in_case = config.solver_options.find(prefix);
+      if (in_case != config.solver_options.end())
+        throw CaseError(
+            config.source_path, config.lineOf("solver_options." + prefix),
+            "solver_options." + prefix,
+            "PETSc refuses the options \"" + in_case->second + "\": " + petscReason(failure));
+      throw InputError("PETSc refuses the command line's -" + with_underscore +
+                       "... options: " + petscReason(failure));
     }
   }
 }

@@ -3,12 +3,12 @@
 #include <yaml-cpp/yaml.h>
 
 #include <cstdint>
-#include <cstdio>
 #include <set>
 #include <sstream>
 
 #include "granflow/case/case_parser.hpp"
 #include "granflow/case/case_yaml.hpp"
+#include "granflow/util/text.hpp"
 
 namespace granflow {
 namespace {
@@ -52,9 +52,7 @@ std::map<std::string, std::string> caseSectionDigests(const std::string& yaml_te
   for (const auto& entry : root) {
     std::string text;
     canonical(entry.second, text);
-    char hex[24];
-    std::snprintf(hex, sizeof hex, "%016llx", static_cast<unsigned long long>(fnv1a(text)));
-    digests[entry.first.Scalar()] = hex;
+    digests[entry.first.Scalar()] = hexDigits(fnv1a(text));
   }
   return digests;
 }

@@ -5,7 +5,6 @@
 #include <algorithm>
 #include <cerrno>
 #include <cmath>
-#include <cstdio>
 #include <cstring>
 #include <stdexcept>
 
@@ -46,12 +45,6 @@ std::uint64_t mix(std::uint64_t x) {
   x ^= x >> 27;
   x *= 0x94d049bb133111ebULL;
   return x ^ (x >> 31);
-}
-
-std::string hex(std::uint64_t value) {
-  char text[24];
-  std::snprintf(text, sizeof text, "%016llx", static_cast<unsigned long long>(value));
-  return text;
 }
 
 void writeString(PetscViewer viewer, const std::string& name, const std::string& value) {
@@ -112,7 +105,7 @@ void writeCheckpoint(const std::filesystem::path& path, const CheckpointHeader& 
   for (const Field* field : fields) {
     bool finite = true;
     names.push_back(field->name());
-    checksums.push_back(hex(fieldChecksum(*field, finite)));
+    checksums.push_back(hexDigits(fieldChecksum(*field, finite)));
   }
   std::string failure;
   try {
@@ -216,7 +209,7 @@ void readCheckpointFields(const std::filesystem::path& path, const std::vector<F
         throw CheckpointError(path.string() + ": checkpoint has no field '" + field->name() + "'");
       GF_PETSC(VecLoad(field->global(), viewer.get()));
       bool finite = true;
-      const std::string sum = hex(fieldChecksum(*field, finite));
+      const std::string sum = hexDigits(fieldChecksum(*field, finite));
       if (!finite)  // said first: the likelier cause, and what the user must know
         throw CheckpointError(path.string() + ": field '" + field->name() +
                               "' holds non-finite values (NaN or infinity): the checkpoint is "

@@ -134,9 +134,7 @@ std::string newRunId(MPI_Comm comm) {
              std::chrono::system_clock::now().time_since_epoch().count());
   }
   MPI_Bcast(&id, 1, MPI_UNSIGNED_LONG_LONG, 0, comm);
-  char text[24];
-  std::snprintf(text, sizeof text, "%016llx", id);
-  return text;
+  return hexDigits(id);
 }
 
 }  // namespace

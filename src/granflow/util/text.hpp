@@ -1,6 +1,8 @@
 #pragma once
 // Small text helpers for messages.
 
+#include <cstdint>
+#include <cstdio>
 #include <string>
 #include <vector>
 
@@ -11,6 +13,13 @@ inline std::string joinedNames(const std::vector<std::string>& names,
                                const std::string& separator = ", ") {
   std::string text;
   for (const auto& name : names) text += (text.empty() ? "" : separator) + name;
+  return text;
+}
+
+// A 64-bit value as 16 hex digits (checksums, digests, run ids).
+inline std::string hexDigits(std::uint64_t value) {
+  char text[24];
+  std::snprintf(text, sizeof text, "%016llx", static_cast<unsigned long long>(value));
   return text;
 }
 

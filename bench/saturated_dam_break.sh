@@ -29,7 +29,7 @@ for rep in $(seq 1 "$reps"); do
     fi
     wall=$(awk '/^wall_time_s:/ {print $2}' "$out/manifest.yaml")
     steps=$(awk '/^steps:/ {print $2}' "$out/manifest.yaml")
-    water=$(awk '/time in post_step\/pore_water/ {gsub(/[(%)]/, "", $0); print $NF}' "$out/run.log")
+    water=$(awk '/time in post_step\/pore_water: / {gsub(/[(%)]/, "", $0); print $NF}' "$out/run.log")
     echo "rep $rep ranks $ranks wall_s $wall steps $steps pore_water_share_pct $water" | tee -a "$results"
   done
 done

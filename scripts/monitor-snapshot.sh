@@ -58,7 +58,7 @@ make_snapshots() {
   [[ -x "$binary" ]] || { echo "monitor-snapshot: no executable '$binary'" >&2; exit 2; }
   binary="$(cd "$(dirname "$binary")" && pwd)/$(basename "$binary")"
   mkdir -p "$dir"
-  local work
+  # (global: the EXIT trap runs after this function returns)
   work="$(mktemp -d)"
   trap 'rm -rf "$work"' EXIT
   cp -r "$ROOT/cases" "$work/cases"

@@ -30,7 +30,7 @@
 #include "granflow/physics/rheology.hpp"
 #include "granflow/sim/diagnostics.hpp"
 #include "granflow/sim/simulation.hpp"
-#include "granflow/solvers/two_phase_ns.hpp"
+#include "granflow/solvers/two_phase/two_phase_solver.hpp"
 #include "granflow/util/petsc_error.hpp"
 
 using namespace granflow;

@@ -12,7 +12,7 @@
 #include "granflow/solvers/coupled_mixture.hpp"
 #include "granflow/solvers/kinematic_vof.hpp"
 #include "granflow/solvers/richards.hpp"
-#include "granflow/solvers/two_phase_ns.hpp"
+#include "granflow/solvers/two_phase/two_phase_solver.hpp"
 #include "granflow/util/input_error.hpp"
 #include "granflow/util/petsc_error.hpp"
 #include "granflow/util/petsc_options.hpp"

@@ -10,6 +10,7 @@
 #include "granflow/sim/porous_surfaces.hpp"
 #include "granflow/sim/regions.hpp"
 #include "granflow/solvers/porous_medium.hpp"
+#include "granflow/solvers/two_phase/modules/momentum_source.hpp"
 #include "granflow/util/petsc_error.hpp"
 
 namespace granflow {
@@ -46,6 +47,15 @@ double cellVelocity(const GhostedVelocity& u, int axis, const GridIndex& cell) {
   return 0.5 * (at(u[axis], cell) + at(u[axis], shifted(cell, axis, 1)));
 }
 
+// The water's fields in the driver's set: its state under the names checkpoints and outputs
+// know, the rest as water_<name>.
+std::map<std::string, std::string> waterFieldNames(int dimension) {
+  std::map<std::string, std::string> names{{"gamma", "water_gamma"}, {"pressure", "pore_pressure"}};
+  for (int a = 0; a < dimension; ++a)
+    names[velocityFieldName(a, dimension)] = "water_face_" + velocityFieldName(a, dimension);
+  return names;
+}
+
 // |u| at the centre of `cell`.
 double cellSpeed(const GhostedVelocity& u, int dimension, const GridIndex& cell) {
   double speed2 = 0.0;
@@ -66,8 +76,11 @@ CoupledMixtureSolver::CoupledMixtureSolver(const CaseConfig& config, FieldSet& f
     : config_(config),
       water_config_(waterConfigOf(config)),
       fields_(fields),
-      water_fields_(fields.grid()),
-      grid_(fields.grid()) {
+      water_fields_(fields, "water_", waterFieldNames(fields.grid().dimension())),
+      grid_(fields.grid()),
+      water_pipeline_(
+          {"medium", "properties", "momentum", "projection", "interface_advection", "post_step"},
+          "water_") {
   const MixtureConfig& m = config.mixture;
   composition_ = {m.solid_fraction, m.grain_density, config.materials.at(m.water_material).density};
   pores_ = {m.porosity_rest, m.permeability_rest, m.porosity_moving, m.permeability_moving,
@@ -75,13 +88,11 @@ CoupledMixtureSolver::CoupledMixtureSolver(const CaseConfig& config, FieldSet& f
   mixture_ = std::make_unique<TwoPhaseSolver>(config_, fields_);
   water_ = std::make_unique<TwoPhaseSolver>(water_config_, water_fields_, "water_");
   const int dim = grid_.dimension();
-  // The water's state, mirrored for checkpoints and outputs; output-only companions.
-  for (const char* name : {"water_gamma", "pore_pressure", "effective_pressure", "mixture_porosity",
-                           "mixture_permeability"})
+  // Output-only companions of the water's state.
+  for (const char* name : {"effective_pressure", "mixture_porosity", "mixture_permeability"})
     fields_.add(name, Location::cell());
   for (int a = 0; a < dim; ++a) {
     const std::string axis = velocityFieldName(a, dim).substr(std::string("velocity").size());
-    fields_.add("water_face_velocity" + axis, Location::faceNormalTo(a));
     fields_.add("water_velocity" + axis, Location::cell());
   }
   grain_pore_pressure_ = std::make_unique<Field>(grid_, Location::cell(), "grain_pore_pressure");
@@ -105,7 +116,8 @@ CoupledMixtureSolver::CoupledMixtureSolver(const CaseConfig& config, FieldSet& f
     medium[slot] = medium_velocity_[slot].get();
   }
   mixture_->setPorePressure(grain_pore_pressure_.get());
-  mixture_->setMomentumSource(force);
+  mixture_->addModule(
+      std::make_unique<MomentumSource>(mixture_->state(), "diffusion_stress", force));
   water_->porousMedium()->setMediumVelocity(medium);
   water_->setPorosityChange(porosity_change_.get());
   gate_x_ = config.gate ? config.gate->position : 0.0;
@@ -129,35 +141,37 @@ std::vector<std::string> CoupledMixtureSolver::stateFields() const {
   return names;
 }
 
-void CoupledMixtureSolver::mirrorWaterState() {
-  const int dim = grid_.dimension();
-  fields_.get("water_gamma").copyFrom(water_fields_.get("gamma"));
-  fields_.get("pore_pressure").copyFrom(water_fields_.get("pressure"));
-  for (int a = 0; a < dim; ++a)
-    fields_.get("water_face_" + velocityFieldName(a, dim))
-        .copyFrom(water_fields_.get(velocityFieldName(a, dim)));
-}
-
-void CoupledMixtureSolver::restoreWaterState() {
-  const int dim = grid_.dimension();
-  water_fields_.get("gamma").copyFrom(fields_.get("water_gamma"));
-  water_fields_.get("pressure").copyFrom(fields_.get("pore_pressure"));
-  for (int a = 0; a < dim; ++a)
-    water_fields_.get(velocityFieldName(a, dim))
-        .copyFrom(fields_.get("water_face_" + velocityFieldName(a, dim)));
-}
-
 void CoupledMixtureSolver::attach(StagePipeline& pipeline) {
   if (!config_.mixture.hold_grains) {
     pipeline.add("properties", "mixture_exchange",
                  [this](const StepContext&) { exchangeToMixture(); });
     mixture_->attach(pipeline);
   }
-  pipeline.add("post_step", "pore_water", [this](const StepContext& c) { advanceWater(c); });
+  attachWater();
+  pipeline.addNested("post_step", "pore_water", water_pipeline_);
+}
+
+void CoupledMixtureSolver::attachWater() {
+  StagePipeline& water = water_pipeline_;
+  if (!config_.mixture.hold_grains)  // held grains: u_s = 0
+    water.add("medium", "grain_velocity", [this](const StepContext&) { computeGrainVelocity(); });
+  water.add("medium", "new_medium", [this](const StepContext&) { computeNewMedium(); });
+  water_->attach(water);  // the water's properties see the medium of tⁿ
+  water.add(
+      "properties", "pore_volume_change",
+      [this](const StepContext&) {
+        auto n_new = new_cell_porosity_->readOwned();
+        auto n_old = water_->porousMedium()->cellPorosity().readOwned();
+        auto change = porosity_change_->writeOwned();
+        forEach(grid_.ownedCells(),
+                [&](int i, int j, int k) { change(i, j, k) = n_new(i, j, k) - n_old(i, j, k); });
+      },
+      two_phase_slot::kPhaseProperties + 1);
+  water.add("post_step", "pore_volume_correction",
+            [this](const StepContext&) { finishWaterStep(); });
 }
 
 void CoupledMixtureSolver::prepare(double time) {
-  restoreWaterState();
   mixture_->prepare(time);
   computeMedium(water_fields_.get("porous_mask"), water_fields_.get("drag_porosity"),
                 water_fields_.get("permeability"));
@@ -167,7 +181,6 @@ void CoupledMixtureSolver::prepare(double time) {
   water_->initialisePressure();
   exchangeToMixture();
   mixture_->updateProperties();
-  mirrorWaterState();
 }
 
 double CoupledMixtureSolver::stableDt(double cfl) const {
@@ -295,38 +308,25 @@ void CoupledMixtureSolver::computeGrainVelocity() {
   }
 }
 
-void CoupledMixtureSolver::advanceWater(const StepContext& context) {
-  const StepContext& c = context;
-  if (!config_.mixture.hold_grains) computeGrainVelocity();  // u_mⁿ⁺¹, u_wⁿ (held: u_s = 0)
+void CoupledMixtureSolver::computeNewMedium() {
   computeMedium(*new_mask_, *new_porosity_, *new_permeability_);
-  {
-    // The pore volume is the mixture's water fraction 1 − φs (the mixture does not dilate); the
-    // porosity of the moving grains (§6.3) acts in the drag only.
-    auto m = new_mask_->readOwned();
-    auto out = new_cell_porosity_->writeOwned();
-    const double pore_fraction = 1.0 - composition_.solid_fraction;
-    forEach(grid_.ownedCells(), [&](int i, int j, int k) {
-      out(i, j, k) = effectiveCellPorosity(m(i, j, k), pore_fraction);
-    });
-  }
-  if (config_.gate) water_->updateGate(c.time + c.dt);
-  water_->updateProperties();  // the medium of tⁿ
-  {
-    auto n_new = new_cell_porosity_->readOwned();
-    auto n_old = water_->porousMedium()->cellPorosity().readOwned();
-    auto change = porosity_change_->writeOwned();
-    forEach(grid_.ownedCells(),
-            [&](int i, int j, int k) { change(i, j, k) = n_new(i, j, k) - n_old(i, j, k); });
-  }
-  water_->advanceMomentum(c);
-  water_->project(c);
-  water_->advectInterface(c);  // with uⁿ⁺¹, whose divergence holds the pore change
+  // The pore volume is the mixture's water fraction 1 − φs (the mixture does not dilate); the
+  // porosity of the moving grains (§6.3) acts in the drag only.
+  auto m = new_mask_->readOwned();
+  auto out = new_cell_porosity_->writeOwned();
+  const double pore_fraction = 1.0 - composition_.solid_fraction;
+  forEach(grid_.ownedCells(), [&](int i, int j, int k) {
+    out(i, j, k) = effectiveCellPorosity(m(i, j, k), pore_fraction);
+  });
+}
+
+void CoupledMixtureSolver::finishWaterStep() {
+  // The interface advection ran with uⁿ⁺¹, whose divergence holds the pore change.
   water_->correctForPorosityChange(*new_cell_porosity_);
   water_fields_.get("porous_mask").copyFrom(*new_mask_);
   water_fields_.get("drag_porosity").copyFrom(*new_porosity_);
   water_fields_.get("permeability").copyFrom(*new_permeability_);
   refreshMediumGhosts();
-  mirrorWaterState();
 }
 
 void CoupledMixtureSolver::refreshMediumGhosts() {

@@ -13,19 +13,27 @@
 //            velocity u_w): mask = the mixture's γ, porosity and permeability from the mixture
 //            speed (at rest / moving, §6.3), drag −(μ n/k)(u_w − u_s) towards the grain velocity
 //            u_s of (6.5).
-// The water's state is mirrored into the driver's FieldSet (water_gamma, pore_pressure,
-// water_face_velocity_*), so checkpoints, rollback and outputs see both flows.
+// The water's fields are a namespace of the driver's FieldSet (water_gamma, pore_pressure,
+// water_face_velocity_*, water_<name> for the others), so checkpoints, rollback and outputs see
+// both flows without copies.
 //
 // The coupled step (Fig 6.3, staggered), Δt the smaller of the two solvers' stable steps:
-//   1. mixture  tⁿ → tⁿ⁺¹ with p_wⁿ, Sⁿ and u_wⁿ from the water (rheology, T′)
-//   2. medium   mask, n, k of tⁿ⁺¹ from γ_mⁿ⁺¹ and |u_mⁿ⁺¹|; u_s from u_mⁿ⁺¹ and u_wⁿ
-//   3. water    tⁿ → tⁿ⁺¹ through the medium of tⁿ, whose pore volume changes by Δn over the
-//               step: momentum and drag, projection with ∇·(n_f u_w) = −Δn/Δt (the pore fluid
-//               fills the pores the grains open and leaves those they close), then the water
-//               VOF with uⁿ⁺¹ and its correction to the new pore volume (two_phase_ns.hpp), so the
-//               water volume Σ n γ_w V changes only by what crosses the boundary
-//   4. exchange the medium of tⁿ⁺¹ becomes the water's, p_wⁿ⁺¹ and u_wⁿ⁺¹ the mixture's.
-// Between steps the two solvers share nothing but the fields this class moves between them.
+//   1. mixture  tⁿ → tⁿ⁺¹ with p_wⁿ, Sⁿ and u_wⁿ from the water (rheology, T′): the driver's
+//               stages, with properties/mixture_exchange first
+//   2-4. post_step/pore_water: the water's own sub-pipeline (stages water_*, in -log_view and in
+//               the run log's "time in" lines under post_step/pore_water):
+//      water_medium               mask, n, k of tⁿ⁺¹ from γ_mⁿ⁺¹ and |u_mⁿ⁺¹|; u_s from u_mⁿ⁺¹
+//                                 and u_wⁿ
+//      water_properties           the water's properties with the medium of tⁿ; Δn over the step
+//      water_momentum, water_projection   momentum and drag, projection with
+//                                 ∇·(n_f u_w) = −Δn/Δt (the pore fluid fills the pores the
+//                                 grains open and leaves those they close)
+//      water_interface_advection  the water VOF with uⁿ⁺¹
+//      water_post_step            its correction to the new pore volume
+//                                 (two_phase/two_phase_solver.hpp), so that Σ n γ_w V changes
+//                                 only by what crosses the boundary; the medium of tⁿ⁺¹ becomes
+//                                 the water's
+// p_wⁿ⁺¹ and u_wⁿ⁺¹ reach the mixture in the next step's mixture_exchange.
 //
 // Known limits of the model (dissertation §6.4, §7.2): the mixture density is constant (the
 // saturated ρ of 6.4 even where the pores have drained); the mixture does not dilate (its volume
@@ -37,7 +45,7 @@
 
 #include "granflow/physics/mixture_coupling.hpp"
 #include "granflow/solvers/solver.hpp"
-#include "granflow/solvers/two_phase_ns.hpp"
+#include "granflow/solvers/two_phase/two_phase_solver.hpp"
 
 namespace granflow {
 
@@ -61,8 +69,8 @@ class CoupledMixtureSolver : public Solver {
   bool writeProfile(double time, const std::filesystem::path& run_folder) override;
 
   // The parts of the coupled step (public so that tests can drive them).
-  void exchangeToMixture();                       // χ p_w and ∇·T′ from the water's state
-  void advanceWater(const StepContext& context);  // steps 2-4 above
+  void exchangeToMixture();  // χ p_w and ∇·T′ from the water's state
+  const StagePipeline& waterPipeline() const { return water_pipeline_; }  // steps 2-4 above
   const FieldSet& waterFields() const { return water_fields_; }
   TwoPhaseSolver& mixture() { return *mixture_; }
   TwoPhaseSolver& water() { return *water_; }
@@ -78,9 +86,10 @@ class CoupledMixtureSolver : public Solver {
   void computeMedium(Field& mask, Field& porosity, Field& permeability) const;
   void computeGrainVelocity();   // u_s at the faces, into medium_velocity_
   void computeDiffusionForce();  // ∇·T′ at the faces, into diffusion_force_
-  void mirrorWaterState();       // water's state → the driver's water_* fields
-  void restoreWaterState();      // the driver's water_* fields → the water's state
   void refreshMediumGhosts();    // ghosts of the water's medium fields after they changed
+  void attachWater();            // the water's sub-pipeline
+  void computeNewMedium();       // the medium of tⁿ⁺¹ into new_*
+  void finishWaterStep();        // the water's γ to the new pores; the new medium becomes its
   // Mixture volume (m³) on the upstream (x < gate or x < 0) and downstream side.
   std::array<double, 2> sideVolumes() const;
 
@@ -92,6 +101,7 @@ class CoupledMixtureSolver : public Solver {
   MixtureComposition composition_;
   MixturePores pores_;
   std::unique_ptr<TwoPhaseSolver> mixture_, water_;
+  StagePipeline water_pipeline_;
   std::unique_ptr<Field> grain_pore_pressure_;  // χ p_w, Pa
   std::unique_ptr<Field> new_mask_, new_porosity_, new_permeability_, new_cell_porosity_;
   std::unique_ptr<Field> porosity_change_;

@@ -6,29 +6,26 @@
 
 namespace granflow {
 
+std::string FieldSet::storedName(const std::string& name) const {
+  const auto it = renamed_.find(name);
+  return it != renamed_.end() ? it->second : prefix_ + name;
+}
+
 Field& FieldSet::add(const std::string& name, Location where) {
-  if (has(name)) throw std::logic_error("field '" + name + "' defined twice");
-  auto& slot = fields_[name];
-  slot = std::make_unique<Field>(grid_, where, name);
+  if (has(name)) throw std::logic_error("field '" + storedName(name) + "' defined twice");
+  auto& slot = (*fields_)[storedName(name)];
+  slot = std::make_unique<Field>(grid_, where, storedName(name));
   return *slot;
 }
 
 Field& FieldSet::get(const std::string& name) {
-  const auto it = fields_.find(name);
-  if (it == fields_.end()) throw std::out_of_range("no field named '" + name + "'");
-  return *it->second;
+  return const_cast<Field&>(static_cast<const FieldSet&>(*this).get(name));
 }
 
 const Field& FieldSet::get(const std::string& name) const {
-  const auto it = fields_.find(name);
-  if (it == fields_.end()) throw std::out_of_range("no field named '" + name + "'");
+  const auto it = fields_->find(storedName(name));
+  if (it == fields_->end()) throw std::out_of_range("no field named '" + storedName(name) + "'");
   return *it->second;
-}
-
-std::vector<std::string> FieldSet::names() const {
-  std::vector<std::string> result;
-  for (const auto& entry : fields_) result.push_back(entry.first);
-  return result;
 }
 
 std::string velocityFieldName(int axis, int dimension) {

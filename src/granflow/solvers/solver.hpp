@@ -19,19 +19,32 @@ namespace granflow {
 
 // Fields by name. Standard names: gamma, density, viscosity, pressure (cells) and
 // velocity_x / velocity_y / velocity_z (faces normal to each axis; in 2-D velocity_x, velocity_z).
+// A namespace of a set (FieldSet(parent, prefix, renamed)) holds a second flow's fields under
+// the standard names, stored in the parent's set as prefix + name or under the name `renamed`
+// gives (the coupled solver's pore water: gamma is the parent's water_gamma), so that the
+// driver's checkpoints, rollbacks and outputs see them without copies.
 class FieldSet {
  public:
-  explicit FieldSet(const Grid& grid) : grid_(grid) {}
+  explicit FieldSet(const Grid& grid)
+      : grid_(grid), fields_(std::make_shared<std::map<std::string, std::unique_ptr<Field>>>()) {}
+  FieldSet(FieldSet& parent, std::string prefix, std::map<std::string, std::string> renamed)
+      : grid_(parent.grid_),
+        fields_(parent.fields_),
+        prefix_(parent.storedName(std::move(prefix))),
+        renamed_(std::move(renamed)) {}
   Field& add(const std::string& name, Location where);
   Field& get(const std::string& name);  // throws std::out_of_range naming the field
   const Field& get(const std::string& name) const;
-  bool has(const std::string& name) const { return fields_.count(name) != 0; }
-  std::vector<std::string> names() const;
+  bool has(const std::string& name) const { return fields_->count(storedName(name)) != 0; }
+  // The name `name` of this set has in the set that stores it.
+  std::string storedName(const std::string& name) const;
   const Grid& grid() const { return grid_; }
 
  private:
   const Grid& grid_;
-  std::map<std::string, std::unique_ptr<Field>> fields_;
+  std::shared_ptr<std::map<std::string, std::unique_ptr<Field>>> fields_;
+  std::string prefix_;
+  std::map<std::string, std::string> renamed_;
 };
 
 // Name of the face-velocity field normal to grid axis `axis`.

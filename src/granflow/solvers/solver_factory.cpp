@@ -4,7 +4,7 @@
 #include "granflow/solvers/coupled_mixture.hpp"
 #include "granflow/solvers/kinematic_vof.hpp"
 #include "granflow/solvers/richards.hpp"
-#include "granflow/solvers/two_phase_ns.hpp"
+#include "granflow/solvers/two_phase/two_phase_solver.hpp"
 
 namespace granflow {
 

@@ -21,7 +21,7 @@
 #include <vector>
 
 #include "granflow/grid/field.hpp"
-#include "granflow/numerics/pressure_poisson.hpp"
+#include "granflow/linear/pressure_poisson.hpp"
 #include "granflow/numerics/projection.hpp"
 #include "granflow/util/petsc_error.hpp"
 

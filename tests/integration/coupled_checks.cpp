@@ -32,7 +32,7 @@
 #include <vector>
 
 #include "granflow/case/case_parser.hpp"
-#include "granflow/sim/diagnostics.hpp"
+#include "granflow/core/diagnostics.hpp"
 #include "granflow/sim/simulation.hpp"
 #include "granflow/solvers/coupled_mixture.hpp"
 #include "granflow/util/petsc_error.hpp"

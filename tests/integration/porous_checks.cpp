@@ -21,8 +21,8 @@
 #include <vector>
 
 #include "granflow/case/case_parser.hpp"
+#include "granflow/core/diagnostics.hpp"
 #include "granflow/physics/darcy_forchheimer.hpp"
-#include "granflow/sim/diagnostics.hpp"
 #include "granflow/sim/simulation.hpp"
 #include "granflow/util/petsc_error.hpp"
 

@@ -31,8 +31,8 @@
 #include <vector>
 
 #include "granflow/case/case_parser.hpp"
-#include "granflow/sim/diagnostics.hpp"
-#include "granflow/sim/porous_surfaces.hpp"
+#include "granflow/core/diagnostics.hpp"
+#include "granflow/io/porous_surfaces.hpp"
 #include "granflow/sim/simulation.hpp"
 #include "granflow/util/petsc_error.hpp"
 

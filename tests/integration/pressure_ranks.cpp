@@ -20,7 +20,7 @@
 #include <string>
 
 #include "granflow/grid/field.hpp"
-#include "granflow/numerics/pressure_poisson.hpp"
+#include "granflow/linear/pressure_poisson.hpp"
 #include "granflow/numerics/projection.hpp"
 #include "granflow/util/petsc_error.hpp"
 #include "support/solver_checks.hpp"

@@ -27,8 +27,8 @@
 #include <vector>
 
 #include "granflow/case/case_parser.hpp"
+#include "granflow/core/diagnostics.hpp"
 #include "granflow/physics/rheology.hpp"
-#include "granflow/sim/diagnostics.hpp"
 #include "granflow/sim/simulation.hpp"
 #include "granflow/solvers/two_phase_ns.hpp"
 #include "granflow/util/petsc_error.hpp"

@@ -23,7 +23,7 @@
 #include <string>
 
 #include "granflow/grid/field.hpp"
-#include "granflow/numerics/viscous_diffusion.hpp"
+#include "granflow/linear/viscous_diffusion.hpp"
 #include "granflow/util/petsc_error.hpp"
 #include "support/solver_checks.hpp"
 

@@ -1,4 +1,4 @@
-// Pressure Poisson solve and projection (numerics/pressure_poisson.hpp, numerics/projection.hpp):
+// Pressure Poisson solve and projection (linear/pressure_poisson.hpp, numerics/projection.hpp):
 // second-order convergence to manufactured solutions (closed box with the constant null space;
 // open top with p = p_atm at the face), projection of random velocity fields to zero discrete
 // divergence, the discrete hydrostatic balance of water under air, and a blocked face column.
@@ -11,7 +11,7 @@
 #include <cstdio>
 #include <memory>
 
-#include "granflow/numerics/pressure_poisson.hpp"
+#include "granflow/linear/pressure_poisson.hpp"
 #include "granflow/numerics/projection.hpp"
 #include "granflow/util/petsc_error.hpp"
 #include "support/hashed.hpp"

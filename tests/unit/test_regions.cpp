@@ -1,10 +1,10 @@
-// Initial-region geometry (sim/regions.hpp).
+// Initial-region geometry (core/regions.hpp).
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <numbers>
 
-#include "granflow/sim/regions.hpp"
+#include "granflow/core/regions.hpp"
 
 using namespace granflow;
 

@@ -3,9 +3,9 @@
 #include <gtest/gtest.h>
 #include <petscsys.h>
 
+#include "granflow/core/diagnostics.hpp"
+#include "granflow/core/stage_pipeline.hpp"
 #include "granflow/physics/phase_properties.hpp"
-#include "granflow/sim/diagnostics.hpp"
-#include "granflow/sim/stage_pipeline.hpp"
 #include "granflow/sim/time_schedule.hpp"
 #include "granflow/util/petsc_options.hpp"
 

@@ -1,4 +1,4 @@
-// Implicit viscous step (numerics/viscous_diffusion.hpp): plane Poiseuille flow (2-D with a
+// Implicit viscous step (linear/viscous_diffusion.hpp): plane Poiseuille flow (2-D with a
 // convergence study, 3-D), two-layer Couette flow across a 1e4 viscosity jump, a stiff
 // granular/air block, operator symmetry, blocked faces, the explicit transposed part and the
 // failure path. Every check compares reduced (collective) values, so the tests also run on
@@ -12,7 +12,7 @@
 #include <memory>
 #include <string>
 
-#include "granflow/numerics/viscous_diffusion.hpp"
+#include "granflow/linear/viscous_diffusion.hpp"
 #include "granflow/physics/phase_properties.hpp"
 #include "granflow/sim/simulation.hpp"
 #include "granflow/util/petsc_error.hpp"

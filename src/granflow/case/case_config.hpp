@@ -13,11 +13,11 @@
 #include <vector>
 
 #include "granflow/case/richards_config.hpp"
+#include "granflow/core/boundary_kind.hpp"
+#include "granflow/core/geometry.hpp"
 #include "granflow/physics/gate_motion.hpp"
 
 namespace granflow {
-
-using Vec3 = std::array<double, 3>;
 
 struct GridConfig {
   int dimension = 2;                  // 2 (x-z) or 3 (x-y-z)
@@ -49,21 +49,7 @@ struct MaterialConfig {
   std::optional<double> viscosity_max;      // η_max, Pa s (>= η_min)
 };
 
-// Initial regions fill the heavy phase (gamma = 1) with `material`, in order; later regions win.
-struct RegionConfig {
-  enum class Kind { Box, Polygon, Height, Disk };
-  Kind kind = Kind::Box;
-  std::string material;
-  Vec3 min{0, 0, 0}, max{0, 0, 0};            // Box: corners
-  std::vector<std::array<double, 2>> points;  // Polygon (x, z vertices, 2-D only) or
-                                              // Height: (x, h) table, piecewise linear in x
-  Vec3 centre{0, 0, 0};                       // Disk (a sphere in 3-D)
-  double radius = 0.0;
-  int line = 0;  // line in the case file, for later error messages
-};
-
-// One side of the box. Sides: x_min, x_max, (y_min, y_max,) z_min, z_max.
-enum class BoundaryKind { NoSlipWall, FreeSlipWall, Open, Periodic };
+// One side of the box (core/boundary_kind.hpp).
 struct BoundaryConfig {
   BoundaryKind kind = BoundaryKind::NoSlipWall;
   // Coulomb slip (physics/bed_friction.hpp): a no-slip wall that lets the heavy phase slide once
@@ -207,14 +193,5 @@ struct CaseConfig {
   // nothing is known but the case came from a file or text, 0 for a case built in code.
   int lineOf(const std::string& key_path) const;
 };
-
-// Side index helpers.
-inline constexpr int kSideXMin = 0, kSideXMax = 1, kSideYMin = 2, kSideYMax = 3, kSideZMin = 4,
-                     kSideZMax = 5;
-// Side of grid axis `axis` (0..dim-1) at its low or high end; the last axis is always vertical.
-inline int sideOf(int axis, bool high, int dimension) {
-  const int physical_axis = (dimension == 2 && axis == 1) ? 2 : axis;
-  return 2 * physical_axis + (high ? 1 : 0);
-}
 
 }  // namespace granflow

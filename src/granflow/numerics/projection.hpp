@@ -12,12 +12,12 @@
 // wrap. Faces with beta_f = 0 (blocked faces, e.g. a gate) keep their value. With the same beta and
 // sides as PressurePoisson::assemble, div(u_new) = -(residual of the pressure solve), cell by cell.
 //
-// `sides` is indexed by sideOf(axis, high, dimension) (case_config.hpp); a side must be Periodic
-// exactly when the grid axis is periodic.
+// `sides` is indexed by sideOf(axis, high, dimension) (core/boundary_kind.hpp); a side must be
+// Periodic exactly when the grid axis is periodic.
 
 #include <array>
 
-#include "granflow/case/case_config.hpp"
+#include "granflow/core/boundary_kind.hpp"
 #include "granflow/grid/field.hpp"
 
 namespace granflow {

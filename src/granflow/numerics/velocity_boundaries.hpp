@@ -16,7 +16,8 @@
 
 #include <array>
 
-#include "granflow/case/case_config.hpp"
+#include "granflow/core/boundary_kind.hpp"
+#include "granflow/core/geometry.hpp"
 #include "granflow/grid/field.hpp"
 
 namespace granflow {

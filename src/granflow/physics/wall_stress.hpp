@@ -2,7 +2,7 @@
 // Shear stress of a heavy phase on a no-slip wall, from the state AT the wall (pure functions).
 //
 // On the MAC grid the wall shear of the tangential face next to a wall is η_w (u − U_wall)/(h/2)
-// (numerics/viscous_diffusion.hpp). Taking η_w from the two cells beside the face, as inside the
+// (linear/viscous_diffusion.hpp). Taking η_w from the two cells beside the face, as inside the
 // domain, evaluates the frictional law (eq 4.18, η = μ p⁺/‖D‖) at the cell centre, half a cell
 // above the wall, and mixes it with the light phase by the cell's γ (eq 4.6). A cell holding a
 // layer of grains thinner than itself then rubs on the wall with γ μ p_centre instead of

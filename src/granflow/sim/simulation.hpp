@@ -30,6 +30,7 @@
 #include "granflow/grid/grid.hpp"
 #include "granflow/io/checkpoint.hpp"
 #include "granflow/solvers/solver.hpp"
+#include "granflow/solvers/solver_factory.hpp"
 #include "granflow/util/divergence_error.hpp"
 
 namespace granflow {
@@ -135,8 +136,5 @@ class Simulation {
   std::filesystem::path last_checkpoint_;
   long long last_checkpoint_step_ = -1;
 };
-
-// Builds the solver named by config.solver.type on `fields` (throws std::invalid_argument).
-std::unique_ptr<Solver> makeSolver(const CaseConfig& config, FieldSet& fields);
 
 }  // namespace granflow

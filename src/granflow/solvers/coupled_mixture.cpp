@@ -4,11 +4,11 @@
 #include <cmath>
 #include <optional>
 
+#include "granflow/core/diagnostics.hpp"
+#include "granflow/core/regions.hpp"
 #include "granflow/grid/boundary_ghosts.hpp"
+#include "granflow/io/porous_surfaces.hpp"
 #include "granflow/numerics/porous_drag.hpp"
-#include "granflow/sim/diagnostics.hpp"
-#include "granflow/sim/porous_surfaces.hpp"
-#include "granflow/sim/regions.hpp"
 #include "granflow/solvers/porous_medium.hpp"
 #include "granflow/util/petsc_error.hpp"
 

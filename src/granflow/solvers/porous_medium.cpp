@@ -4,10 +4,10 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "granflow/core/regions.hpp"
 #include "granflow/grid/boundary_ghosts.hpp"
 #include "granflow/numerics/porous_drag.hpp"
 #include "granflow/physics/darcy_forchheimer.hpp"
-#include "granflow/sim/regions.hpp"
 
 namespace granflow {
 

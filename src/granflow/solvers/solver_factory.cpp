@@ -1,6 +1,7 @@
+#include "granflow/solvers/solver_factory.hpp"
+
 #include <stdexcept>
 
-#include "granflow/sim/simulation.hpp"
 #include "granflow/solvers/coupled_mixture.hpp"
 #include "granflow/solvers/kinematic_vof.hpp"
 #include "granflow/solvers/richards.hpp"

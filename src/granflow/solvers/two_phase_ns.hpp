@@ -44,9 +44,9 @@
 #include <memory>
 #include <vector>
 
-#include "granflow/numerics/pressure_poisson.hpp"
+#include "granflow/linear/pressure_poisson.hpp"
+#include "granflow/linear/viscous_diffusion.hpp"
 #include "granflow/numerics/velocity_boundaries.hpp"
-#include "granflow/numerics/viscous_diffusion.hpp"
 #include "granflow/solvers/phase_transport.hpp"
 #include "granflow/solvers/solver.hpp"
 

@@ -1,4 +1,4 @@
-#include "granflow/numerics/pressure_poisson.hpp"
+#include "granflow/linear/pressure_poisson.hpp"
 
 #include <algorithm>
 #include <chrono>
@@ -8,10 +8,10 @@
 #include <stdexcept>
 #include <vector>
 
-#include "granflow/numerics/distributed_multigrid.hpp"
-#include "granflow/numerics/multigrid_shell.hpp"
+#include "granflow/linear/distributed_multigrid.hpp"
+#include "granflow/linear/multigrid_shell.hpp"
+#include "granflow/linear/structured_multigrid.hpp"
 #include "granflow/numerics/projection.hpp"
-#include "granflow/numerics/structured_multigrid.hpp"
 #include "granflow/util/divergence_error.hpp"
 #include "granflow/util/petsc_error.hpp"
 

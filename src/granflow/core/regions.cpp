@@ -1,4 +1,4 @@
-#include "granflow/sim/regions.hpp"
+#include "granflow/core/regions.hpp"
 
 #include <algorithm>
 #include <cmath>

@@ -1,4 +1,4 @@
-#include "granflow/sim/stage_pipeline.hpp"
+#include "granflow/core/stage_pipeline.hpp"
 
 #include <algorithm>
 #include <cstdio>

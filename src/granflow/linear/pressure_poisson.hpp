@@ -46,7 +46,7 @@
 //   from ~23 to ~10 ms per step (wall, busy machine; 12.1 -> 8.9 CG iterations per step).
 //
 // StructuredMultigrid (the default on one rank; PressurePoisson::usesStructuredMultigrid(),
-// numerics/structured_multigrid.hpp) is a PCSHELL V-cycle written on the cell arrays (5-/7-point
+// linear/structured_multigrid.hpp) is a PCSHELL V-cycle written on the cell arrays (5-/7-point
 // coefficients per cell), the same kind of multigrid as the PCMG one below but a few plain array
 // sweeps per level:
 //   piecewise-constant P with aggregates of 2 cells per coarsened axis, the last one of an odd
@@ -66,7 +66,7 @@
 // Options: -<prefix>pc_smg false (use PCMG instead), -<prefix>pc_smg_smooths N,
 // -<prefix>pc_smg_coarse_cells N, -<prefix>pc_smg_red_black, -<prefix>pc_smg_odd_aggregation,
 // -<prefix>pc_smg_semi_coarsening, -<prefix>pc_mg_overcorrection.
-// On several ranks the default is DistributedMultigrid (numerics/distributed_multigrid.hpp;
+// On several ranks the default is DistributedMultigrid (linear/distributed_multigrid.hpp;
 // usesDistributedMultigrid()): the same red-black V-cycle on each rank's block with a ghost
 // exchange after each colour, rank-local aggregation, and the level that has at most
 // multigrid_gather_cells (1024, -<prefix>pc_smg_gather_cells) cells gathered to every rank, where
@@ -110,7 +110,7 @@
 #include <string>
 #include <vector>
 
-#include "granflow/case/case_config.hpp"
+#include "granflow/core/boundary_kind.hpp"
 #include "granflow/grid/field.hpp"
 #include "granflow/numerics/projection.hpp"
 

@@ -6,7 +6,7 @@
 #include <string>
 #include <vector>
 
-#include "granflow/case/case_config.hpp"
+#include "granflow/core/geometry.hpp"
 #include "granflow/grid/field.hpp"
 
 namespace granflow {

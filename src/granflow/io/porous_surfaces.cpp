@@ -1,4 +1,4 @@
-#include "granflow/sim/porous_surfaces.hpp"
+#include "granflow/io/porous_surfaces.hpp"
 
 #include <mpi.h>
 

@@ -17,7 +17,7 @@
 
 #include <vector>
 
-#include "granflow/solvers/solver.hpp"
+#include "granflow/core/field_set.hpp"
 
 namespace granflow {
 

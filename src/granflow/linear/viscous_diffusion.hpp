@@ -102,11 +102,11 @@
 #include <string>
 #include <vector>
 
-#include "granflow/case/case_config.hpp"
+#include "granflow/core/boundary_kind.hpp"
 #include "granflow/grid/field.hpp"
 #include "granflow/grid/grid.hpp"
-#include "granflow/numerics/distributed_multigrid.hpp"
-#include "granflow/numerics/structured_multigrid.hpp"
+#include "granflow/linear/distributed_multigrid.hpp"
+#include "granflow/linear/structured_multigrid.hpp"
 
 namespace granflow {
 

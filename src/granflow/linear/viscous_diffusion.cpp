@@ -1,4 +1,4 @@
-#include "granflow/numerics/viscous_diffusion.hpp"
+#include "granflow/linear/viscous_diffusion.hpp"
 
 #include <algorithm>
 #include <limits>
@@ -7,8 +7,8 @@
 #include <vector>
 
 #include "granflow/grid/boundary_ghosts.hpp"
-#include "granflow/numerics/multigrid_shell.hpp"
-#include "granflow/numerics/structured_multigrid.hpp"
+#include "granflow/linear/multigrid_shell.hpp"
+#include "granflow/linear/structured_multigrid.hpp"
 #include "granflow/util/divergence_error.hpp"
 #include "granflow/util/petsc_error.hpp"
 

@@ -1,9 +1,9 @@
-#include "granflow/numerics/distributed_multigrid.hpp"
+#include "granflow/linear/distributed_multigrid.hpp"
 
 #include <algorithm>
 #include <numeric>
 
-#include "granflow/numerics/structured_multigrid.hpp"
+#include "granflow/linear/structured_multigrid.hpp"
 #include "granflow/util/petsc_error.hpp"
 
 namespace granflow {

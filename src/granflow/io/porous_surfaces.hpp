@@ -15,7 +15,8 @@
 #include <filesystem>
 #include <vector>
 
-#include "granflow/solvers/solver.hpp"
+#include "granflow/case/case_config.hpp"
+#include "granflow/core/field_set.hpp"
 
 namespace granflow {
 

@@ -1,4 +1,4 @@
-#include "granflow/sim/diagnostics.hpp"
+#include "granflow/core/diagnostics.hpp"
 
 #include <algorithm>
 #include <cmath>

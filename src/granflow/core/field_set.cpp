@@ -2,7 +2,7 @@
 #include <cmath>
 #include <stdexcept>
 
-#include "granflow/solvers/solver.hpp"
+#include "granflow/core/field_set.hpp"
 
 namespace granflow {
 

@@ -11,7 +11,7 @@
 #include <string>
 #include <vector>
 
-#include "granflow/numerics/pressure_poisson.hpp"
+#include "granflow/linear/pressure_poisson.hpp"
 #include "granflow/solvers/two_phase/two_phase_state.hpp"
 
 namespace granflow {

@@ -10,7 +10,7 @@
 #include <map>
 #include <string>
 
-#include "granflow/sim/stage_pipeline.hpp"
+#include "granflow/core/stage_pipeline.hpp"
 
 namespace granflow {
 

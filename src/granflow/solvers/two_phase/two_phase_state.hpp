@@ -14,7 +14,8 @@
 #include "granflow/numerics/projection.hpp"
 #include "granflow/numerics/velocity_boundaries.hpp"
 #include "granflow/solvers/phase_transport.hpp"
-#include "granflow/solvers/solver.hpp"
+#include "granflow/core/field_set.hpp"
+#include "granflow/core/stage_pipeline.hpp"
 
 namespace granflow {
 

@@ -10,7 +10,7 @@
 #include <memory>
 #include <string>
 
-#include "granflow/numerics/viscous_diffusion.hpp"
+#include "granflow/linear/viscous_diffusion.hpp"
 #include "granflow/solvers/two_phase/two_phase_state.hpp"
 
 namespace granflow {

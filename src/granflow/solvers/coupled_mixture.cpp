@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <functional>
 #include <optional>
 
 #include "granflow/core/diagnostics.hpp"
@@ -393,21 +394,25 @@ std::map<std::string, long long> CoupledMixtureSolver::runCounters() const {
 }
 
 std::optional<double> CoupledMixtureSolver::monitor(const std::string& name) const {
-  if (name == "pore_water_volume") return waterVolume();
-  if (name == "grain_volume")
-    return composition_.solid_fraction * heavyVolume(fields_.get("gamma"));
-  if (name == "water_boundary_inflow") return water_->monitor("boundary_inflow");
-  if (name == "water_clipped_volume") return water_->monitor("clipped_volume");
-  if (name == "water_linear_iterations") return water_->monitor("linear_iterations");
-  if (name == "mixture_max_speed") return mixtureMaxSpeed();
-  if (name == "upstream_volume") return sideVolumes()[0];
-  if (name == "downstream_volume") return sideVolumes()[1];
-  if (name == "gate_discharge" || name == "water_gate_discharge") {
+  // The discharge of the fluid of `set` through the gate's section (0 with the gate outside).
+  const auto gateDischarge = [this](const FieldSet& set) {
     if (gate_face_ <= 0 || gate_face_ >= grid_.cells(0)) return 0.0;
-    const bool water = name == "water_gate_discharge";
-    const FieldSet& set = water ? water_fields_ : fields_;
     return sectionDischarge(set, gate_face_);  // the ghosts of γ and the medium are fresh
-  }
+  };
+  const std::map<std::string, std::function<std::optional<double>()>> own{
+      {"pore_water_volume", [this] { return waterVolume(); }},
+      {"grain_volume",
+       [this] { return composition_.solid_fraction * heavyVolume(fields_.get("gamma")); }},
+      {"water_boundary_inflow", [this] { return water_->monitor("boundary_inflow"); }},
+      {"water_clipped_volume", [this] { return water_->monitor("clipped_volume"); }},
+      {"water_linear_iterations", [this] { return water_->monitor("linear_iterations"); }},
+      {"mixture_max_speed", [this] { return mixtureMaxSpeed(); }},
+      {"upstream_volume", [this] { return sideVolumes()[0]; }},
+      {"downstream_volume", [this] { return sideVolumes()[1]; }},
+      {"gate_discharge", [&] { return gateDischarge(fields_); }},
+      {"water_gate_discharge", [&] { return gateDischarge(water_fields_); }},
+  };
+  if (const auto it = own.find(name); it != own.end()) return it->second();
   return mixture_->monitor(name);
 }
 

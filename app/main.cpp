@@ -144,7 +144,7 @@ int runCommand(const Arguments& args) {
       memory += " (" + granflow::formatBytes(estimate.available_bytes) + " available here)";
     if (rankZero())
       std::printf("%s: valid case '%s' (%s solver, %d-D, %lld cells); %s\n", args.case_file.c_str(),
-                  config.name.c_str(), config.solver.type.c_str(), config.grid.dimension,
+                  config.name.c_str(), toString(config.solver.type).c_str(), config.grid.dimension,
                   estimate.cells, memory.c_str());
     return 0;
   }

@@ -68,7 +68,7 @@ void applyOverrides(CaseConfig& config) {
   integer("-iterations_high", n.iterations_high);
   char form[32] = "";
   GF_PETSC(PetscOptionsGetString(nullptr, nullptr, "-form", form, sizeof form, &set));
-  if (set) n.form = form;
+  if (set) n.form = valueNamed(kRichardsFormNames, form);
   PetscBool flag = PETSC_FALSE;
   GF_PETSC(PetscOptionsGetBool(nullptr, nullptr, "-predictor", &flag, &set));
   if (set) n.predictor = flag;
@@ -133,7 +133,7 @@ int main(int argc, char** argv) {
       for (const std::string& name : cases)
         for (const std::string& method : methods) {
           CaseConfig config = benchCase(name);
-          config.richards.numerics.iteration = method;
+          config.richards.numerics.iteration = valueNamed(kRichardsIterationNames, method);
           applyOverrides(config);
           RunOptions options;
           options.output_folder =

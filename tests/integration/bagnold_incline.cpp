@@ -232,7 +232,7 @@ int main(int argc, char** argv) {
       } else if (key == "--max-dt") {
         base.time.max_dt = std::stod(next());
       } else if (key == "--splitting") {
-        base.solver.pressure_splitting = next();
+        base.solver.pressure_splitting = valueNamed(kPressureSplittingNames, next());
       } else if (key == "--check") {
         check = true;
         max_l2_32 = std::stod(next());
@@ -247,7 +247,7 @@ int main(int argc, char** argv) {
     std::vector<Norms> table;
     if (rank == 0)
       std::printf("bagnold_incline: end %g (+ drift window %g), max_dt %g, splitting %s\n", end,
-                  window, base.time.max_dt, base.solver.pressure_splitting.c_str());
+                  window, base.time.max_dt, toString(base.solver.pressure_splitting).c_str());
     if (rank == 0)
       std::printf("%6s %10s %10s %10s %7s %10s %8s %7s\n", "cells", "L1", "L2", "Linf", "order",
                   "drift", "steps", "s");

@@ -151,8 +151,8 @@ struct Celia1Result {
 
 Celia1Result celia1Run(const std::string& form, const std::string& iteration, double fixed_dt) {
   CaseConfig config = shippedCase("celia_problem1");
-  config.richards.numerics.form = form;
-  config.richards.numerics.iteration = iteration;
+  config.richards.numerics.form = valueNamed(kRichardsFormNames, form);
+  config.richards.numerics.iteration = valueNamed(kRichardsIterationNames, iteration);
   if (fixed_dt > 0) {  // the same steps for both iterations: no step may be rejected
     config.time.max_dt = config.time.initial_dt.emplace(fixed_dt);
     config.richards.numerics.max_iterations = 1000;
@@ -202,7 +202,7 @@ void picardNewton() {
   std::vector<std::vector<double>> result;
   for (const char* iteration : {"newton", "picard"}) {
     CaseConfig config = shippedCase("celia_problem2");
-    config.richards.numerics.iteration = iteration;
+    config.richards.numerics.iteration = valueNamed(kRichardsIterationNames, iteration);
     config.time.max_dt = config.time.initial_dt.emplace(100.0);
     config.richards.numerics.max_iterations = 1000;
     config.richards.numerics.iterations_high = 1000;
@@ -528,7 +528,7 @@ void steepDry() {
 // The shipped case on 2 cm cells to 10 min (default suite), or as shipped (1 cm, 40 min).
 void urea(bool full, const std::string& iteration = "newton") {
   CaseConfig config = shippedCase("urea_drainage_richards");
-  config.richards.numerics.iteration = iteration;
+  config.richards.numerics.iteration = valueNamed(kRichardsIterationNames, iteration);
   if (!full) {
     config.grid.cells = {122, 20, 1};
     config.time.end = 600;

@@ -95,8 +95,8 @@ TEST(CaseParser, ZalesakDiskFile) {
   EXPECT_DOUBLE_EQ(c.output.checkpoint_interval, 0.5);
   EXPECT_EQ(c.output.checkpoint_keep, 2);
 
-  EXPECT_EQ(c.solver.type, "advection");
-  EXPECT_EQ(c.solver.advection_scheme, "plic");
+  EXPECT_EQ(c.solver.type, SolverType::Advection);
+  EXPECT_EQ(c.solver.advection_scheme, AdvectionScheme::Plic);
   EXPECT_EQ(c.solver.velocity.kind, PrescribedVelocityConfig::Kind::Rotation);
   EXPECT_DOUBLE_EQ(c.solver.velocity.centre[0], 0.5);
   EXPECT_NEAR(c.solver.velocity.angular_velocity, 6.283185307, 1e-9);
@@ -132,13 +132,14 @@ TEST(CaseParser, PressureSplittingDefault) {
       "air: {density: 1}}\nphysics: {heavy_material: sand}\n";
   EXPECT_EQ(parseCase(two_phase + water + "physics: {heavy_material: water}\n", "w.yaml")
                 .solver.pressure_splitting,
-            "standard");
-  EXPECT_EQ(parseCase(two_phase + sand, "s.yaml").solver.pressure_splitting, "projected");
+            PressureSplitting::Standard);
+  EXPECT_EQ(parseCase(two_phase + sand, "s.yaml").solver.pressure_splitting,
+            PressureSplitting::Projected);
   EXPECT_EQ(
       parseCase(kMinimal2d + "solver: {type: two_phase, pressure_splitting: standard}\n" + sand,
                 "s.yaml")
           .solver.pressure_splitting,
-      "standard");
+      PressureSplitting::Standard);
 }
 
 TEST(CaseParser, DamBreak3dFile) {
@@ -196,8 +197,8 @@ TEST(CaseParser, DefaultsFor2d) {
   EXPECT_DOUBLE_EQ(c.output.checkpoint_interval, 0.0);
   EXPECT_EQ(c.output.checkpoint_keep, 3);
   EXPECT_TRUE(c.output.profile_times.empty());
-  EXPECT_EQ(c.solver.type, "advection");
-  EXPECT_EQ(c.solver.advection_scheme, "upwind");
+  EXPECT_EQ(c.solver.type, SolverType::Advection);
+  EXPECT_EQ(c.solver.advection_scheme, AdvectionScheme::Upwind);
   EXPECT_EQ(c.solver.velocity.kind, PrescribedVelocityConfig::Kind::Uniform);
   EXPECT_EQ(c.solver.velocity.velocity, (Vec3{0.0, 0.0, 0.0}));
   EXPECT_TRUE(c.solver_options.empty());

@@ -89,7 +89,7 @@ mixture:
 solver: {type: coupled_mixture}
 )";
   const CaseConfig config = parseCase(text, "inline.yaml");
-  EXPECT_EQ(config.solver.type, "coupled_mixture");
+  EXPECT_EQ(config.solver.type, SolverType::CoupledMixture);
   EXPECT_EQ(config.mixture.water_material, "water");
   ASSERT_EQ(config.mixture.water_regions.size(), 1u);
   EXPECT_EQ(config.mixture.water_regions[0].max[1], 0.25);

@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "granflow/case/richards_config.hpp"
+#include "granflow/case/settings.hpp"
 #include "granflow/physics/gate_motion.hpp"
 
 namespace granflow {
@@ -92,16 +93,16 @@ struct PrescribedVelocityConfig {
 };
 
 struct SolverConfig {
-  std::string type = "advection";  // advection (kinematic VOF test) | later: two_phase, ...
-  std::string advection_scheme = "upwind";  // upwind | plic
-  PrescribedVelocityConfig velocity;        // only for type == advection
+  SolverType type = SolverType::Advection;  // advection (kinematic VOF test) | two_phase | ...
+  AdvectionScheme advection_scheme = AdvectionScheme::Upwind;  // upwind | plic
+  PrescribedVelocityConfig velocity;                           // only for type == advection
   // two_phase: "consistent" carries the face density with the momentum fluxes (large density
   // ratios); "velocity" advects u alone.
-  std::string momentum_advection = "consistent";
+  MomentumAdvection momentum_advection = MomentumAdvection::Consistent;
   // two_phase, granular heavy phase: the shear stress on no-slip walls from the state at the wall
   // ("wall": the grains' normal stress on it, Coulomb's μ σ_n; physics/wall_stress.hpp) or from
   // the two cells beside each wall face, as inside the domain ("cells").
-  std::string granular_wall_stress = "wall";
+  GranularWallStress granular_wall_stress = GranularWallStress::Wall;
   // two_phase: "standard" adds gravity after the viscous step and solves for pⁿ⁺¹; "incremental"
   // puts Δt (g − ∇pⁿ/ρ) into the predictor and solves for the increment, so a deposit below its
   // yield stress (or held by a Coulomb bed) is held exactly, at the price of the explicit
@@ -109,7 +110,7 @@ struct SolverConfig {
   // projects before the viscous step (solenoidal, transposed stress kept), then solves for the
   // increment (solvers/two_phase_ns.hpp). The parser's default is projected for a non-Newtonian
   // heavy phase without porous media, standard otherwise.
-  std::string pressure_splitting = "standard";
+  PressureSplitting pressure_splitting = PressureSplitting::Standard;
   // Relative tolerance of the pressure CG, ||b - A p||_2 <= tol ||b||_2 (pressure_poisson.hpp).
   // The divergence left behind is the residual, so the phase volumes drift by about tol per
   // solve: long quasi-static runs (tens of thousands of steps) need a tighter one.

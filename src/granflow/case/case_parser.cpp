@@ -605,33 +605,28 @@ PrescribedVelocityConfig parseVelocity(const Value& v, int dimension) {
 }
 
 using SolverReader = void (*)(const Map&, int dimension, SolverConfig&);
-struct SolverType {
+struct SolverEntry {
   std::string_view name;
+  SolverType type;
   Names keys;
   SolverReader read;
 };
 
-constexpr std::string_view kAdvectionSchemes[] = {"upwind", "plic"};
-
 void readAdvectionSolver(const Map& map, int dimension, SolverConfig& solver) {
   if (auto scheme = map.find("advection_scheme"))
-    solver.advection_scheme = toChoice(*scheme, kAdvectionSchemes);
+    solver.advection_scheme = toEntry(*scheme, kAdvectionSchemeNames).value;
   solver.velocity = parseVelocity(map.require("velocity"), dimension);
 }
 
-constexpr std::string_view kMomentumAdvection[] = {"consistent", "vof_flux", "velocity"};
-
-constexpr std::string_view kGranularWallStress[] = {"wall", "cells"};
-constexpr std::string_view kPressureSplitting[] = {"standard", "incremental", "projected"};
 constexpr Range kPressureToleranceRange{1e-15, 1e-6, false, false};  // [1e-15, 1e-6]
 
 void readTwoPhaseSolver(const Map& map, int, SolverConfig& solver) {
   if (auto scheme = map.find("momentum_advection"))
-    solver.momentum_advection = toChoice(*scheme, kMomentumAdvection);
+    solver.momentum_advection = toEntry(*scheme, kMomentumAdvectionNames).value;
   if (auto wall = map.find("granular_wall_stress"))
-    solver.granular_wall_stress = toChoice(*wall, kGranularWallStress);
+    solver.granular_wall_stress = toEntry(*wall, kGranularWallStressNames).value;
   if (auto splitting = map.find("pressure_splitting"))
-    solver.pressure_splitting = toChoice(*splitting, kPressureSplitting);
+    solver.pressure_splitting = toEntry(*splitting, kPressureSplittingNames).value;
   if (auto tolerance = map.find("pressure_tolerance"))
     solver.pressure_tolerance = toNumber(*tolerance, kPressureToleranceRange);
 }
@@ -642,40 +637,41 @@ constexpr std::string_view kTwoPhaseKeys[] = {"type", "momentum_advection", "gra
 constexpr std::string_view kRichardsSolverKeys[] = {"type"};  // the rest: richards section
 void readRichardsSolver(const Map&, int, SolverConfig&) {}
 // One line per solver type; its reader handles the keys beyond "type".
-constexpr SolverType kSolverTypes[] = {
-    {"advection", kAdvectionKeys, readAdvectionSolver},
-    {"two_phase", kTwoPhaseKeys, readTwoPhaseSolver},
-    {"coupled_mixture", kTwoPhaseKeys, readTwoPhaseSolver},  // the rest: mixture section
-    {"richards", kRichardsSolverKeys, readRichardsSolver},
+constexpr SolverEntry kSolverTypes[] = {
+    {"advection", SolverType::Advection, kAdvectionKeys, readAdvectionSolver},
+    {"two_phase", SolverType::TwoPhase, kTwoPhaseKeys, readTwoPhaseSolver},
+    // the rest: mixture section
+    {"coupled_mixture", SolverType::CoupledMixture, kTwoPhaseKeys, readTwoPhaseSolver},
+    {"richards", SolverType::Richards, kRichardsSolverKeys, readRichardsSolver},
 };
 
 // A flow solver needs both phases' materials. The light phase must be Newtonian, and the
 // saturated-mixture models need the pore pressure of the coupled solver (issue 7).
 void checkSolverMaterials(const Value& solver, const CaseConfig& config) {
-  if (config.solver.type == "advection" || config.solver.type == "richards") return;
+  const SolverType type = config.solver.type;
+  if (type == SolverType::Advection || type == SolverType::Richards) return;
   for (const auto& [name, material] : config.materials) {
-    if (material.model.rfind("saturated_mixture", 0) == 0 &&
-        config.solver.type != "coupled_mixture")
-      solver.fail("solver '" + config.solver.type + "' has no pore pressure for '" + name + "' (" +
+    if (material.model.rfind("saturated_mixture", 0) == 0 && type != SolverType::CoupledMixture)
+      solver.fail("solver '" + toString(type) + "' has no pore pressure for '" + name + "' (" +
                   material.model + "): that needs the coupled mixture solver");
     if (name == config.physics.light_material && material.model != "newtonian")
       solver.fail("the light phase '" + name + "' must be newtonian, not " + material.model);
   }
   if (config.physics.heavy_material.empty())
-    solver.fail("solver '" + config.solver.type +
+    solver.fail("solver '" + toString(type) +
                 "' needs a heavy phase: set physics.heavy_material or an initial region");
   if (config.physics.light_material.empty())
-    solver.fail("solver '" + config.solver.type +
+    solver.fail("solver '" + toString(type) +
                 "' needs a light phase: set physics.light_material or define a material 'air'");
 }
 
 SolverConfig parseSolver(const Value& v, int dimension) {
   const Map map(v);
   SolverConfig solver;
-  const SolverType* type = &kSolverTypes[0];
+  const SolverEntry* type = &kSolverTypes[0];
   if (auto type_value = map.find("type")) type = &toEntry(*type_value, kSolverTypes);
   map.allowOnly(type->keys);
-  solver.type = type->name;
+  solver.type = type->type;
   type->read(map, dimension, solver);
   return solver;
 }
@@ -696,7 +692,7 @@ constexpr std::string_view kGateKeys[] = {"position", "motion", "speed", "accele
 GateConfig parseGate(const Value& v, const GridConfig& grid, const SolverConfig& solver) {
   const Map map(v);
   map.allowOnly(kGateKeys);
-  if (solver.type != "two_phase" && solver.type != "coupled_mixture")
+  if (solver.type != SolverType::TwoPhase && solver.type != SolverType::CoupledMixture)
     v.fail("a gate needs solver.type two_phase or coupled_mixture");
   GateConfig gate;
   gate.line = v.line;
@@ -799,13 +795,14 @@ CaseConfig parseDocument(const YAML::Node& root, const std::string& file) {
     const auto heavy = config.materials.find(config.physics.heavy_material);
     if (!Map(*solver).has("pressure_splitting") && heavy != config.materials.end() &&
         heavy->second.model != "newtonian" && !top.has("porous"))
-      config.solver.pressure_splitting = "projected";
+      config.solver.pressure_splitting = PressureSplitting::Projected;
   }
   config.solver_options = parseSolverOptions(section(top, "solver_options"));
   if (auto gate = top.find("gate")) config.gate = parseGate(*gate, config.grid, config.solver);
   for (const Side& side : kSides)
-    if (config.boundaries[side.index].friction_coefficient && config.solver.type != "two_phase" &&
-        config.solver.type != "coupled_mixture")
+    if (config.boundaries[side.index].friction_coefficient &&
+        config.solver.type != SolverType::TwoPhase &&
+        config.solver.type != SolverType::CoupledMixture)
       Map(section(top, "boundaries"))
           .require(side.name)
           .fail("coulomb_slip needs solver.type two_phase or coupled_mixture");

@@ -34,12 +34,12 @@ void checkMixtureDensity(const Value& where, const CaseConfig& config, const Mix
 }  // namespace
 
 void parseMixtureSection(const Map& top, CaseConfig& config) {
-  const bool coupled = config.solver.type == "coupled_mixture";
+  const bool coupled = config.solver.type == SolverType::CoupledMixture;
   const auto section = top.find("mixture");
   if (!coupled) {
     if (section)
       section->fail("the mixture section needs solver type 'coupled_mixture' (solver.type is '" +
-                    config.solver.type + "')");
+                    toString(config.solver.type) + "')");
     return;
   }
   if (!section)

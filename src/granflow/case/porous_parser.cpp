@@ -86,11 +86,11 @@ PorousConfig parsePorous(const Value& v, const CaseConfig& config) {
     return porous;
   }
   if (auto held = map.find("held_level")) porous.held_level = parseHeldLevel(*held, config.grid);
-  if (config.solver.type != "two_phase")
-    regions->fail("porous media need solver type two_phase (solver.type is '" + config.solver.type +
-                  "')");
+  if (config.solver.type != SolverType::TwoPhase)
+    regions->fail("porous media need solver type two_phase (solver.type is '" +
+                  toString(config.solver.type) + "')");
   // The projected splitting projects twice per step; the implicit drag belongs to one.
-  if (config.solver.pressure_splitting == "projected")
+  if (config.solver.pressure_splitting == PressureSplitting::Projected)
     regions->fail(
         "porous media need solver.pressure_splitting standard or incremental (it is "
         "'projected')");

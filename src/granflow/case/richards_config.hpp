@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "granflow/case/settings.hpp"
 #include "granflow/physics/soil_water_retention.hpp"
 
 namespace granflow {
@@ -53,12 +54,13 @@ struct ProfileLineConfig {
 };
 
 struct RichardsNumericsConfig {
-  std::string form = "mixed";        // mixed (5.9) | pressure_head (5.7) | switching (Hao)
-  double switch_threshold = 0.03;    // h0 of the switching rule, m
-  std::string iteration = "newton";  // newton | picard (Celia et al. 1990)
-  std::string face_conductivity = "arithmetic";  // arithmetic | harmonic | upstream
-  double head_tolerance = 1e-7;                  // max |δh| of the last iteration, m
-  double residual_tolerance = 1e-10;             // max |residual| Δt / V (water content), -
+  RichardsForm form = RichardsForm::Mixed;  // mixed (5.9) | pressure_head (5.7) | switching (Hao)
+  double switch_threshold = 0.03;           // h0 of the switching rule, m
+  RichardsIteration iteration = RichardsIteration::Newton;  // newton | picard (Celia et al. 1990)
+  FaceConductivity face_conductivity =
+      FaceConductivity::Arithmetic;   // arithmetic | harmonic | upstream
+  double head_tolerance = 1e-7;       // max |δh| of the last iteration, m
+  double residual_tolerance = 1e-10;  // max |residual| Δt / V (water content), -
   int max_iterations = 25;
   double min_dt = 1e-6;  // s; a step that fails below it stops the run
   double dt_increase = 1.25, dt_decrease = 0.7;

@@ -330,9 +330,6 @@ bool trueOrFalse(const Value& value) {
   return text == "true";
 }
 
-constexpr std::string_view kForms[] = {"mixed", "pressure_head", "switching"};
-constexpr std::string_view kIterations[] = {"newton", "picard"};
-constexpr std::string_view kFaceConductivities[] = {"arithmetic", "harmonic", "upstream"};
 constexpr std::string_view kNumericsKeys[] = {
     "form",           "switch_threshold",   "iteration",      "face_conductivity",
     "head_tolerance", "residual_tolerance", "max_iterations", "min_dt",
@@ -345,10 +342,10 @@ RichardsNumericsConfig parseNumerics(const Value& v) {
   const Map map(v);
   map.allowOnly(kNumericsKeys);
   RichardsNumericsConfig n;
-  if (auto form = map.find("form")) n.form = toChoice(*form, kForms);
-  if (auto it = map.find("iteration")) n.iteration = toChoice(*it, kIterations);
+  if (auto form = map.find("form")) n.form = toEntry(*form, kRichardsFormNames).value;
+  if (auto it = map.find("iteration")) n.iteration = toEntry(*it, kRichardsIterationNames).value;
   if (auto fc = map.find("face_conductivity"))
-    n.face_conductivity = toChoice(*fc, kFaceConductivities);
+    n.face_conductivity = toEntry(*fc, kFaceConductivityNames).value;
   n.switch_threshold = numberOr(map, "switch_threshold", n.switch_threshold, kPositive);
   n.head_tolerance = numberOr(map, "head_tolerance", n.head_tolerance, kPositive);
   n.residual_tolerance = numberOr(map, "residual_tolerance", n.residual_tolerance, kPositive);
@@ -357,7 +354,7 @@ RichardsNumericsConfig parseNumerics(const Value& v) {
   n.dt_increase = numberOr(map, "dt_increase", n.dt_increase, kAboveOne);
   n.dt_decrease = numberOr(map, "dt_decrease", n.dt_decrease, kOpenUnit);
   // Left out, a threshold follows the iteration (Newton 5 / 10, Picard 8 / 16).
-  const bool picard = n.iteration == "picard";
+  const bool picard = n.iteration == RichardsIteration::Picard;
   const auto low = map.find("iterations_low"), high = map.find("iterations_high");
   if (low) n.iterations_low = toInt(*low, 1, 1000);
   if (high) n.iterations_high = toInt(*high, 1, 1000);
@@ -443,12 +440,12 @@ void checkOutputNames(const Map& top, CaseConfig& config, bool richards) {
 }  // namespace
 
 void parseRichardsSection(const Map& top, CaseConfig& config) {
-  const bool richards = config.solver.type == "richards";
+  const bool richards = config.solver.type == SolverType::Richards;
   checkOutputNames(top, config, richards);
   if (!richards) {
     if (auto section = top.find("richards"))
       section->fail("the richards section needs solver type 'richards' (solver.type is '" +
-                    config.solver.type + "')");
+                    toString(config.solver.type) + "')");
     return;
   }
   for (const auto& [key, replacement] : kReplacedSections)

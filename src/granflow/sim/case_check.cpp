@@ -27,9 +27,9 @@ namespace {
 // for mu(I)): half as much again.
 double bytesPerCell(const CaseConfig& config) {
   double measured = 2100;  // two_phase, granular (newtonian: 1900)
-  if (config.solver.type == "advection") measured = 400;
-  if (config.solver.type == "coupled_mixture") measured = 4600;
-  if (config.solver.type == "richards") measured = 1500;
+  if (config.solver.type == SolverType::Advection) measured = 400;
+  if (config.solver.type == SolverType::CoupledMixture) measured = 4600;
+  if (config.solver.type == SolverType::Richards) measured = 1500;
   if (config.grid.dimension == 3) measured *= 1.5;
   return 1.25 * measured;
 }
@@ -118,11 +118,17 @@ double estimatedRunBytes(const CaseConfig& config, int ranks) {
 }
 
 std::vector<std::string> solverOutputFields(const CaseConfig& config) {
-  if (config.solver.type == "advection") return KinematicVofSolver::outputFieldsFor(config);
-  if (config.solver.type == "two_phase") return TwoPhaseSolver::outputFieldsFor(config);
-  if (config.solver.type == "coupled_mixture") return CoupledMixtureSolver::outputFieldsFor(config);
-  if (config.solver.type == "richards") return RichardsSolver::outputFieldsFor(config);
-  throw std::invalid_argument("unknown solver type '" + config.solver.type + "'");
+  switch (config.solver.type) {
+    case SolverType::Advection:
+      return KinematicVofSolver::outputFieldsFor(config);
+    case SolverType::TwoPhase:
+      return TwoPhaseSolver::outputFieldsFor(config);
+    case SolverType::CoupledMixture:
+      return CoupledMixtureSolver::outputFieldsFor(config);
+    case SolverType::Richards:
+      return RichardsSolver::outputFieldsFor(config);
+  }
+  throw std::invalid_argument("unknown solver type '" + toString(config.solver.type) + "'");
 }
 
 CaseEstimate checkCase(MPI_Comm comm, const CaseConfig& config) {
@@ -130,8 +136,9 @@ CaseEstimate checkCase(MPI_Comm comm, const CaseConfig& config) {
   for (const std::string& name : config.output.fields)
     if (std::find(available.begin(), available.end(), name) == available.end())
       throw CaseError(config.source_path, config.lineOf("output.fields"), "output.fields",
-                      "field '" + name + "' is not produced by solver '" + config.solver.type +
-                          "' (allowed: " + joinedNames(available) + ")");
+                      "field '" + name + "' is not produced by solver '" +
+                          toString(config.solver.type) + "' (allowed: " + joinedNames(available) +
+                          ")");
   applyCaseSolverOptions(config.solver_options);
   checkSolverOptions(config);
 
@@ -153,7 +160,7 @@ CaseEstimate checkCase(MPI_Comm comm, const CaseConfig& config) {
   if (estimate.available_bytes > 0 && here > estimate.available_bytes) {
     std::ostringstream problem;
     problem << estimate.cells << " cells need about " << formatBytes(here) << " of memory on this "
-            << "machine (solver " << config.solver.type << ", " << config.grid.dimension
+            << "machine (solver " << toString(config.solver.type) << ", " << config.grid.dimension
             << "-D), more than its " << formatBytes(estimate.available_bytes)
             << " available: use fewer cells or more machines";
     throw CaseError(config.source_path, config.lineOf("grid.cells"), "grid.cells", problem.str());

@@ -208,7 +208,7 @@ void Simulation::initialise() {
                                                        : fs::absolute(options_.case_file).string());
   manifest.set("command_line", options_.command_line);
   manifest.set("ranks", static_cast<long long>(grid_->ranks()));
-  manifest.set("solver", config_.solver.type);
+  manifest.set("solver", toString(config_.solver.type));
   manifest.set("run_id", run_id_);
   manifest.set("petsc_options", allPetscOptions());
   manifest.set("started", isoTimestampNow());
@@ -218,7 +218,7 @@ void Simulation::initialise() {
   std::ostringstream header;
   header << "granflow " << kVersion << " (" << kGitCommit << "), case '" << config_.name << "', "
          << grid_->totalCells() << " cells, " << grid_->ranks() << " rank(s), solver "
-         << config_.solver.type << ", output " << folder_.string();
+         << toString(config_.solver.type) << ", output " << folder_.string();
   outputs_->log.info(header.str());
   if (!lock_->staleHolder().empty())
     outputs_->log.warn("found the lock of a run that did not end cleanly (" + lock_->staleHolder() +

@@ -40,7 +40,7 @@ bool sameFolder(const fs::path& a, const fs::path& b) {
 
 std::map<std::string, std::string> Simulation::checkpointLabels() const {
   std::map<std::string, std::string> labels{{"grid", describeGrid(*grid_)},
-                                            {"solver", config_.solver.type},
+                                            {"solver", toString(config_.solver.type)},
                                             {"run_id", run_id_},
                                             {"case_name", config_.name}};
   if (!case_text_.empty())
@@ -64,9 +64,9 @@ Simulation::Restart Simulation::validateRestart(const fs::path& checkpoint) {
     throw CheckpointError(where +
                           "the checkpoint does not say which grid and run it belongs to (an "
                           "earlier granflow wrote it), so it cannot be checked and is not loaded");
-  if (label("solver") != config_.solver.type)
+  if (label("solver") != toString(config_.solver.type))
     throw CheckpointError(where + "the checkpoint is of solver '" + label("solver") +
-                          "', this case (solver.type) is '" + config_.solver.type + "'");
+                          "', this case (solver.type) is '" + toString(config_.solver.type) + "'");
   if (label("grid") != describeGrid(*grid_))
     throw CheckpointError(where + "the checkpoint's grid (" + label("grid") +
                           ") is not this case's (" + describeGrid(*grid_) + ")");

@@ -35,8 +35,8 @@ CaseConfig waterConfigOf(const CaseConfig& config) {
   }
   water.porous = {};
   water.porous.external = true;
-  water.solver.type = "two_phase";
-  water.solver.pressure_splitting = "standard";
+  water.solver.type = SolverType::TwoPhase;
+  water.solver.pressure_splitting = PressureSplitting::Standard;
   water.mixture = {};
   return water;
 }

@@ -11,8 +11,9 @@ KinematicVofSolver::KinematicVofSolver(const CaseConfig& config, FieldSet& field
       fields_(fields),
       grid_(fields.grid()),
       phases_(phasePairOf(config)),
-      transport_(grid_, config.solver.advection_scheme == "plic" ? VofFluxScheme::Plic
-                                                                 : VofFluxScheme::Upwind) {
+      transport_(grid_, config.solver.advection_scheme == AdvectionScheme::Plic
+                            ? VofFluxScheme::Plic
+                            : VofFluxScheme::Upwind) {
   fields_.add("gamma", Location::cell());
   fields_.add("density", Location::cell());
   fields_.add("viscosity", Location::cell());
@@ -23,7 +24,7 @@ KinematicVofSolver::KinematicVofSolver(const CaseConfig& config, FieldSet& field
 void KinematicVofSolver::attach(StagePipeline& pipeline) {
   pipeline.add("properties", "prescribed_velocity",
                [this](const StepContext& c) { setVelocity(c.time + 0.5 * c.dt); });
-  pipeline.add("interface_advection", "vof_" + config_.solver.advection_scheme,
+  pipeline.add("interface_advection", "vof_" + toString(config_.solver.advection_scheme),
                [this](const StepContext& c) { advect(c); });
   pipeline.add("post_step", "phase_properties", [this](const StepContext&) { updateProperties(); });
 }

@@ -23,11 +23,7 @@ constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 struct FaceK {
   double k, dk_a, dk_b;
 };
-enum class FaceRule { Arithmetic, Harmonic, Upstream };
-FaceRule faceRuleOf(const std::string& name) {
-  if (name == "harmonic") return FaceRule::Harmonic;
-  return name == "upstream" ? FaceRule::Upstream : FaceRule::Arithmetic;
-}
+using FaceRule = FaceConductivity;
 
 FaceK faceConductivity(FaceRule rule, double ka, double kb, double ha, double hb) {
   if (rule == FaceRule::Harmonic) {
@@ -60,12 +56,9 @@ RichardsSolver::RichardsSolver(const CaseConfig& config, FieldSet& fields)
       grid_(fields.grid()),
       dim_(fields.grid().dimension()),
       vertical_(fields.grid().verticalAxis()),
-      newton_(config.richards.numerics.iteration == "newton"),
-      form_(config.richards.numerics.form == "switching"
-                ? Form::Switching
-                : (config.richards.numerics.form == "pressure_head" ? Form::PressureHead
-                                                                    : Form::Mixed)),
-      face_rule_(static_cast<int>(faceRuleOf(config.richards.numerics.face_conductivity))) {
+      newton_(config.richards.numerics.iteration == RichardsIteration::Newton),
+      form_(config.richards.numerics.form),
+      face_rule_(config.richards.numerics.face_conductivity) {
   const RichardsNumericsConfig& numerics = richards_.numerics;
   iterations_low_ = numerics.iterations_low > 0 ? numerics.iterations_low : (newton_ ? 5 : 8);
   iterations_high_ = numerics.iterations_high > 0 ? numerics.iterations_high : (newton_ ? 10 : 16);
@@ -105,7 +98,7 @@ RichardsSolver::RichardsSolver(const CaseConfig& config, FieldSet& fields)
   // Fixed points: the owned cell containing each point.
   const IndexBox& owned = grid_.ownedCells();
   fixed_value_.assign(owned.count(), kNaN);
-  mixed_.assign(owned.count(), form_ == Form::Mixed ? 1 : 0);
+  mixed_.assign(owned.count(), form_ == RichardsForm::Mixed ? 1 : 0);
   theta_old_.assign(owned.count(), 0.0);
   for (const FixedPointConfig& point : richards_.fixed_points) {
     GridIndex p{0, 0, 0};
@@ -260,7 +253,7 @@ void RichardsSolver::restoreCheckpointScalars(const std::map<std::string, double
 
 void RichardsSolver::attach(StagePipeline& pipeline) {
   // The flow equations of a step are solved in the "momentum" stage; the diagnostics follow.
-  pipeline.add("momentum", "richards_" + richards_.numerics.iteration,
+  pipeline.add("momentum", "richards_" + toString(richards_.numerics.iteration),
                [this](const StepContext& c) { advance(c); });
   pipeline.add("post_step", "richards_diagnostics",
                [this](const StepContext&) { updateDiagnostics(); });
@@ -292,7 +285,7 @@ void RichardsSolver::loadIterate(Vec x) {
 // loadIterate, boundary values at time t.
 RichardsSolver::FaceFlux RichardsSolver::faceFlux(const ConstFieldView& h, const GridIndex& c,
                                                   int axis, bool high, double t) const {
-  const auto rule = static_cast<FaceRule>(face_rule_);
+  const FaceRule rule = face_rule_;
   const double area = grid_.cellVolume() / grid_.spacing(axis);
   const double hc = at(h, c), zc = zOf(c), head_c = hc + zc;
   const SoilPoint& pc = point_[ghostedIndex(c)];
@@ -372,7 +365,8 @@ void RichardsSolver::residual(Vec x, Vec f) {
     }
     const SoilHydraulics& soil = soils_[static_cast<std::size_t>(soil_of_[ghostedIndex(c)])];
     const SoilPoint& p = point_[ghostedIndex(c)];
-    if (form_ == Form::Switching && std::fabs(hc - hn) >= richards_.numerics.switch_threshold)
+    if (form_ == RichardsForm::Switching &&
+        std::fabs(hc - hn) >= richards_.numerics.switch_threshold)
       mixed_[o] = 1;  // latched for the rest of the substep
     const bool mixed = mixed_[o] != 0;
     const double ss = soil.specific_storage * p.theta / soil.theta_s;
@@ -501,7 +495,7 @@ PetscErrorCode RichardsSolver::convergenceCallback(SNES snes, PetscInt it, Petsc
 bool RichardsSolver::solveStep(double t_new, double dt) {
   t_new_ = t_new;
   dt_ = dt;
-  std::fill(mixed_.begin(), mixed_.end(), form_ == Form::Mixed ? 1 : 0);
+  std::fill(mixed_.begin(), mixed_.end(), form_ == RichardsForm::Mixed ? 1 : 0);
   {  // θ(h^n), which every residual evaluation of the substep needs
     const auto h_old = h_old_->readOwned();
     forEach(grid_.ownedCells(), [&](int i, int j, int k) {

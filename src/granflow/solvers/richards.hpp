@@ -127,16 +127,15 @@ class RichardsSolver : public Solver {
   const Grid& grid_;
   int dim_, vertical_;
   bool newton_;
-  enum class Form { Mixed, PressureHead, Switching };
-  Form form_;
+  RichardsForm form_;
   int iterations_low_, iterations_high_;  // Δt control thresholds (numerics, 0 resolved)
-  int face_rule_;  // FaceRule (richards.cpp), decided once: faceFlux runs per face per residual
-  std::vector<SoilHydraulics> soils_;  // by index
-  std::vector<int> soil_of_;           // per ghosted cell (geometry, so ghosts too)
-  std::vector<SoilPoint> point_;       // per ghosted cell, at the current iterate
-  std::vector<double> fixed_value_;    // per owned cell: head to hold, NaN if free
-  std::vector<char> mixed_;            // per owned cell: mixed form this substep (switching)
-  std::vector<double> theta_old_;      // per owned cell: θ(h^n) of the substep
+  FaceConductivity face_rule_;            // decided once: faceFlux runs per face per residual
+  std::vector<SoilHydraulics> soils_;     // by index
+  std::vector<int> soil_of_;              // per ghosted cell (geometry, so ghosts too)
+  std::vector<SoilPoint> point_;          // per ghosted cell, at the current iterate
+  std::vector<double> fixed_value_;       // per owned cell: head to hold, NaN if free
+  std::vector<char> mixed_;               // per owned cell: mixed form this substep (switching)
+  std::vector<double> theta_old_;         // per owned cell: θ(h^n) of the substep
   Field* h_ = nullptr;
   Field* h_old_ = nullptr;
   Field* iterate_ = nullptr;

@@ -9,13 +9,17 @@
 namespace granflow {
 
 std::unique_ptr<Solver> makeSolver(const CaseConfig& config, FieldSet& fields) {
-  if (config.solver.type == "advection")
-    return std::make_unique<KinematicVofSolver>(config, fields);
-  if (config.solver.type == "two_phase") return std::make_unique<TwoPhaseSolver>(config, fields);
-  if (config.solver.type == "coupled_mixture")
-    return std::make_unique<CoupledMixtureSolver>(config, fields);
-  if (config.solver.type == "richards") return std::make_unique<RichardsSolver>(config, fields);
-  throw std::invalid_argument("unknown solver type '" + config.solver.type + "'");
+  switch (config.solver.type) {
+    case SolverType::Advection:
+      return std::make_unique<KinematicVofSolver>(config, fields);
+    case SolverType::TwoPhase:
+      return std::make_unique<TwoPhaseSolver>(config, fields);
+    case SolverType::CoupledMixture:
+      return std::make_unique<CoupledMixtureSolver>(config, fields);
+    case SolverType::Richards:
+      return std::make_unique<RichardsSolver>(config, fields);
+  }
+  throw std::invalid_argument("unknown solver type '" + toString(config.solver.type) + "'");
 }
 
 }  // namespace granflow

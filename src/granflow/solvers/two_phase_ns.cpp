@@ -83,8 +83,8 @@ TwoPhaseSolver::TwoPhaseSolver(const CaseConfig& config, FieldSet& fields,
     blocked_[slot] = std::make_unique<Field>(grid_, face, "blocked");
   }
   divergence_ = std::make_unique<Field>(grid_, Location::cell(), "divergence");
-  incremental_ = config.solver.pressure_splitting == "incremental";
-  projected_ = config.solver.pressure_splitting == "projected";
+  incremental_ = config.solver.pressure_splitting == PressureSplitting::Incremental;
+  projected_ = config.solver.pressure_splitting == PressureSplitting::Projected;
   pressure_increment_ = std::make_unique<Field>(grid_, Location::cell(), "pressure_increment");
   inverse_viscosity_ = std::make_unique<Field>(grid_, Location::cell(), "inverse_viscosity");
   // The atmosphere beyond open sides: the light phase at rest, p = 0 at the top of the domain.
@@ -137,7 +137,7 @@ TwoPhaseSolver::TwoPhaseSolver(const CaseConfig& config, FieldSet& fields,
     }
     viscous_solver_->setWallViscosityCap(side, caps);
   }
-  if (phases_.heavy_rheology && config.solver.granular_wall_stress == "wall")
+  if (phases_.heavy_rheology && config.solver.granular_wall_stress == GranularWallStress::Wall)
     for (int normal = 0; normal < dim; ++normal)
       for (bool high : {false, true}) {
         const int side = sideOf(normal, high, dim);
@@ -438,7 +438,7 @@ void TwoPhaseSolver::correctForPorosityChange(const Field& new_cell_porosity) {
 }
 
 bool TwoPhaseSolver::fluxConsistent() const {
-  return config_.solver.momentum_advection == "vof_flux" && !porous_;
+  return config_.solver.momentum_advection == MomentumAdvection::VofFlux && !porous_;
 }
 
 void TwoPhaseSolver::finishFaceMassFluxes(double dt) {
@@ -500,7 +500,7 @@ void TwoPhaseSolver::advanceMomentum(const StepContext& context) {
   const int dim = grid_.dimension();
   const std::array<double, 3> spacing{grid_.spacing(0), grid_.spacing(1), grid_.spacing(2)};
   // Advection terms of all components from uⁿ (and ρ_fⁿ) before any component changes.
-  const bool consistent = config_.solver.momentum_advection != "velocity";
+  const bool consistent = config_.solver.momentum_advection != MomentumAdvection::Velocity;
   {
     const GhostedVelocity u(fields_);
     const auto& views = u.views();

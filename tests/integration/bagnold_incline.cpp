@@ -38,6 +38,7 @@
 #include <filesystem>
 #include <sstream>
 #include <string>
+#include <variant>
 #include <vector>
 
 #include "granflow/case/case_parser.hpp"
@@ -150,8 +151,9 @@ Norms runOnce(const CaseConfig& base, int cells, double end, double window) {
 
   // Exact profile (eq 4.19 inverted for I_α); the material and gravity come from the case.
   const MaterialConfig& grains = config.materials.at(config.regions.front().material);
-  const double mu_s = grains.parameters.at("mu_s"), mu_2 = grains.parameters.at("mu_2");
-  const double i0 = grains.parameters.at("I0"), d = grains.parameters.at("grain_diameter");
+  const MuOfI& law = std::get<MuOfI>(*grains.rheology);
+  const double mu_s = law.mu_s, mu_2 = law.mu_2;
+  const double i0 = law.i0, d = law.grain_diameter;
   const double g_along = config.physics.gravity[0];
   const double g_normal = -config.physics.gravity[static_cast<std::size_t>(vertical)];
   const double slope = g_along / g_normal;  // tan α
@@ -161,7 +163,7 @@ Norms runOnce(const CaseConfig& base, int cells, double end, double window) {
   const double i_alpha = i0 * (mu - mu_s) / (mu_2 - mu);
   // sqrt(p_eff / ρ_p) per sqrt(h − z): ρ_p the grain density of I (eq 4.20).
   const double pressure_scale =
-      std::sqrt(phases.rho_heavy * buoyant * g_normal / grains.parameters.at("grain_density"));
+      std::sqrt(phases.rho_heavy * buoyant * g_normal / law.grain_density);
   const double h = config.grid.extent[static_cast<std::size_t>(vertical)];
   const double dz = h / cells;
   auto exactAtCell = [&](int j) {  // u at the centre of cell row j

@@ -69,7 +69,7 @@ TEST(CaseParser, ZalesakDiskFile) {
   ASSERT_EQ(c.materials.size(), 2u);
   const MaterialConfig& water = c.materials.at("water");
   EXPECT_EQ(water.name, "water");
-  EXPECT_EQ(water.model, "newtonian");
+  EXPECT_EQ(water.model_name, "newtonian");
   EXPECT_DOUBLE_EQ(water.density, 1000.0);
   EXPECT_DOUBLE_EQ(water.viscosity, 1e-3);
   EXPECT_DOUBLE_EQ(c.materials.at("air").viscosity, 1.8e-5);
@@ -251,7 +251,7 @@ initial:
   EXPECT_EQ(c.regions[0].line, 12);
   EXPECT_EQ(c.regions[1].line, 13);
   EXPECT_EQ(c.regions[1].points[0], (std::array<double, 2>{0.5, 0.25}));
-  EXPECT_TRUE(c.materials.at("sand").parameters.empty());
+  EXPECT_TRUE(c.materials.at("sand").newtonian());
 }
 
 TEST(CaseParser, PrescribedVelocities) {
@@ -385,11 +385,14 @@ materials:
   sand: {model: constant_friction, density: 1259.6, friction_angle_deg: 33}
 )");
   const MaterialConfig& beads = config.materials.at("beads");
-  EXPECT_EQ(beads.model, "mu_of_i");
+  EXPECT_EQ(beads.model_name, "mu_of_i");
   EXPECT_DOUBLE_EQ(beads.density, 1550.0);
-  EXPECT_DOUBLE_EQ(beads.parameters.at("mu_2"), 0.73);
-  EXPECT_DOUBLE_EQ(beads.parameters.at("grain_diameter"), 0.7e-3);
-  EXPECT_DOUBLE_EQ(config.materials.at("sand").parameters.at("friction_angle_deg"), 33.0);
+  ASSERT_TRUE(beads.rheology.has_value());
+  EXPECT_DOUBLE_EQ(std::get<MuOfI>(*beads.rheology).mu_2, 0.73);
+  EXPECT_DOUBLE_EQ(std::get<MuOfI>(*beads.rheology).grain_diameter, 0.7e-3);
+  EXPECT_DOUBLE_EQ(
+      std::get<ConstantFriction>(*config.materials.at("sand").rheology).friction_coefficient,
+      frictionCoefficientFromAngleDegrees(33.0));
 }
 
 TEST(CaseParser, CoulombSlipBoundary) {

@@ -99,7 +99,7 @@ solver: {type: coupled_mixture}
   EXPECT_FALSE(config.mixture.water_boundaries[kSideZMin].has_value());
   EXPECT_FALSE(config.mixture.hold_grains);
   // c = −σ_s tan φ (eq 6.8)
-  EXPECT_NEAR(config.materials.at("mix").parameters.at("cohesion"),
+  EXPECT_NEAR(std::get<SaturatedMixture>(*config.materials.at("mix").rheology).cohesion,
               0.71 * std::tan(35.0 * M_PI / 180.0), 1e-12);
 }
 

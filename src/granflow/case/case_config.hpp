@@ -10,11 +10,13 @@
 #include <map>
 #include <optional>
 #include <string>
+#include <variant>
 #include <vector>
 
 #include "granflow/case/richards_config.hpp"
 #include "granflow/case/settings.hpp"
 #include "granflow/physics/gate_motion.hpp"
+#include "granflow/physics/rheology.hpp"
 
 namespace granflow {
 
@@ -37,17 +39,25 @@ struct TimeConfig {
   std::optional<double> gravity_wave_cfl;
 };
 
-// A material of the heavy or light phase. Only the keys the chosen model uses are set.
+// A material of the heavy or light phase, as the parser built it.
 struct MaterialConfig {
   std::string name;
-  std::string model = "newtonian";           // newtonian | (later: constant_friction, mu_i, ...)
-  double density = 0.0;                      // kg/m^3 (> 0)
-  double viscosity = 0.0;                    // Pa s (>= 0), Newtonian part
-  std::map<std::string, double> parameters;  // model-specific extras, validated by the parser
-  // Regularisation of a non-Newtonian model (physics/rheology.hpp; unset: its defaults).
-  std::optional<double> strain_rate_floor;  // δ, 1/s (> 0)
-  std::optional<double> viscosity_min;      // η_min, Pa s (>= 0)
-  std::optional<double> viscosity_max;      // η_max, Pa s (>= η_min)
+  // The model's name in the case file (kRheologyModels, physics/rheology.hpp), for messages
+  // only: code asks `rheology` what the material is.
+  std::string model_name = "newtonian";
+  double density = 0.0;    // kg/m^3 (> 0)
+  double viscosity = 0.0;  // Pa s (>= 0), a newtonian material's
+  // A non-Newtonian model with its parameters, checked by the parser (physics/rheology.hpp);
+  // unset: newtonian with `viscosity`.
+  std::optional<RheologyModel> rheology;
+  // Its regularisation (strain_rate_floor, viscosity_min, viscosity_max; defaults where unset).
+  Regularisation regularisation;
+
+  bool newtonian() const { return !rheology; }
+  // A saturated-mixture model (eq 6.7): needs the pore pressure of the coupled solver.
+  bool saturatedMixture() const {
+    return rheology && std::holds_alternative<SaturatedMixture>(*rheology);
+  }
 };
 
 // Initial regions fill the heavy phase (gamma = 1) with `material`, in order; later regions win.

@@ -178,16 +178,16 @@ TimeConfig parseTime(const Value& v) {
 
 // The material models are the rheologies of physics/rheology.hpp (kRheologyModels): "newtonian"
 // takes `viscosity`; every other model requires each of its parameters, and makeRheologyModel
-// checks their ranges (its message names the parameter).
+// builds it and checks their ranges (its message names the parameter).
 MaterialConfig parseMaterial(const std::string& name, const Value& v) {
   const Map map(v);
   MaterialConfig material;
   material.name = name;
   const RheologyModelInfo* model = &kRheologyModels[0];
   if (auto model_value = map.find("model")) model = &toEntry(*model_value, kRheologyModels);
-  material.model = model->name;
+  material.model_name = model->name;
   material.density = toNumber(map.require("density"), kPositive);
-  if (material.model == "newtonian") {
+  if (model->kind == RheologyModelKind::Newtonian) {
     constexpr std::string_view kNewtonianKeys[] = {"model", "density", "viscosity"};
     map.allowOnly(kNewtonianKeys);
     material.viscosity = optionalNumber(map, "viscosity", 0.0, kNonNegative);
@@ -197,7 +197,8 @@ MaterialConfig parseMaterial(const std::string& name, const Value& v) {
                                         "viscosity_max"};
   for (const auto& parameter : model->parameters) allowed.push_back(parameter.name);
   // A saturated mixture may give its cohesion as a suction stress instead (eq 6.8).
-  const bool saturated = material.model.rfind("saturated_mixture", 0) == 0;
+  const bool saturated = model->kind == RheologyModelKind::SaturatedMixture ||
+                         model->kind == RheologyModelKind::SaturatedMixtureMuOfI;
   if (saturated) allowed.push_back("suction_stress");
   map.allowOnly(allowed);
   std::optional<double> cohesion_from_suction;
@@ -206,30 +207,27 @@ MaterialConfig parseMaterial(const std::string& name, const Value& v) {
       cohesion->fail("give either cohesion or suction_stress (c = -sigma_s tan phi), not both");
     const double sigma = toNumber(*suction, {-kMaxMagnitude, 0.0, false, false});
     const double friction =
-        material.model == "saturated_mixture"
+        model->kind == RheologyModelKind::SaturatedMixture
             ? frictionCoefficientFromAngleDegrees(toNumber(map.require("friction_angle_deg")))
             : toNumber(map.require("mu_s"));
     cohesion_from_suction = cohesionFromSuctionStress(sigma, friction);
   }
-  Regularisation regularisation;
+  Regularisation& regularisation = material.regularisation;
   if (auto floor = map.find("strain_rate_floor"))
-    regularisation.strain_rate_floor = *(material.strain_rate_floor = toNumber(*floor, kPositive));
+    regularisation.strain_rate_floor = toNumber(*floor, kPositive);
   if (auto low = map.find("viscosity_min"))
-    regularisation.viscosity_min = *(material.viscosity_min = toNumber(*low, kNonNegative));
+    regularisation.viscosity_min = toNumber(*low, kNonNegative);
   const auto high = map.find("viscosity_max");
-  if (high) regularisation.viscosity_max = *(material.viscosity_max = toNumber(*high, kPositive));
+  if (high) regularisation.viscosity_max = toNumber(*high, kPositive);
   if (const std::string error = validationError(regularisation); !error.empty())
     (high ? *high : v).fail(error);
   std::vector<double> values;
-  for (const auto& parameter : model->parameters) {
-    const double value = parameter.name == "cohesion" && cohesion_from_suction
-                             ? *cohesion_from_suction
-                             : toNumber(map.require(std::string(parameter.name)));
-    material.parameters[std::string(parameter.name)] = value;
-    values.push_back(value);
-  }
+  for (const auto& parameter : model->parameters)
+    values.push_back(parameter.name == "cohesion" && cohesion_from_suction
+                         ? *cohesion_from_suction
+                         : toNumber(map.require(std::string(parameter.name))));
   try {
-    makeRheologyModel(model->name, values);
+    material.rheology = makeRheologyModel(model->name, values);
   } catch (const std::invalid_argument& error) {
     v.fail(error.what());
   }
@@ -651,11 +649,11 @@ void checkSolverMaterials(const Value& solver, const CaseConfig& config) {
   const SolverType type = config.solver.type;
   if (type == SolverType::Advection || type == SolverType::Richards) return;
   for (const auto& [name, material] : config.materials) {
-    if (material.model.rfind("saturated_mixture", 0) == 0 && type != SolverType::CoupledMixture)
+    if (material.saturatedMixture() && type != SolverType::CoupledMixture)
       solver.fail("solver '" + toString(type) + "' has no pore pressure for '" + name + "' (" +
-                  material.model + "): that needs the coupled mixture solver");
-    if (name == config.physics.light_material && material.model != "newtonian")
-      solver.fail("the light phase '" + name + "' must be newtonian, not " + material.model);
+                  material.model_name + "): that needs the coupled mixture solver");
+    if (name == config.physics.light_material && !material.newtonian())
+      solver.fail("the light phase '" + name + "' must be newtonian, not " + material.model_name);
   }
   if (config.physics.heavy_material.empty())
     solver.fail("solver '" + toString(type) +
@@ -794,7 +792,7 @@ CaseConfig parseDocument(const YAML::Node& root, const std::string& file) {
     // (one pressure solve per step) and with porous media (their drag belongs to one projection).
     const auto heavy = config.materials.find(config.physics.heavy_material);
     if (!Map(*solver).has("pressure_splitting") && heavy != config.materials.end() &&
-        heavy->second.model != "newtonian" && !top.has("porous"))
+        !heavy->second.newtonian() && !top.has("porous"))
       config.solver.pressure_splitting = PressureSplitting::Projected;
   }
   config.solver_options = parseSolverOptions(section(top, "solver_options"));

@@ -54,16 +54,16 @@ void parseMixtureSection(const Map& top, CaseConfig& config) {
   const auto found = config.materials.find(mixture.water_material);
   if (found == config.materials.end())
     water.fail("no material named '" + mixture.water_material + "' in materials");
-  if (found->second.model != "newtonian" || found->second.viscosity <= 0.0)
+  if (!found->second.newtonian() || found->second.viscosity <= 0.0)
     water.fail("the pore water '" + mixture.water_material +
                "' must be newtonian with viscosity > 0 (the Darcy drag is mu n / k)");
   if (mixture.water_material == config.physics.heavy_material ||
       mixture.water_material == config.physics.light_material)
     water.fail("the pore water must be a material of its own, not the heavy or light phase");
   const MaterialConfig& heavy = config.materials.at(config.physics.heavy_material);
-  if (heavy.model.rfind("saturated_mixture", 0) != 0)
+  if (!heavy.saturatedMixture())
     top.require("solver").fail("solver 'coupled_mixture' needs a saturated_mixture heavy phase, '" +
-                               heavy.name + "' is " + heavy.model);
+                               heavy.name + "' is " + heavy.model_name);
   checkMixtureDensity(map.require("solid_fraction"), config, mixture);
   if (auto regions = map.find("water_regions"))
     for (const Value& item : toList(*regions)) {

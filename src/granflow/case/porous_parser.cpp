@@ -21,7 +21,7 @@ constexpr Range kPorosityRange{0.0, 1.0, true, false};  // (0, 1]
 // K and D50 are converted with the heavy phase's μ and ρ (and |g| for K), so they must exist.
 void checkConvertible(const Value& key, const std::string& name, const CaseConfig& config) {
   const auto heavy = config.materials.find(config.physics.heavy_material);
-  if (heavy == config.materials.end() || heavy->second.model != "newtonian" ||
+  if (heavy == config.materials.end() || !heavy->second.newtonian() ||
       heavy->second.viscosity <= 0.0)
     key.fail(name + " needs a newtonian heavy material with viscosity > 0 (the pore fluid), got '" +
              config.physics.heavy_material + "'");

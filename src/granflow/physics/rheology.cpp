@@ -340,22 +340,28 @@ RheologyModel makeRheologyModel(std::string_view name, std::span<const double> v
   auto mu_of_i = [&] { return MuOfI{values[0], values[1], values[2], values[3], values[4]}; };
 
   RheologyModel model = Newtonian{0.0};
-  if (name == "newtonian") {
-    model = Newtonian{values[0]};
-  } else if (name == "herschel_bulkley") {
-    model = HerschelBulkley{values[0], values[1], values[2]};
-  } else if (name == "bingham") {
-    model = HerschelBulkley::bingham(values[0], values[1]);
-  } else if (name == "constant_friction") {
-    model = friction_angle(values[0]);
-  } else if (name == "mu_of_i") {
-    model = mu_of_i();
-  } else if (name == "saturated_mixture") {
-    model = SaturatedMixture{friction_angle(values[0]), values[1], values[2], values[3]};
-  } else if (name == "saturated_mixture_mu_of_i") {
-    model = SaturatedMixture{mu_of_i(), values[5], values[6], values[7]};
-  } else {
-    throw std::logic_error(prefix + "listed in kRheologyModels but not built");
+  switch (info->kind) {
+    case RheologyModelKind::Newtonian:
+      model = Newtonian{values[0]};
+      break;
+    case RheologyModelKind::HerschelBulkley:
+      model = HerschelBulkley{values[0], values[1], values[2]};
+      break;
+    case RheologyModelKind::Bingham:
+      model = HerschelBulkley::bingham(values[0], values[1]);
+      break;
+    case RheologyModelKind::ConstantFriction:
+      model = friction_angle(values[0]);
+      break;
+    case RheologyModelKind::MuOfI:
+      model = mu_of_i();
+      break;
+    case RheologyModelKind::SaturatedMixture:
+      model = SaturatedMixture{friction_angle(values[0]), values[1], values[2], values[3]};
+      break;
+    case RheologyModelKind::SaturatedMixtureMuOfI:
+      model = SaturatedMixture{mu_of_i(), values[5], values[6], values[7]};
+      break;
   }
   if (const std::string error = validationError(model); !error.empty())
     throw std::invalid_argument(prefix + error);

@@ -215,8 +215,20 @@ struct RheologyParameterInfo {
   std::string_view unit;
 };
 
+// Which model a table entry builds (bingham is a Herschel-Bulkley fluid with n = 1).
+enum class RheologyModelKind {
+  Newtonian,
+  HerschelBulkley,
+  Bingham,
+  ConstantFriction,
+  MuOfI,
+  SaturatedMixture,
+  SaturatedMixtureMuOfI
+};
+
 struct RheologyModelInfo {
   std::string_view name;
+  RheologyModelKind kind;
   std::span<const RheologyParameterInfo> parameters;
 };
 
@@ -260,13 +272,14 @@ inline constexpr std::array<RheologyParameterInfo, 8> kSaturatedMixtureMuOfIPara
 }};
 
 inline constexpr std::array<RheologyModelInfo, 7> kRheologyModels{{
-    {"newtonian", kNewtonianParameters},
-    {"herschel_bulkley", kHerschelBulkleyParameters},
-    {"bingham", kBinghamParameters},
-    {"constant_friction", kConstantFrictionParameters},
-    {"mu_of_i", kMuOfIParameters},
-    {"saturated_mixture", kSaturatedMixtureParameters},
-    {"saturated_mixture_mu_of_i", kSaturatedMixtureMuOfIParameters},
+    {"newtonian", RheologyModelKind::Newtonian, kNewtonianParameters},
+    {"herschel_bulkley", RheologyModelKind::HerschelBulkley, kHerschelBulkleyParameters},
+    {"bingham", RheologyModelKind::Bingham, kBinghamParameters},
+    {"constant_friction", RheologyModelKind::ConstantFriction, kConstantFrictionParameters},
+    {"mu_of_i", RheologyModelKind::MuOfI, kMuOfIParameters},
+    {"saturated_mixture", RheologyModelKind::SaturatedMixture, kSaturatedMixtureParameters},
+    {"saturated_mixture_mu_of_i", RheologyModelKind::SaturatedMixtureMuOfI,
+     kSaturatedMixtureMuOfIParameters},
 }};
 
 // The table entry for a model name, or nullptr.

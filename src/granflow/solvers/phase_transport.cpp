@@ -14,18 +14,9 @@ PhasePair phasePairOf(const CaseConfig& config) {
   if (heavy != config.materials.end()) {
     phases.rho_heavy = heavy->second.density;
     phases.eta_heavy = heavy->second.viscosity;
-    if (heavy->second.model != "newtonian") {
-      // Parameters in the order of the model's table (the parser checked them all).
-      const RheologyModelInfo* info = findRheologyModel(heavy->second.model);
-      std::vector<double> values;
-      for (const auto& parameter : info->parameters)
-        values.push_back(heavy->second.parameters.at(std::string(parameter.name)));
-      phases.heavy_rheology = makeRheologyModel(heavy->second.model, values);
-      const MaterialConfig& material = heavy->second;
-      if (material.strain_rate_floor)
-        phases.regularisation.strain_rate_floor = *material.strain_rate_floor;
-      if (material.viscosity_min) phases.regularisation.viscosity_min = *material.viscosity_min;
-      if (material.viscosity_max) phases.regularisation.viscosity_max = *material.viscosity_max;
+    if (!heavy->second.newtonian()) {
+      phases.heavy_rheology = heavy->second.rheology;
+      phases.regularisation = heavy->second.regularisation;
     }
   }
   const auto light = config.materials.find(config.physics.light_material);

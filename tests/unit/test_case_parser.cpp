@@ -69,7 +69,7 @@ TEST(CaseParser, ZalesakDiskFile) {
   ASSERT_EQ(c.materials.size(), 2u);
   const MaterialConfig& water = c.materials.at("water");
   EXPECT_EQ(water.name, "water");
-  EXPECT_EQ(water.model, "newtonian");
+  EXPECT_EQ(water.model_name, "newtonian");
   EXPECT_DOUBLE_EQ(water.density, 1000.0);
   EXPECT_DOUBLE_EQ(water.viscosity, 1e-3);
   EXPECT_DOUBLE_EQ(c.materials.at("air").viscosity, 1.8e-5);
@@ -95,8 +95,8 @@ TEST(CaseParser, ZalesakDiskFile) {
   EXPECT_DOUBLE_EQ(c.output.checkpoint_interval, 0.5);
   EXPECT_EQ(c.output.checkpoint_keep, 2);
 
-  EXPECT_EQ(c.solver.type, "advection");
-  EXPECT_EQ(c.solver.advection_scheme, "plic");
+  EXPECT_EQ(c.solver.type, SolverType::Advection);
+  EXPECT_EQ(c.solver.advection_scheme, AdvectionScheme::Plic);
   EXPECT_EQ(c.solver.velocity.kind, PrescribedVelocityConfig::Kind::Rotation);
   EXPECT_DOUBLE_EQ(c.solver.velocity.centre[0], 0.5);
   EXPECT_NEAR(c.solver.velocity.angular_velocity, 6.283185307, 1e-9);
@@ -132,13 +132,14 @@ TEST(CaseParser, PressureSplittingDefault) {
       "air: {density: 1}}\nphysics: {heavy_material: sand}\n";
   EXPECT_EQ(parseCase(two_phase + water + "physics: {heavy_material: water}\n", "w.yaml")
                 .solver.pressure_splitting,
-            "standard");
-  EXPECT_EQ(parseCase(two_phase + sand, "s.yaml").solver.pressure_splitting, "projected");
+            PressureSplitting::Standard);
+  EXPECT_EQ(parseCase(two_phase + sand, "s.yaml").solver.pressure_splitting,
+            PressureSplitting::Projected);
   EXPECT_EQ(
       parseCase(kMinimal2d + "solver: {type: two_phase, pressure_splitting: standard}\n" + sand,
                 "s.yaml")
           .solver.pressure_splitting,
-      "standard");
+      PressureSplitting::Standard);
 }
 
 TEST(CaseParser, DamBreak3dFile) {
@@ -196,8 +197,8 @@ TEST(CaseParser, DefaultsFor2d) {
   EXPECT_DOUBLE_EQ(c.output.checkpoint_interval, 0.0);
   EXPECT_EQ(c.output.checkpoint_keep, 3);
   EXPECT_TRUE(c.output.profile_times.empty());
-  EXPECT_EQ(c.solver.type, "advection");
-  EXPECT_EQ(c.solver.advection_scheme, "upwind");
+  EXPECT_EQ(c.solver.type, SolverType::Advection);
+  EXPECT_EQ(c.solver.advection_scheme, AdvectionScheme::Upwind);
   EXPECT_EQ(c.solver.velocity.kind, PrescribedVelocityConfig::Kind::Uniform);
   EXPECT_EQ(c.solver.velocity.velocity, (Vec3{0.0, 0.0, 0.0}));
   EXPECT_TRUE(c.solver_options.empty());
@@ -250,7 +251,7 @@ initial:
   EXPECT_EQ(c.regions[0].line, 12);
   EXPECT_EQ(c.regions[1].line, 13);
   EXPECT_EQ(c.regions[1].points[0], (std::array<double, 2>{0.5, 0.25}));
-  EXPECT_TRUE(c.materials.at("sand").parameters.empty());
+  EXPECT_TRUE(c.materials.at("sand").newtonian());
 }
 
 TEST(CaseParser, PrescribedVelocities) {
@@ -384,11 +385,14 @@ materials:
   sand: {model: constant_friction, density: 1259.6, friction_angle_deg: 33}
 )");
   const MaterialConfig& beads = config.materials.at("beads");
-  EXPECT_EQ(beads.model, "mu_of_i");
+  EXPECT_EQ(beads.model_name, "mu_of_i");
   EXPECT_DOUBLE_EQ(beads.density, 1550.0);
-  EXPECT_DOUBLE_EQ(beads.parameters.at("mu_2"), 0.73);
-  EXPECT_DOUBLE_EQ(beads.parameters.at("grain_diameter"), 0.7e-3);
-  EXPECT_DOUBLE_EQ(config.materials.at("sand").parameters.at("friction_angle_deg"), 33.0);
+  ASSERT_TRUE(beads.rheology.has_value());
+  EXPECT_DOUBLE_EQ(std::get<MuOfI>(*beads.rheology).mu_2, 0.73);
+  EXPECT_DOUBLE_EQ(std::get<MuOfI>(*beads.rheology).grain_diameter, 0.7e-3);
+  EXPECT_DOUBLE_EQ(
+      std::get<ConstantFriction>(*config.materials.at("sand").rheology).friction_coefficient,
+      frictionCoefficientFromAngleDegrees(33.0));
 }
 
 TEST(CaseParser, CoulombSlipBoundary) {

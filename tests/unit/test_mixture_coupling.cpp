@@ -89,7 +89,7 @@ mixture:
 solver: {type: coupled_mixture}
 )";
   const CaseConfig config = parseCase(text, "inline.yaml");
-  EXPECT_EQ(config.solver.type, "coupled_mixture");
+  EXPECT_EQ(config.solver.type, SolverType::CoupledMixture);
   EXPECT_EQ(config.mixture.water_material, "water");
   ASSERT_EQ(config.mixture.water_regions.size(), 1u);
   EXPECT_EQ(config.mixture.water_regions[0].max[1], 0.25);
@@ -99,7 +99,7 @@ solver: {type: coupled_mixture}
   EXPECT_FALSE(config.mixture.water_boundaries[kSideZMin].has_value());
   EXPECT_FALSE(config.mixture.hold_grains);
   // c = −σ_s tan φ (eq 6.8)
-  EXPECT_NEAR(config.materials.at("mix").parameters.at("cohesion"),
+  EXPECT_NEAR(std::get<SaturatedMixture>(*config.materials.at("mix").rheology).cohesion,
               0.71 * std::tan(35.0 * M_PI / 180.0), 1e-12);
 }
 

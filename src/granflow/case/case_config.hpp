@@ -10,12 +10,15 @@
 #include <map>
 #include <optional>
 #include <string>
+#include <variant>
 #include <vector>
 
 #include "granflow/case/richards_config.hpp"
+#include "granflow/case/settings.hpp"
 #include "granflow/core/boundary_kind.hpp"
 #include "granflow/core/geometry.hpp"
 #include "granflow/physics/gate_motion.hpp"
+#include "granflow/physics/rheology.hpp"
 
 namespace granflow {
 
@@ -36,17 +39,25 @@ struct TimeConfig {
   std::optional<double> gravity_wave_cfl;
 };
 
-// A material of the heavy or light phase. Only the keys the chosen model uses are set.
+// A material of the heavy or light phase, as the parser built it.
 struct MaterialConfig {
   std::string name;
-  std::string model = "newtonian";           // newtonian | (later: constant_friction, mu_i, ...)
-  double density = 0.0;                      // kg/m^3 (> 0)
-  double viscosity = 0.0;                    // Pa s (>= 0), Newtonian part
-  std::map<std::string, double> parameters;  // model-specific extras, validated by the parser
-  // Regularisation of a non-Newtonian model (physics/rheology.hpp; unset: its defaults).
-  std::optional<double> strain_rate_floor;  // δ, 1/s (> 0)
-  std::optional<double> viscosity_min;      // η_min, Pa s (>= 0)
-  std::optional<double> viscosity_max;      // η_max, Pa s (>= η_min)
+  // The model's name in the case file (kRheologyModels, physics/rheology.hpp), for messages
+  // only: code asks `rheology` what the material is.
+  std::string model_name = "newtonian";
+  double density = 0.0;    // kg/m^3 (> 0)
+  double viscosity = 0.0;  // Pa s (>= 0), a newtonian material's
+  // A non-Newtonian model with its parameters, checked by the parser (physics/rheology.hpp);
+  // unset: newtonian with `viscosity`.
+  std::optional<RheologyModel> rheology;
+  // Its regularisation (strain_rate_floor, viscosity_min, viscosity_max; defaults where unset).
+  Regularisation regularisation;
+
+  bool newtonian() const { return !rheology; }
+  // A saturated-mixture model (eq 6.7): needs the pore pressure of the coupled solver.
+  bool saturatedMixture() const {
+    return rheology && std::holds_alternative<SaturatedMixture>(*rheology);
+  }
 };
 
 // One side of the box (core/boundary_kind.hpp).
@@ -78,16 +89,16 @@ struct PrescribedVelocityConfig {
 };
 
 struct SolverConfig {
-  std::string type = "advection";  // advection (kinematic VOF test) | later: two_phase, ...
-  std::string advection_scheme = "upwind";  // upwind | plic
-  PrescribedVelocityConfig velocity;        // only for type == advection
+  SolverType type = SolverType::Advection;  // advection (kinematic VOF test) | two_phase | ...
+  AdvectionScheme advection_scheme = AdvectionScheme::Upwind;  // upwind | plic
+  PrescribedVelocityConfig velocity;                           // only for type == advection
   // two_phase: "consistent" carries the face density with the momentum fluxes (large density
   // ratios); "velocity" advects u alone.
-  std::string momentum_advection = "consistent";
+  MomentumAdvection momentum_advection = MomentumAdvection::Consistent;
   // two_phase, granular heavy phase: the shear stress on no-slip walls from the state at the wall
   // ("wall": the grains' normal stress on it, Coulomb's μ σ_n; physics/wall_stress.hpp) or from
   // the two cells beside each wall face, as inside the domain ("cells").
-  std::string granular_wall_stress = "wall";
+  GranularWallStress granular_wall_stress = GranularWallStress::Wall;
   // two_phase: "standard" adds gravity after the viscous step and solves for pⁿ⁺¹; "incremental"
   // puts Δt (g − ∇pⁿ/ρ) into the predictor and solves for the increment, so a deposit below its
   // yield stress (or held by a Coulomb bed) is held exactly, at the price of the explicit
@@ -95,7 +106,7 @@ struct SolverConfig {
   // projects before the viscous step (solenoidal, transposed stress kept), then solves for the
   // increment (solvers/two_phase_ns.hpp). The parser's default is projected for a non-Newtonian
   // heavy phase without porous media, standard otherwise.
-  std::string pressure_splitting = "standard";
+  PressureSplitting pressure_splitting = PressureSplitting::Standard;
   // Relative tolerance of the pressure CG, ||b - A p||_2 <= tol ||b||_2 (pressure_poisson.hpp).
   // The divergence left behind is the residual, so the phase volumes drift by about tol per
   // solve: long quasi-static runs (tens of thousands of steps) need a tighter one.

@@ -178,16 +178,16 @@ TimeConfig parseTime(const Value& v) {
 
 // The material models are the rheologies of physics/rheology.hpp (kRheologyModels): "newtonian"
 // takes `viscosity`; every other model requires each of its parameters, and makeRheologyModel
-// checks their ranges (its message names the parameter).
+// builds it and checks their ranges (its message names the parameter).
 MaterialConfig parseMaterial(const std::string& name, const Value& v) {
   const Map map(v);
   MaterialConfig material;
   material.name = name;
   const RheologyModelInfo* model = &kRheologyModels[0];
   if (auto model_value = map.find("model")) model = &toEntry(*model_value, kRheologyModels);
-  material.model = model->name;
+  material.model_name = model->name;
   material.density = toNumber(map.require("density"), kPositive);
-  if (material.model == "newtonian") {
+  if (model->kind == RheologyModelKind::Newtonian) {
     constexpr std::string_view kNewtonianKeys[] = {"model", "density", "viscosity"};
     map.allowOnly(kNewtonianKeys);
     material.viscosity = optionalNumber(map, "viscosity", 0.0, kNonNegative);
@@ -197,7 +197,8 @@ MaterialConfig parseMaterial(const std::string& name, const Value& v) {
                                         "viscosity_max"};
   for (const auto& parameter : model->parameters) allowed.push_back(parameter.name);
   // A saturated mixture may give its cohesion as a suction stress instead (eq 6.8).
-  const bool saturated = material.model.rfind("saturated_mixture", 0) == 0;
+  const bool saturated = model->kind == RheologyModelKind::SaturatedMixture ||
+                         model->kind == RheologyModelKind::SaturatedMixtureMuOfI;
   if (saturated) allowed.push_back("suction_stress");
   map.allowOnly(allowed);
   std::optional<double> cohesion_from_suction;
@@ -206,30 +207,27 @@ MaterialConfig parseMaterial(const std::string& name, const Value& v) {
       cohesion->fail("give either cohesion or suction_stress (c = -sigma_s tan phi), not both");
     const double sigma = toNumber(*suction, {-kMaxMagnitude, 0.0, false, false});
     const double friction =
-        material.model == "saturated_mixture"
+        model->kind == RheologyModelKind::SaturatedMixture
             ? frictionCoefficientFromAngleDegrees(toNumber(map.require("friction_angle_deg")))
             : toNumber(map.require("mu_s"));
     cohesion_from_suction = cohesionFromSuctionStress(sigma, friction);
   }
-  Regularisation regularisation;
+  Regularisation& regularisation = material.regularisation;
   if (auto floor = map.find("strain_rate_floor"))
-    regularisation.strain_rate_floor = *(material.strain_rate_floor = toNumber(*floor, kPositive));
+    regularisation.strain_rate_floor = toNumber(*floor, kPositive);
   if (auto low = map.find("viscosity_min"))
-    regularisation.viscosity_min = *(material.viscosity_min = toNumber(*low, kNonNegative));
+    regularisation.viscosity_min = toNumber(*low, kNonNegative);
   const auto high = map.find("viscosity_max");
-  if (high) regularisation.viscosity_max = *(material.viscosity_max = toNumber(*high, kPositive));
+  if (high) regularisation.viscosity_max = toNumber(*high, kPositive);
   if (const std::string error = validationError(regularisation); !error.empty())
     (high ? *high : v).fail(error);
   std::vector<double> values;
-  for (const auto& parameter : model->parameters) {
-    const double value = parameter.name == "cohesion" && cohesion_from_suction
-                             ? *cohesion_from_suction
-                             : toNumber(map.require(std::string(parameter.name)));
-    material.parameters[std::string(parameter.name)] = value;
-    values.push_back(value);
-  }
+  for (const auto& parameter : model->parameters)
+    values.push_back(parameter.name == "cohesion" && cohesion_from_suction
+                         ? *cohesion_from_suction
+                         : toNumber(map.require(std::string(parameter.name))));
   try {
-    makeRheologyModel(model->name, values);
+    material.rheology = makeRheologyModel(model->name, values);
   } catch (const std::invalid_argument& error) {
     v.fail(error.what());
   }
@@ -605,33 +603,28 @@ PrescribedVelocityConfig parseVelocity(const Value& v, int dimension) {
 }
 
 using SolverReader = void (*)(const Map&, int dimension, SolverConfig&);
-struct SolverType {
+struct SolverEntry {
   std::string_view name;
+  SolverType type;
   Names keys;
   SolverReader read;
 };
 
-constexpr std::string_view kAdvectionSchemes[] = {"upwind", "plic"};
-
 void readAdvectionSolver(const Map& map, int dimension, SolverConfig& solver) {
   if (auto scheme = map.find("advection_scheme"))
-    solver.advection_scheme = toChoice(*scheme, kAdvectionSchemes);
+    solver.advection_scheme = toEntry(*scheme, kAdvectionSchemeNames).value;
   solver.velocity = parseVelocity(map.require("velocity"), dimension);
 }
 
-constexpr std::string_view kMomentumAdvection[] = {"consistent", "vof_flux", "velocity"};
-
-constexpr std::string_view kGranularWallStress[] = {"wall", "cells"};
-constexpr std::string_view kPressureSplitting[] = {"standard", "incremental", "projected"};
 constexpr Range kPressureToleranceRange{1e-15, 1e-6, false, false};  // [1e-15, 1e-6]
 
 void readTwoPhaseSolver(const Map& map, int, SolverConfig& solver) {
   if (auto scheme = map.find("momentum_advection"))
-    solver.momentum_advection = toChoice(*scheme, kMomentumAdvection);
+    solver.momentum_advection = toEntry(*scheme, kMomentumAdvectionNames).value;
   if (auto wall = map.find("granular_wall_stress"))
-    solver.granular_wall_stress = toChoice(*wall, kGranularWallStress);
+    solver.granular_wall_stress = toEntry(*wall, kGranularWallStressNames).value;
   if (auto splitting = map.find("pressure_splitting"))
-    solver.pressure_splitting = toChoice(*splitting, kPressureSplitting);
+    solver.pressure_splitting = toEntry(*splitting, kPressureSplittingNames).value;
   if (auto tolerance = map.find("pressure_tolerance"))
     solver.pressure_tolerance = toNumber(*tolerance, kPressureToleranceRange);
 }
@@ -642,40 +635,41 @@ constexpr std::string_view kTwoPhaseKeys[] = {"type", "momentum_advection", "gra
 constexpr std::string_view kRichardsSolverKeys[] = {"type"};  // the rest: richards section
 void readRichardsSolver(const Map&, int, SolverConfig&) {}
 // One line per solver type; its reader handles the keys beyond "type".
-constexpr SolverType kSolverTypes[] = {
-    {"advection", kAdvectionKeys, readAdvectionSolver},
-    {"two_phase", kTwoPhaseKeys, readTwoPhaseSolver},
-    {"coupled_mixture", kTwoPhaseKeys, readTwoPhaseSolver},  // the rest: mixture section
-    {"richards", kRichardsSolverKeys, readRichardsSolver},
+constexpr SolverEntry kSolverTypes[] = {
+    {"advection", SolverType::Advection, kAdvectionKeys, readAdvectionSolver},
+    {"two_phase", SolverType::TwoPhase, kTwoPhaseKeys, readTwoPhaseSolver},
+    // the rest: mixture section
+    {"coupled_mixture", SolverType::CoupledMixture, kTwoPhaseKeys, readTwoPhaseSolver},
+    {"richards", SolverType::Richards, kRichardsSolverKeys, readRichardsSolver},
 };
 
 // A flow solver needs both phases' materials. The light phase must be Newtonian, and the
 // saturated-mixture models need the pore pressure of the coupled solver (issue 7).
 void checkSolverMaterials(const Value& solver, const CaseConfig& config) {
-  if (config.solver.type == "advection" || config.solver.type == "richards") return;
+  const SolverType type = config.solver.type;
+  if (type == SolverType::Advection || type == SolverType::Richards) return;
   for (const auto& [name, material] : config.materials) {
-    if (material.model.rfind("saturated_mixture", 0) == 0 &&
-        config.solver.type != "coupled_mixture")
-      solver.fail("solver '" + config.solver.type + "' has no pore pressure for '" + name + "' (" +
-                  material.model + "): that needs the coupled mixture solver");
-    if (name == config.physics.light_material && material.model != "newtonian")
-      solver.fail("the light phase '" + name + "' must be newtonian, not " + material.model);
+    if (material.saturatedMixture() && type != SolverType::CoupledMixture)
+      solver.fail("solver '" + toString(type) + "' has no pore pressure for '" + name + "' (" +
+                  material.model_name + "): that needs the coupled mixture solver");
+    if (name == config.physics.light_material && !material.newtonian())
+      solver.fail("the light phase '" + name + "' must be newtonian, not " + material.model_name);
   }
   if (config.physics.heavy_material.empty())
-    solver.fail("solver '" + config.solver.type +
+    solver.fail("solver '" + toString(type) +
                 "' needs a heavy phase: set physics.heavy_material or an initial region");
   if (config.physics.light_material.empty())
-    solver.fail("solver '" + config.solver.type +
+    solver.fail("solver '" + toString(type) +
                 "' needs a light phase: set physics.light_material or define a material 'air'");
 }
 
 SolverConfig parseSolver(const Value& v, int dimension) {
   const Map map(v);
   SolverConfig solver;
-  const SolverType* type = &kSolverTypes[0];
+  const SolverEntry* type = &kSolverTypes[0];
   if (auto type_value = map.find("type")) type = &toEntry(*type_value, kSolverTypes);
   map.allowOnly(type->keys);
-  solver.type = type->name;
+  solver.type = type->type;
   type->read(map, dimension, solver);
   return solver;
 }
@@ -696,7 +690,7 @@ constexpr std::string_view kGateKeys[] = {"position", "motion", "speed", "accele
 GateConfig parseGate(const Value& v, const GridConfig& grid, const SolverConfig& solver) {
   const Map map(v);
   map.allowOnly(kGateKeys);
-  if (solver.type != "two_phase" && solver.type != "coupled_mixture")
+  if (solver.type != SolverType::TwoPhase && solver.type != SolverType::CoupledMixture)
     v.fail("a gate needs solver.type two_phase or coupled_mixture");
   GateConfig gate;
   gate.line = v.line;
@@ -798,14 +792,15 @@ CaseConfig parseDocument(const YAML::Node& root, const std::string& file) {
     // (one pressure solve per step) and with porous media (their drag belongs to one projection).
     const auto heavy = config.materials.find(config.physics.heavy_material);
     if (!Map(*solver).has("pressure_splitting") && heavy != config.materials.end() &&
-        heavy->second.model != "newtonian" && !top.has("porous"))
-      config.solver.pressure_splitting = "projected";
+        !heavy->second.newtonian() && !top.has("porous"))
+      config.solver.pressure_splitting = PressureSplitting::Projected;
   }
   config.solver_options = parseSolverOptions(section(top, "solver_options"));
   if (auto gate = top.find("gate")) config.gate = parseGate(*gate, config.grid, config.solver);
   for (const Side& side : kSides)
-    if (config.boundaries[side.index].friction_coefficient && config.solver.type != "two_phase" &&
-        config.solver.type != "coupled_mixture")
+    if (config.boundaries[side.index].friction_coefficient &&
+        config.solver.type != SolverType::TwoPhase &&
+        config.solver.type != SolverType::CoupledMixture)
       Map(section(top, "boundaries"))
           .require(side.name)
           .fail("coulomb_slip needs solver.type two_phase or coupled_mixture");

@@ -21,7 +21,7 @@ constexpr Range kPorosityRange{0.0, 1.0, true, false};  // (0, 1]
 // K and D50 are converted with the heavy phase's μ and ρ (and |g| for K), so they must exist.
 void checkConvertible(const Value& key, const std::string& name, const CaseConfig& config) {
   const auto heavy = config.materials.find(config.physics.heavy_material);
-  if (heavy == config.materials.end() || heavy->second.model != "newtonian" ||
+  if (heavy == config.materials.end() || !heavy->second.newtonian() ||
       heavy->second.viscosity <= 0.0)
     key.fail(name + " needs a newtonian heavy material with viscosity > 0 (the pore fluid), got '" +
              config.physics.heavy_material + "'");
@@ -86,11 +86,11 @@ PorousConfig parsePorous(const Value& v, const CaseConfig& config) {
     return porous;
   }
   if (auto held = map.find("held_level")) porous.held_level = parseHeldLevel(*held, config.grid);
-  if (config.solver.type != "two_phase")
-    regions->fail("porous media need solver type two_phase (solver.type is '" + config.solver.type +
-                  "')");
+  if (config.solver.type != SolverType::TwoPhase)
+    regions->fail("porous media need solver type two_phase (solver.type is '" +
+                  toString(config.solver.type) + "')");
   // The projected splitting projects twice per step; the implicit drag belongs to one.
-  if (config.solver.pressure_splitting == "projected")
+  if (config.solver.pressure_splitting == PressureSplitting::Projected)
     regions->fail(
         "porous media need solver.pressure_splitting standard or incremental (it is "
         "'projected')");

@@ -277,10 +277,10 @@ class PorousConvectiveForm final : public MomentumAdvectionForm {
 }  // namespace
 
 std::unique_ptr<MomentumAdvectionForm> makeMomentumAdvectionForm(TwoPhaseState& state) {
-  const std::string& form = state.config.solver.momentum_advection;
-  if (form == "velocity") return std::make_unique<VelocityForm>(state);
+  const MomentumAdvection form = state.config.solver.momentum_advection;
+  if (form == MomentumAdvection::Velocity) return std::make_unique<VelocityForm>(state);
   if (state.porous) return std::make_unique<PorousConvectiveForm>(state);
-  if (form == "vof_flux") return std::make_unique<FluxConsistentForm>(state);
+  if (form == MomentumAdvection::VofFlux) return std::make_unique<FluxConsistentForm>(state);
   return std::make_unique<MassConsistentForm>(state);
 }
 

@@ -71,9 +71,14 @@ class ProjectedSplitting final : public SplittingStep {
 
 std::unique_ptr<SplittingStep> makeSplittingStep(TwoPhaseState& state,
                                                  PressureProjection& projection) {
-  const std::string& kind = state.config.solver.pressure_splitting;
-  if (kind == "incremental") return std::make_unique<IncrementalSplitting>(state);
-  if (kind == "projected") return std::make_unique<ProjectedSplitting>(state, projection);
+  switch (state.config.solver.pressure_splitting) {
+    case PressureSplitting::Incremental:
+      return std::make_unique<IncrementalSplitting>(state);
+    case PressureSplitting::Projected:
+      return std::make_unique<ProjectedSplitting>(state, projection);
+    case PressureSplitting::Standard:
+      break;
+  }
   return std::make_unique<StandardSplitting>(state);
 }
 

@@ -10,14 +10,15 @@
 
 namespace granflow {
 
-bool GranularWallStress::actsOn(const TwoPhaseState& state, int side) {
+bool GranularWallStressModule::actsOn(const TwoPhaseState& state, int side) {
   const auto s = static_cast<std::size_t>(side);
   return state.boundaries.sides[s] == BoundaryKind::NoSlipWall &&
          !state.config.boundaries[s].friction_coefficient;
 }
 
-bool GranularWallStress::wanted(const TwoPhaseState& state) {
-  if (!state.phases.heavy_rheology || state.config.solver.granular_wall_stress != "wall")
+bool GranularWallStressModule::wanted(const TwoPhaseState& state) {
+  if (!state.phases.heavy_rheology ||
+      state.config.solver.granular_wall_stress != GranularWallStress::Wall)
     return false;
   const int dim = state.grid.dimension();
   for (int normal = 0; normal < dim; ++normal)
@@ -26,7 +27,8 @@ bool GranularWallStress::wanted(const TwoPhaseState& state) {
   return false;
 }
 
-GranularWallStress::GranularWallStress(TwoPhaseState& state, ViscousStep& viscous) : state_(state) {
+GranularWallStressModule::GranularWallStressModule(TwoPhaseState& state, ViscousStep& viscous)
+    : state_(state) {
   const int dim = state.grid.dimension();
   for (int normal = 0; normal < dim; ++normal)
     for (bool high : {false, true}) {
@@ -45,13 +47,13 @@ GranularWallStress::GranularWallStress(TwoPhaseState& state, ViscousStep& viscou
   state.implicit_viscosity_required = true;
 }
 
-void GranularWallStress::attach(StagePipeline& pipeline) {
+void GranularWallStressModule::attach(StagePipeline& pipeline) {
   pipeline.add(
       "properties", "granular_wall_stress", [this](const StepContext&) { update(); },
       two_phase_slot::kWallViscosity);
 }
 
-void GranularWallStress::update() {
+void GranularWallStressModule::update() {
   const Grid& grid = state_.grid;
   const PhasePair& phases = state_.phases;
   const int dim = grid.dimension();

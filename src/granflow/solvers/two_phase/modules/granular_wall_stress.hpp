@@ -10,11 +10,11 @@
 
 namespace granflow {
 
-class GranularWallStress final : public TwoPhaseModule {
+class GranularWallStressModule final : public TwoPhaseModule {
  public:
   // Whether the case asks for it and has a side it acts on.
   static bool wanted(const TwoPhaseState& state);
-  GranularWallStress(TwoPhaseState& state, ViscousStep& viscous);
+  GranularWallStressModule(TwoPhaseState& state, ViscousStep& viscous);
   void attach(StagePipeline& pipeline) override;
   void update();
 

@@ -26,9 +26,9 @@ const std::vector<ModuleEntry>& moduleTable() {
          return std::make_unique<CoulombSlipWalls>(p.state, p.viscous, p.splitting);
        }},
       {"granular_wall_stress",
-       [](const TwoPhaseParts& p) { return GranularWallStress::wanted(p.state); },
+       [](const TwoPhaseParts& p) { return GranularWallStressModule::wanted(p.state); },
        [](const TwoPhaseParts& p) {
-         return std::make_unique<GranularWallStress>(p.state, p.viscous);
+         return std::make_unique<GranularWallStressModule>(p.state, p.viscous);
        }},
       {"porous_drag", [](const TwoPhaseParts& p) { return p.state.porous != nullptr; },
        [](const TwoPhaseParts& p) { return std::make_unique<PorousDrag>(p.state, p.projection); }},

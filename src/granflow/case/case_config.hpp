@@ -104,8 +104,8 @@ struct SolverConfig {
   // yield stress (or held by a Coulomb bed) is held exactly, at the price of the explicit
   // transposed viscous stress, which that predictor cannot feed; "projected" adds g Δt and
   // projects before the viscous step (solenoidal, transposed stress kept), then solves for the
-  // increment (solvers/two_phase_ns.hpp). The parser's default is projected for a non-Newtonian
-  // heavy phase without porous media, standard otherwise.
+  // increment (solvers/two_phase/splitting_step.hpp). The parser's default is projected for a
+  // non-Newtonian heavy phase without porous media, standard otherwise.
   PressureSplitting pressure_splitting = PressureSplitting::Standard;
   // Relative tolerance of the pressure CG, ||b - A p||_2 <= tol ||b||_2 (pressure_poisson.hpp).
   // The divergence left behind is the residual, so the phase volumes drift by about tol per

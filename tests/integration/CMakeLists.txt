@@ -4,39 +4,75 @@ set(GRANFLOW_MPI_ENV
   OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 OMPI_MCA_rmaps_base_oversubscribe=1
   OMPI_MCA_btl_vader_single_copy_mechanism=none)
 
-add_executable(grid_ghosts grid_ghosts.cpp)
-target_link_libraries(grid_ghosts PRIVATE granflow granflow_warnings)
-target_include_directories(grid_ghosts PRIVATE ${CMAKE_SOURCE_DIR}/tests)
-foreach(ranks 1 2 4)
-  add_test(NAME grid_ghosts_np${ranks}
-           COMMAND ${MPIEXEC_EXECUTABLE} --oversubscribe -np ${ranks} $<TARGET_FILE:grid_ghosts>)
-  set_tests_properties(grid_ghosts_np${ranks} PROPERTIES LABELS "mpi" ENVIRONMENT "${GRANFLOW_MPI_ENV}"
-                       TIMEOUT 120)
-endforeach()
-
-# The structured multigrid preconditioners on 1-4 ranks: pressure and implicit viscous solves.
-foreach(program pressure_ranks viscous_ranks)
+# The test programs of support/check_harness.hpp: each is a list of named checks, and
+# `PROGRAM CHECK` runs one. granflow_check_program(PROGRAM) builds one;
+# granflow_checks(PROGRAM [PREFIX P] [RANKS N...] [LABELS L...] [TIMEOUT S] [ARGS A...] CHECKS C...)
+# registers a CTest test per check, named P_C (P: the program's name unless given), run directly
+# when RANKS is empty, else P_C_npN under mpirun for each N, so a failing check is a failed test
+# of its own name. A test PROGRAM_registered (granflow_checks_registered) fails unless the checks
+# registered are exactly the program's.
+function(granflow_check_program program)
   add_executable(${program} ${program}.cpp)
   target_link_libraries(${program} PRIVATE granflow granflow_warnings)
   target_include_directories(${program} PRIVATE ${CMAKE_SOURCE_DIR}/tests)
-  foreach(ranks 1 2 3 4)
-    add_test(NAME ${program}_np${ranks}
-             COMMAND ${MPIEXEC_EXECUTABLE} --oversubscribe -np ${ranks} $<TARGET_FILE:${program}>)
-    set_tests_properties(${program}_np${ranks} PROPERTIES LABELS "mpi" ENVIRONMENT "${GRANFLOW_MPI_ENV}"
-                         TIMEOUT 120)
+  target_compile_definitions(${program} PRIVATE GRANFLOW_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
+                             GRANFLOW_TEST_DATA_DIR="${CMAKE_SOURCE_DIR}/tests/data")
+endfunction()
+
+function(granflow_checks program)
+  cmake_parse_arguments(ARG "" "PREFIX;TIMEOUT" "RANKS;LABELS;ARGS;CHECKS" ${ARGN})
+  if(NOT ARG_PREFIX)
+    set(ARG_PREFIX ${program})
+  endif()
+  if(NOT ARG_TIMEOUT)
+    set(ARG_TIMEOUT 300)
+  endif()
+  foreach(check ${ARG_CHECKS})
+    set_property(GLOBAL APPEND PROPERTY granflow_checks_of_${program} ${check})
+    if(ARG_RANKS)
+      foreach(ranks ${ARG_RANKS})
+        list(APPEND names ${ARG_PREFIX}_${check}_np${ranks})
+        add_test(NAME ${ARG_PREFIX}_${check}_np${ranks}
+                 COMMAND ${MPIEXEC_EXECUTABLE} --oversubscribe -np ${ranks}
+                         $<TARGET_FILE:${program}> ${check} ${ARG_ARGS})
+      endforeach()
+    else()
+      list(APPEND names ${ARG_PREFIX}_${check})
+      add_test(NAME ${ARG_PREFIX}_${check} COMMAND $<TARGET_FILE:${program}> ${check} ${ARG_ARGS})
+    endif()
   endforeach()
-endforeach()
+  set_tests_properties(${names} PROPERTIES LABELS "${ARG_LABELS}" ENVIRONMENT
+                       "${GRANFLOW_MPI_ENV}" TIMEOUT ${ARG_TIMEOUT})
+endfunction()
+
+function(granflow_checks_registered program)
+  get_property(checks GLOBAL PROPERTY granflow_checks_of_${program})
+  list(REMOVE_DUPLICATES checks)
+  string(REPLACE ";" "," checks "${checks}")
+  add_test(NAME ${program}_registered COMMAND $<TARGET_FILE:${program}> --expect-checks ${checks})
+  set_tests_properties(${program}_registered PROPERTIES LABELS "registered" ENVIRONMENT
+                       "${GRANFLOW_MPI_ENV}" TIMEOUT 60)
+endfunction()
+
+granflow_check_program(grid_ghosts)
+granflow_checks(grid_ghosts RANKS 1 2 4 LABELS mpi TIMEOUT 120 CHECKS 2d 3d)
+granflow_checks_registered(grid_ghosts)
+
+# The structured multigrid preconditioners on 1-4 ranks: pressure and implicit viscous solves.
+granflow_check_program(pressure_ranks)
+granflow_checks(pressure_ranks RANKS 1 2 3 4 LABELS mpi TIMEOUT 120
+                CHECKS open2d open2d_deep closed_periodic2d open3d odd_periodic2d)
+granflow_checks_registered(pressure_ranks)
+granflow_check_program(viscous_ranks)
+granflow_checks(viscous_ranks RANKS 1 2 3 4 LABELS mpi TIMEOUT 120
+                CHECKS open2d periodic2d open3d odd_periodic2d rough2d)
+granflow_checks_registered(viscous_ranks)
 
 # A write that fails on one rank makes every rank throw (issue 19): 2 and 3 ranks.
-add_executable(collective_write collective_write.cpp)
-target_link_libraries(collective_write PRIVATE granflow granflow_warnings)
-target_include_directories(collective_write PRIVATE ${CMAKE_SOURCE_DIR}/tests)
-foreach(ranks 2 3)
-  add_test(NAME collective_write_np${ranks}
-           COMMAND ${MPIEXEC_EXECUTABLE} --oversubscribe -np ${ranks} $<TARGET_FILE:collective_write>)
-  set_tests_properties(collective_write_np${ranks} PROPERTIES LABELS "mpi" ENVIRONMENT
-                       "${GRANFLOW_MPI_ENV}" TIMEOUT 60)
-endforeach()
+granflow_check_program(collective_write)
+granflow_checks(collective_write RANKS 2 3 LABELS mpi TIMEOUT 60
+                CHECKS nobody_fails one_fails several_fail monitors_unwritable)
+granflow_checks_registered(collective_write)
 
 add_executable(vtk_compare ${CMAKE_SOURCE_DIR}/tests/tools/vtk_compare.cpp)
 target_link_libraries(vtk_compare PRIVATE granflow_warnings)
@@ -59,14 +95,13 @@ granflow_script_tests(cli help_version check run_outputs parallel_identical rest
 add_executable(dambreak_compare ${CMAKE_SOURCE_DIR}/tests/tools/dambreak_compare.cpp)
 target_link_libraries(dambreak_compare PRIVATE granflow_warnings)
 
-add_executable(two_phase_checks two_phase_checks.cpp)
-target_link_libraries(two_phase_checks PRIVATE granflow granflow_warnings)
-foreach(ranks 1 2)
-  add_test(NAME two_phase_checks_np${ranks}
-           COMMAND ${MPIEXEC_EXECUTABLE} --oversubscribe -np ${ranks} $<TARGET_FILE:two_phase_checks>)
-  set_tests_properties(two_phase_checks_np${ranks} PROPERTIES LABELS "mpi;two_phase"
-                       ENVIRONMENT "${GRANFLOW_MPI_ENV}" TIMEOUT 300)
-endforeach()
+granflow_check_program(two_phase_checks)
+granflow_checks(two_phase_checks PREFIX two_phase RANKS 1 2 LABELS mpi two_phase
+                CHECKS hydrostatic_2d hydrostatic_3d closed_box viscous_heavy_phase
+                       still_air_open_side dam_break_3d face_density_2d face_density_3d
+                       granular_column granular_under_tall_air gate_holds_water granular_gate
+                       granular_channel_3d coulomb_slip sheet_on_slope gravity_wave_step)
+granflow_checks_registered(two_phase_checks)
 
 # Validation against experiments (tens of seconds in Release): label "validation", which the
 # sanitizer pass of scripts/test.sh leaves out.
@@ -99,67 +134,41 @@ set_tests_properties(validation_mangeney_sensitivity PROPERTIES LABELS "validati
                      "${GRANFLOW_MPI_ENV}" TIMEOUT 1800)
 
 # Porous-medium verification (issue 5): Darcy column, still block, volume (seconds).
-add_executable(porous_checks porous_checks.cpp)
-target_link_libraries(porous_checks PRIVATE granflow granflow_warnings)
-foreach(ranks 1 2)
-  add_test(NAME porous_checks_np${ranks}
-           COMMAND ${MPIEXEC_EXECUTABLE} --oversubscribe -np ${ranks} $<TARGET_FILE:porous_checks>)
-  set_tests_properties(porous_checks_np${ranks} PROPERTIES LABELS "mpi;porous"
-                       ENVIRONMENT "${GRANFLOW_MPI_ENV}" TIMEOUT 300)
-endforeach()
+granflow_check_program(porous_checks)
+granflow_checks(porous_checks PREFIX porous RANKS 1 2 LABELS mpi porous
+                CHECKS darcy_low_speed darcy_high_speed still_block dam_break_volume
+                       open_volume_balance)
+granflow_checks_registered(porous_checks)
 
 # Porous-medium validation (issue 5): steady urea drainage vs Dupuit-Charny, Lin (1998) dam break,
 # the seepage-face domain of the transient urea case vs the full channel (about 90 s).
-add_executable(porous_validation porous_validation.cpp)
-target_link_libraries(porous_validation PRIVATE granflow granflow_warnings)
-foreach(scenario dupuit lin truncation)
-  add_test(NAME validation_porous_${scenario}
-           COMMAND $<TARGET_FILE:porous_validation> ${scenario} ${CMAKE_SOURCE_DIR})
-  set_tests_properties(validation_porous_${scenario} PROPERTIES LABELS "validation"
-                       ENVIRONMENT "${GRANFLOW_MPI_ENV}" TIMEOUT 1200)
-endforeach()
+granflow_check_program(porous_validation)
+granflow_checks(porous_validation PREFIX validation_porous LABELS validation TIMEOUT 1200
+                ARGS ${CMAKE_SOURCE_DIR} CHECKS dupuit lin truncation)
+granflow_checks_registered(porous_validation)
 
 # Richards solver verification (issue 6): one CTest test per check, seconds each.
-add_executable(richards_checks richards_checks.cpp)
-target_link_libraries(richards_checks PRIVATE granflow granflow_warnings)
-target_compile_definitions(richards_checks PRIVATE GRANFLOW_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
-                           GRANFLOW_TEST_DATA_DIR="${CMAKE_SOURCE_DIR}/tests/data")
-foreach(check celia2 celia1 picard_newton seepage urea restart switching column3d
-              flux_fixed steep_dry urea_picard)
-  add_test(NAME richards_${check} COMMAND $<TARGET_FILE:richards_checks> ${check})
-  set_tests_properties(richards_${check} PROPERTIES LABELS "richards" ENVIRONMENT
-                       "${GRANFLOW_MPI_ENV}" TIMEOUT 300)
-endforeach()
-add_test(NAME richards_ranks
-         COMMAND ${MPIEXEC_EXECUTABLE} --oversubscribe -np 2 $<TARGET_FILE:richards_checks> ranks)
-set_tests_properties(richards_ranks PROPERTIES LABELS "mpi;richards" ENVIRONMENT
-                     "${GRANFLOW_MPI_ENV}" TIMEOUT 300)
-# The steady urea case to 2 h (about 5-10 s serial).
-add_test(NAME validation_richards_urea_steady COMMAND $<TARGET_FILE:richards_checks> urea_steady)
-set_tests_properties(validation_richards_urea_steady PROPERTIES LABELS "validation;richards"
-                     ENVIRONMENT "${GRANFLOW_MPI_ENV}" TIMEOUT 900)
-# The urea transient as shipped (1 cm cells, 40 min; about 10-20 s serial).
-add_test(NAME validation_richards_urea COMMAND $<TARGET_FILE:richards_checks> urea_full)
-set_tests_properties(validation_richards_urea PROPERTIES LABELS "validation;richards" ENVIRONMENT
-                     "${GRANFLOW_MPI_ENV}" TIMEOUT 900)
+granflow_check_program(richards_checks)
+granflow_checks(richards_checks PREFIX richards LABELS richards
+                CHECKS celia2 celia1 picard_newton seepage urea restart switching column3d
+                       flux_fixed steep_dry urea_picard)
+granflow_checks(richards_checks PREFIX richards RANKS 2 LABELS mpi richards CHECKS ranks)
+# The steady urea case to 2 h (about 5-10 s serial); the urea transient as shipped (1 cm cells,
+# 40 min; about 10-20 s serial).
+granflow_checks(richards_checks PREFIX validation_richards LABELS validation richards TIMEOUT 900
+                CHECKS urea_steady urea_full)
+granflow_checks_registered(richards_checks)
 
 # Coupled mixture solver verification (issue 7): one CTest test per check; conservation also on
 # 2 ranks. trends runs the reduced saturated dam break three times (validation).
-add_executable(coupled_checks coupled_checks.cpp)
-target_link_libraries(coupled_checks PRIVATE granflow granflow_warnings)
-foreach(check rest dry_limit held_grains conservation conservation3d)
-  add_test(NAME coupled_${check} COMMAND $<TARGET_FILE:coupled_checks> ${check})
-  set_tests_properties(coupled_${check} PROPERTIES LABELS "coupled" ENVIRONMENT
-                       "${GRANFLOW_MPI_ENV}" TIMEOUT 600)
-endforeach()
-add_test(NAME coupled_conservation_np2
-         COMMAND ${MPIEXEC_EXECUTABLE} --oversubscribe -np 2 $<TARGET_FILE:coupled_checks>
-                 conservation)
-set_tests_properties(coupled_conservation_np2 PROPERTIES LABELS "mpi;coupled" ENVIRONMENT
-                     "${GRANFLOW_MPI_ENV}" TIMEOUT 600)
-add_test(NAME validation_coupled_trends COMMAND $<TARGET_FILE:coupled_checks> trends)
-set_tests_properties(validation_coupled_trends PROPERTIES LABELS "validation;coupled" ENVIRONMENT
-                     "${GRANFLOW_MPI_ENV}" TIMEOUT 1800)
+granflow_check_program(coupled_checks)
+granflow_checks(coupled_checks PREFIX coupled LABELS coupled TIMEOUT 600
+                CHECKS rest dry_limit held_grains conservation conservation3d)
+granflow_checks(coupled_checks PREFIX coupled RANKS 2 LABELS mpi coupled TIMEOUT 600
+                CHECKS conservation)
+granflow_checks(coupled_checks PREFIX validation_coupled LABELS validation coupled TIMEOUT 1800
+                CHECKS trends)
+granflow_checks_registered(coupled_checks)
 # Bagnold μ(I) incline (issue 4 verification): the steady profile (t = 350) vs the exact solution,
 # L2 at 32 cells <= Gerris's 3.4e-3, L2 order >= 1.8 from 16 cells up, drift over the last 10 time
 # units <= 1e-5. 8-32 cells (about 20 s); with 64 cells (about 1 min more): label "long".

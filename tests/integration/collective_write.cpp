@@ -1,9 +1,10 @@
 // MPI test of io/collective_write.hpp: a write that fails on one rank only makes every rank
 // throw, with that rank's message, instead of leaving the others in the next collective call
 // (issue 19: a full disk under mpirun). Also the run folder's rank-0 writers (monitors, manifest)
-// that use it. Run with 2 and 3 ranks; prints "N passed, M failed", exits non-zero on a failure.
+// that use it. Run with 2 and 3 ranks, one check per run (support/check_harness.hpp).
 
 #include <petscsys.h>
+#include <unistd.h>
 
 #include <cstdio>
 #include <filesystem>
@@ -12,20 +13,23 @@
 
 #include "granflow/io/collective_write.hpp"
 #include "granflow/io/run_folder.hpp"
-#include "support/collective_checks.hpp"
+#include "support/check_harness.hpp"
 
 using namespace granflow;
 
 namespace {
 
-void expect(bool ok, const std::string& what) {
-  test_support::expectOnAllRanks(ok, what, PETSC_COMM_WORLD);
+using test_support::expect;
+
+int worldRank() {
+  int rank = 0;
+  MPI_Comm_rank(PETSC_COMM_WORLD, &rank);
+  return rank;
 }
 
 // What collectively() threw on this rank ("" if nothing).
 std::string thrownBy(int failing_rank, const std::string& message) {
-  int rank = 0;
-  MPI_Comm_rank(PETSC_COMM_WORLD, &rank);
+  const int rank = worldRank();
   try {
     collectively(PETSC_COMM_WORLD, [&] {
       if (rank == failing_rank) throw std::runtime_error(message);
@@ -36,18 +40,24 @@ std::string thrownBy(int failing_rank, const std::string& message) {
   return "";
 }
 
-// All ranks run every check.
-void checks() {
-  int rank = 0, size = 1;
-  MPI_Comm_rank(PETSC_COMM_WORLD, &rank);
-  MPI_Comm_size(PETSC_COMM_WORLD, &size);
+// All ranks run each check.
+void nobodyFails() {
   expect(thrownBy(-1, "").empty(), "nothing fails: nobody throws");
+}
+
+void oneFails() {
+  int size = 1;
+  MPI_Comm_size(PETSC_COMM_WORLD, &size);
   for (int failing = 0; failing < size; ++failing) {
     const std::string message = "disk full on rank " + std::to_string(failing);
     expect(thrownBy(failing, message) == message,
            "rank " + std::to_string(failing) + " fails: every rank throws its message");
   }
-  // The first failing rank's message wins when several fail.
+}
+
+// The first failing rank's message wins when several fail.
+void severalFail() {
+  const int rank = worldRank();
   int which = 0;
   try {
     collectively(PETSC_COMM_WORLD, [&] {
@@ -57,9 +67,16 @@ void checks() {
     which = std::string(error.what()) == "rank 1" ? 1 : -1;
   }
   expect(which == 1, "several fail: the lowest failing rank's message everywhere");
+}
 
-  // Rank 0's monitors file under a plain file, not a folder: every rank throws, none hangs.
-  const auto blocker = std::filesystem::temp_directory_path() / "granflow_collective_blocker";
+// Rank 0's monitors file under a plain file, not a folder: every rank throws, none hangs.
+void monitorsUnwritable() {
+  const int rank = worldRank();
+  long id = static_cast<long>(getpid());  // the 2- and 3-rank runs may overlap
+  MPI_Bcast(&id, 1, MPI_LONG, 0, PETSC_COMM_WORLD);
+  const auto blocker = std::filesystem::temp_directory_path() /
+                       ("granflow_collective_blocker_" + std::to_string(id));
+  test_support::tally().scratch_folders.push_back(blocker);
   if (rank == 0) {
     std::filesystem::remove_all(blocker);
     std::FILE* file = std::fopen(blocker.c_str(), "w");
@@ -80,5 +97,9 @@ void checks() {
 }  // namespace
 
 int main(int argc, char** argv) {
-  return test_support::runChecks(argc, argv, "collective_write", checks);
+  return test_support::runChecks(argc, argv, "collective_write",
+                                 {{"nobody_fails", nobodyFails},
+                                  {"one_fails", oneFails},
+                                  {"several_fail", severalFail},
+                                  {"monitors_unwritable", monitorsUnwritable}});
 }

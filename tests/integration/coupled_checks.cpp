@@ -19,14 +19,12 @@
 //                 than a cell (dissertation §6.4.4); cohesion gives a shorter run-out and a
 //                 steeper deposit (§6.4.1): at c = 0.5 Pa only the sign (the effect is a tenth
 //                 of a cell in this model), at c = 5 Pa shorter by more than a cell.
-// Prints "N passed, M failed"; exits non-zero on any failure.
+// One check per run (support/check_harness.hpp).
 
 #include <petscsys.h>
-#include <unistd.h>
 
 #include <cmath>
 #include <cstdio>
-#include <filesystem>
 #include <memory>
 #include <string>
 #include <vector>
@@ -36,38 +34,19 @@
 #include "granflow/sim/simulation.hpp"
 #include "granflow/solvers/coupled_mixture.hpp"
 #include "granflow/util/petsc_error.hpp"
+#include "support/scratch_run.hpp"
 
 using namespace granflow;
 
 namespace {
 
-int g_passed = 0, g_failed = 0;
-std::vector<std::filesystem::path> g_scratch_folders;
+using test_support::expect;
+using test_support::scratchRun;
 
 int rank() {
   int r = 0;
   MPI_Comm_rank(PETSC_COMM_WORLD, &r);
   return r;
-}
-
-void expect(bool ok, const std::string& what) {
-  (ok ? g_passed : g_failed) += 1;
-  if (rank() == 0) std::printf("%s: %s\n", ok ? "ok" : "FAILED", what.c_str());
-}
-
-RunOptions scratchRun(const std::string& folder) {
-  int size = 1;
-  long id = static_cast<long>(getpid());
-  MPI_Comm_size(PETSC_COMM_WORLD, &size);
-  MPI_Bcast(&id, 1, MPI_LONG, 0, PETSC_COMM_WORLD);
-  RunOptions options;
-  options.output_folder = std::filesystem::temp_directory_path() /
-                          (folder + "_np" + std::to_string(size) + "_" + std::to_string(id));
-  g_scratch_folders.push_back(options.output_folder);
-  options.force = true;
-  options.echo_log = false;
-  options.progress = false;
-  return options;
 }
 
 std::string format(const char* pattern, double a = 0, double b = 0, double c = 0, double d = 0) {
@@ -102,7 +81,7 @@ std::string mixtureSection(const std::string& water_regions, const std::string& 
 
 std::unique_ptr<Simulation> runToEnd(const std::string& text, const std::string& name) {
   auto sim = std::make_unique<Simulation>(PETSC_COMM_WORLD, parseCase(text, name + ".yaml"),
-                                          scratchRun("gf_" + name));
+                                          scratchRun(name));
   sim->initialise();
   while (!sim->finished()) sim->step();
   sim->finish();
@@ -292,7 +271,7 @@ VolumeBalances runWithBalances(Simulation& sim) {
 
 void conservation() {
   Simulation sim(PETSC_COMM_WORLD, parseCase(damBreakCase("conservation", 35.0, 0.5, 0.4), "c"),
-                 scratchRun("gf_conservation"));
+                 scratchRun("conservation"));
   const VolumeBalances b = runWithBalances(sim);
   const double front = frontPosition(sim.fields().get("gamma"));
   // That the balances below are of a flow: the mixture left the reservoir (0.4 s: the projected
@@ -324,7 +303,7 @@ void conservation3d() {
       "boundaries: {x_max: open, z_max: open}\n" +
       mixtureSection("[{type: box, min: [0, 0, 0], max: [0.05, 0.05, 0.15]}]") +
       "output: {fields: [gamma], monitors: [volume]}\nsolver: {type: coupled_mixture}\n";
-  Simulation sim(PETSC_COMM_WORLD, parseCase(text, "column3d.yaml"), scratchRun("gf_column3d"));
+  Simulation sim(PETSC_COMM_WORLD, parseCase(text, "column3d.yaml"), scratchRun("column3d"));
   const VolumeBalances b = runWithBalances(sim);
   const double mixture_balance =
       std::abs(b.mixture - b.mixture0 - b.mixture_in - b.mixture_clipped) / b.mixture0;
@@ -424,37 +403,11 @@ void trends() {
 }  // namespace
 
 int main(int argc, char** argv) {
-  if (PetscInitialize(&argc, &argv, nullptr, nullptr) != 0) return 1;
-  usePetscExceptions();
-  int status = 0;
-  try {
-    const std::string check = argc > 1 ? argv[1] : "";
-    if (check == "rest") {
-      rest();
-    } else if (check == "dry_limit") {
-      dryLimit();
-    } else if (check == "held_grains") {
-      heldGrains();
-    } else if (check == "conservation") {
-      conservation();
-    } else if (check == "conservation3d") {
-      conservation3d();
-    } else if (check == "trends") {
-      trends();
-    } else {
-      throw std::invalid_argument(
-          "unknown check '" + check +
-          "' (rest, dry_limit, held_grains, conservation, conservation3d, trends)");
-    }
-    if (rank() == 0) {
-      std::printf("coupled_checks %s: %d passed, %d failed\n", check.c_str(), g_passed, g_failed);
-      for (const auto& folder : g_scratch_folders) std::filesystem::remove_all(folder);
-    }
-    status = g_failed == 0 ? 0 : 1;
-  } catch (const std::exception& error) {
-    std::fprintf(stderr, "coupled_checks: %s\n", error.what());
-    status = 1;
-  }
-  PetscFinalize();
-  return status;
+  return test_support::runChecks(argc, argv, "coupled_checks",
+                                 {{"rest", rest},
+                                  {"dry_limit", dryLimit},
+                                  {"held_grains", heldGrains},
+                                  {"conservation", conservation},
+                                  {"conservation3d", conservation3d},
+                                  {"trends", trends}});
 }

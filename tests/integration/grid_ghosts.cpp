@@ -1,8 +1,8 @@
 // MPI test of the distributed grid: every ghost of every location (cells and each face
 // direction), 2-D and 3-D, with and without periodic axes, holds the value of the point it
 // mirrors after updateGhosts() + extrapolateBoundaryGhosts(); reductions agree with closed forms.
-// Run under mpirun with 1, 2 and 4 ranks (4 gives a 2 x 2 decomposition with corner ghosts).
-// Prints "N passed, M failed" and exits non-zero on any failure.
+// Run under mpirun with 1, 2 and 4 ranks (4 gives a 2 x 2 decomposition with corner ghosts), one
+// check (2d, 3d: each with and without periodic axes) per run (support/check_harness.hpp).
 
 #include <petscsys.h>
 
@@ -13,15 +13,13 @@
 #include "granflow/grid/boundary_ghosts.hpp"
 #include "granflow/grid/field.hpp"
 #include "granflow/util/petsc_error.hpp"
-#include "support/collective_checks.hpp"
+#include "support/solver_checks.hpp"
 
 using namespace granflow;
 
 namespace {
 
-void expect(bool ok, const std::string& what, const Grid& grid) {
-  test_support::expectOnAllRanks(ok, what, grid.comm());
-}
+using test_support::expect;
 
 double code(int i, int j, int k) {
   return i + 1000.0 * j + 1.0e6 * k;
@@ -80,27 +78,14 @@ void checkGrid(int dimension, bool periodic_x, bool periodic_z) {
          label + ": owned cells tile the grid", grid);
 }
 
+void checkGrids(int dimension) {
+  for (bool px : {false, true})
+    for (bool pz : {false, true}) checkGrid(dimension, px, pz);
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
-  if (PetscInitialize(&argc, &argv, nullptr, nullptr) != 0) return 1;
-  usePetscExceptions();
-  int status = 0;
-  try {
-    for (int dimension : {2, 3})
-      for (bool px : {false, true})
-        for (bool pz : {false, true}) checkGrid(dimension, px, pz);
-    int rank = 0, size = 1;
-    MPI_Comm_rank(PETSC_COMM_WORLD, &rank);
-    MPI_Comm_size(PETSC_COMM_WORLD, &size);
-    if (rank == 0)
-      std::printf("grid_ghosts on %d rank(s): %d passed, %d failed\n", size,
-                  test_support::tally().passed, test_support::tally().failed);
-    status = test_support::tally().failed == 0 ? 0 : 1;
-  } catch (const std::exception& error) {
-    std::fprintf(stderr, "grid_ghosts: %s\n", error.what());
-    status = 1;
-  }
-  PetscFinalize();
-  return status;
+  return test_support::runChecks(argc, argv, "grid_ghosts",
+                                 {{"2d", [] { checkGrids(2); }}, {"3d", [] { checkGrids(3); }}});
 }

@@ -9,14 +9,12 @@
 //     relative (closed tank);
 //   - a block draining through an open side: the change of Σ n γ V equals the boundary flux
 //     (plus clipping) to 1e-10 of the initial volume.
-// Prints every number and "N passed, M failed"; exits non-zero on any failure.
+// Prints every number; one check per run (support/check_harness.hpp).
 
 #include <petscsys.h>
-#include <unistd.h>
 
 #include <cmath>
 #include <cstdio>
-#include <filesystem>
 #include <string>
 #include <vector>
 
@@ -25,39 +23,17 @@
 #include "granflow/sim/diagnostics.hpp"
 #include "granflow/sim/simulation.hpp"
 #include "granflow/util/petsc_error.hpp"
+#include "support/scratch_run.hpp"
 
 using namespace granflow;
 
 namespace {
 
-struct Tally {
-  int passed = 0, failed = 0;
-  std::vector<std::filesystem::path> folders;  // scratch run folders, removed at exit
+using test_support::expect;
 
-  void check(bool ok, const char* text) {
-    ok ? ++passed : ++failed;
-    int rank = 0;
-    MPI_Comm_rank(PETSC_COMM_WORLD, &rank);
-    if (rank == 0) std::printf("%s: %s\n", ok ? "ok" : "FAILED", text);
-  }
-  // A quiet run into a folder unique to this process (1- and 2-rank runs may overlap).
-  RunOptions run(const std::string& name) {
-    int size = 1;
-    long id = static_cast<long>(getpid());
-    MPI_Comm_size(PETSC_COMM_WORLD, &size);
-    MPI_Bcast(&id, 1, MPI_LONG, 0, PETSC_COMM_WORLD);
-    RunOptions options;
-    options.output_folder =
-        std::filesystem::temp_directory_path() /
-        ("gf_porous_" + name + "_np" + std::to_string(size) + "_" + std::to_string(id));
-    folders.push_back(options.output_folder);
-    options.force = true;
-    options.echo_log = false;
-    options.progress = false;
-    return options;
-  }
-};
-Tally g_tally;
+RunOptions porousRun(const std::string& name) {
+  return test_support::scratchRun("porous_" + name);
+}
 
 const char* kMaterials =
     "materials:\n  water: {density: 1000, viscosity: 1.0e-3}\n"
@@ -95,7 +71,7 @@ void darcyColumn(const char* label, double n, double k, double end, bool forchhe
                 "permeability: %.17g}]}\n"
                 "output: {fields: [gamma], monitors: [volume]}\nsolver: {type: two_phase}\n",
                 end, kMaterials, n, k);
-  Simulation sim(PETSC_COMM_WORLD, parseCase(text, "darcy_column.yaml"), g_tally.run("darcy"));
+  Simulation sim(PETSC_COMM_WORLD, parseCase(text, "darcy_column.yaml"), porousRun("darcy"));
   runToEnd(sim);
   const double q = -n * meanVerticalVelocity(sim, 25);  // Darcy flux, downward positive
   const double drive = (1000.0 - 1.0) * 9.81 * 1.0 / 0.4;
@@ -109,7 +85,7 @@ void darcyColumn(const char* label, double n, double k, double end, bool forchhe
                 "%.6e), relative error %.3e (<= 5e-3)",
                 label, q, forchheimer_exact ? "Darcy-Forchheimer" : "Darcy", expected, darcy,
                 forchheimer, error);
-  g_tally.check(error <= 5e-3, text);
+  expect(error <= 5e-3, text);
 }
 
 // Tank 0.4 × 0.3 m, 1 cm cells, water to 0.2 m under air, open top; a urea block (Table 5.1)
@@ -125,14 +101,14 @@ void stillBlock() {
                 "hydraulic_conductivity: 8.51e-3}]}\n"
                 "output: {fields: [gamma], monitors: [volume]}\nsolver: {type: two_phase}\n",
                 kMaterials);
-  Simulation sim(PETSC_COMM_WORLD, parseCase(text, "still_block.yaml"), g_tally.run("still"));
+  Simulation sim(PETSC_COMM_WORLD, parseCase(text, "still_block.yaml"), porousRun("still"));
   runToEnd(sim);
   const double speed = maxFaceSpeed(sim.fields());
   std::snprintf(text, sizeof text,
                 "still urea block under water: max |u| after %.2f s = %.2e m/s "
                 "(<= 1e-8)",
                 sim.time(), speed);
-  g_tally.check(speed <= 1e-8, text);
+  expect(speed <= 1e-8, text);
 }
 
 // Lin (1998) geometry at 1 cm (89 × 58 cells), 0.3 s: the reservoir drains into the crushed
@@ -149,7 +125,7 @@ void damBreakVolume() {
                 "grain_diameter: 0.0159}]}\n"
                 "output: {fields: [gamma], monitors: [volume]}\nsolver: {type: two_phase}\n",
                 kMaterials);
-  Simulation sim(PETSC_COMM_WORLD, parseCase(text, "porous_dam_break.yaml"), g_tally.run("volume"));
+  Simulation sim(PETSC_COMM_WORLD, parseCase(text, "porous_dam_break.yaml"), porousRun("volume"));
   sim.initialise();
   const double v0 = poreVolume(sim.fields());
   while (!sim.finished()) sim.step();
@@ -162,7 +138,7 @@ void damBreakVolume() {
       "%.12e -> "
       "%.12e, relative change %.2e (<= 1e-10)",
       sim.time(), sim.stepCount(), v0, v1, error);
-  g_tally.check(error <= 1e-10, text);
+  expect(error <= 1e-10, text);
 }
 
 // Volume balance with an open side: a saturated crushed-rock block (0.1 <= x <= 0.4 m, water to
@@ -185,7 +161,7 @@ void openVolumeBalance() {
       "output: {fields: [gamma], monitors: [volume, boundary_inflow, clipped_volume]}\n"
       "solver: {type: two_phase}\n",
       kMaterials);
-  Simulation sim(PETSC_COMM_WORLD, parseCase(text, "porous_outflow.yaml"), g_tally.run("outflow"));
+  Simulation sim(PETSC_COMM_WORLD, parseCase(text, "porous_outflow.yaml"), porousRun("outflow"));
   sim.initialise();
   const double v0 = poreVolume(sim.fields());
   while (!sim.finished()) sim.step();
@@ -200,38 +176,27 @@ void openVolumeBalance() {
                 "|dV - inflow - clipped| / V0 = %.2e (<= 1e-10)",
                 sim.time(), sim.stepCount(), v0, v1, inflow, -100.0 * inflow / v0, clipped,
                 imbalance);
-  g_tally.check(imbalance <= 1e-10, text);
+  expect(imbalance <= 1e-10, text);
   std::snprintf(text, sizeof text,
                 "porous drainage through an open side: outflow %.3e = %.2f %% of V0 (>= 1 %%, "
                 "else the balance above tests nothing)",
                 -inflow, -100.0 * inflow / v0);
-  g_tally.check(-inflow >= 0.01 * v0, text);
+  expect(-inflow >= 0.01 * v0, text);
 }
 
 }  // namespace
 
 int main(int argc, char** argv) {
-  if (PetscInitialize(&argc, &argv, nullptr, nullptr) != 0) return 1;
-  usePetscExceptions();
-  int status = 0;
-  try {
-    darcyColumn("low speed (k = 1e-12 m^2)", 0.4, 1e-12, 0.2, false);
-    darcyColumn("high speed (crushed rock, k = 7.6e-7 m^2)", 0.49, ergunPermeability(0.0159, 0.49),
-                1.0, true);
-    stillBlock();
-    damBreakVolume();
-    openVolumeBalance();
-    int rank = 0;
-    MPI_Comm_rank(PETSC_COMM_WORLD, &rank);
-    if (rank == 0) {
-      std::printf("porous_checks: %d passed, %d failed\n", g_tally.passed, g_tally.failed);
-      for (const auto& folder : g_tally.folders) std::filesystem::remove_all(folder);
-    }
-    status = g_tally.failed == 0 ? 0 : 1;
-  } catch (const std::exception& error) {
-    std::fprintf(stderr, "porous_checks: %s\n", error.what());
-    status = 1;
-  }
-  PetscFinalize();
-  return status;
+  return test_support::runChecks(
+      argc, argv, "porous_checks",
+      {{"darcy_low_speed",
+        [] { darcyColumn("low speed (k = 1e-12 m^2)", 0.4, 1e-12, 0.2, false); }},
+       {"darcy_high_speed",
+        [] {
+          darcyColumn("high speed (crushed rock, k = 7.6e-7 m^2)", 0.49,
+                      ergunPermeability(0.0159, 0.49), 1.0, true);
+        }},
+       {"still_block", stillBlock},
+       {"dam_break_volume", damBreakVolume},
+       {"open_volume_balance", openVolumeBalance}});
 }

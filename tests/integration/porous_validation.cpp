@@ -20,7 +20,6 @@
 // Prints the numbers; exits non-zero if a check fails.
 
 #include <petscsys.h>
-#include <unistd.h>
 
 #include <cmath>
 #include <cstdio>
@@ -35,33 +34,19 @@
 #include "granflow/sim/porous_surfaces.hpp"
 #include "granflow/sim/simulation.hpp"
 #include "granflow/util/petsc_error.hpp"
+#include "support/scratch_run.hpp"
 
 using namespace granflow;
 
 namespace {
 
-int g_failed = 0;
-std::vector<std::filesystem::path> g_folders;  // the scratch run folders, removed at exit
-
-void report(bool ok, const char* text) {
-  if (!ok) ++g_failed;
-  int rank = 0;
-  MPI_Comm_rank(PETSC_COMM_WORLD, &rank);
-  if (rank == 0) std::printf("%s: %s\n", ok ? "ok" : "FAILED", text);
-}
+using test_support::expect;
 
 RunOptions quietRun(const std::string& name) {
-  long id = static_cast<long>(getpid());
-  MPI_Bcast(&id, 1, MPI_LONG, 0, PETSC_COMM_WORLD);
-  RunOptions options;
-  options.output_folder =
-      std::filesystem::temp_directory_path() / ("gf_porous_" + name + "_" + std::to_string(id));
-  g_folders.push_back(options.output_folder);
-  options.force = true;
-  options.echo_log = false;
-  options.progress = false;
-  return options;
+  return test_support::scratchRun("porous_" + name);
 }
+
+std::string g_source = ".";  // SOURCE_DIR, the program's second argument
 
 double interpolate(const Polyline& line, double x) {
   if (line.empty()) return NAN;
@@ -125,13 +110,13 @@ void dupuit() {
                   "at x = %.3f m: %.5e m^2/s vs Dupuit-Charny %.5e, error %+.2f %% (<= 3 %%)",
                   sim.time(), sim.stepCount(), sim.grid().faceCoordinate(0, face), q, exact,
                   100.0 * (q - exact) / exact);
-    report(std::abs(q - exact) <= 0.03 * exact, line);
+    expect(std::abs(q - exact) <= 0.03 * exact, line);
   }
   std::snprintf(line, sizeof line,
                 "held reservoir inflow (water volume, sum n dgamma V) over 1500-2000 s: %.5e "
                 "m^2/s (%+.2f %% of Dupuit-Charny; not asserted)",
                 held_rate, 100.0 * (held_rate - exact) / exact);
-  report(true, line);
+  expect(true, line);
   const Polyline phreatic = phreaticSurface(sim.fields(), 1.0, 9.81);
   int rank = 0;
   MPI_Comm_rank(PETSC_COMM_WORLD, &rank);
@@ -179,12 +164,12 @@ void lin(const std::string& source) {
                     "Lin (1998) crushed rock, t = %.2f s: free surface mean |dz| = %.4f m over %zu "
                     "points (max %.4f) (<= 0.02)",
                     sim.time(), mean, measured.size(), worst);
-      report(mean <= 0.02, line);
+      expect(mean <= 0.02, line);
       ++next;
     }
   }
   sim.finish();
-  if (next != 5) report(false, "Lin (1998): not every profile time was reached exactly");
+  if (next != 5) expect(false, "Lin (1998): not every profile time was reached exactly");
 }
 
 // Σ n γ V over the cells upstream of x (per unit width), m².
@@ -238,11 +223,11 @@ void truncation(const std::string& source) {
                 "urea drainage to %.0f s, seepage-face domain (%lld steps) vs full channel (%lld "
                 "steps): drained from x < 0 %.5e vs %.5e m^2, %+.2f %% (<= 3 %%)",
                 end, cut.steps, full.steps, cut.drained, full.drained, 100.0 * drained_error);
-  report(std::abs(drained_error) <= 0.03, line);
+  expect(std::abs(drained_error) <= 0.03, line);
   std::snprintf(line, sizeof line,
                 "clear-water level at the upstream wall: %.6f vs %.6f m, |dh| %.2e (<= 1e-3)",
                 cut.level, full.level, std::abs(cut.level - full.level));
-  report(std::abs(cut.level - full.level) <= 1e-3, line);
+  expect(std::abs(cut.level - full.level) <= 1e-3, line);
   double worst = 0.0, worst_x = 0.0;
   for (double x = -2.42; x <= -0.02; x += 0.01) {
     const double dz = std::abs(interpolate(cut.phreatic, x) - interpolate(full.phreatic, x));
@@ -252,35 +237,15 @@ void truncation(const std::string& source) {
                 "phreatic surface over -2.42 <= x <= -0.02 m: max |dz| %.4f m at x = %.2f m (<= "
                 "0.01)",
                 worst, worst_x);
-  report(worst <= 0.01, line);
+  expect(worst <= 0.01, line);
 }
 
 }  // namespace
 
 int main(int argc, char** argv) {
-  if (PetscInitialize(&argc, &argv, nullptr, nullptr) != 0) return 1;
-  usePetscExceptions();
-  int status = 0;
-  try {
-    const std::string scenario = argc > 1 ? argv[1] : "";
-    const std::string source = argc > 2 ? argv[2] : ".";
-    if (scenario == "dupuit")
-      dupuit();
-    else if (scenario == "lin")
-      lin(source);
-    else if (scenario == "truncation")
-      truncation(source);
-    else
-      throw std::invalid_argument("usage: porous_validation dupuit|lin|truncation SOURCE_DIR");
-    status = g_failed == 0 ? 0 : 1;
-    int rank = 0;
-    MPI_Comm_rank(PETSC_COMM_WORLD, &rank);
-    if (rank == 0)
-      for (const auto& folder : g_folders) std::filesystem::remove_all(folder);
-  } catch (const std::exception& error) {
-    std::fprintf(stderr, "porous_validation: %s\n", error.what());
-    status = 1;
-  }
-  PetscFinalize();
-  return status;
+  if (argc > 2) g_source = argv[2];
+  return test_support::runChecks(argc, argv, "porous_validation",
+                                 {{"dupuit", dupuit},
+                                  {"lin", [] { lin(g_source); }},
+                                  {"truncation", [] { truncation(g_source); }}});
 }

@@ -10,14 +10,14 @@
 //   - is a symmetric positive preconditioner: |<Bx, y> - <x, By>| <= 1e-12 |Bx| |y| and
 //     <Bx, x> > 0 for random x, y (what CG needs; a wrong ghost exchange breaks it).
 // An odd periodic axis (no red-black colouring) falls back to PCMG and still projects.
-// Run under mpirun with 1, 2, 3 and 4 ranks. Prints "N passed, M failed"; non-zero exit on any
-// failure.
+// Run under mpirun with 1, 2, 3 and 4 ranks, one case per run (support/check_harness.hpp).
 
 #include <petscsys.h>
 
 #include <cmath>
 #include <cstdio>
 #include <string>
+#include <vector>
 
 #include "granflow/grid/field.hpp"
 #include "granflow/numerics/pressure_poisson.hpp"
@@ -162,29 +162,19 @@ void check(const Case& c) {
   expect(bxx > 0.0, c.name + ": positive preconditioner", grid);
 }
 
+// Iteration bounds: the serial V-cycle's count on the case plus a margin for the rank-local
+// aggregation (measured: see the printed counts).
+const std::vector<Case> kCases{
+    {"open2d", 2, {96, 60, 1}, false, true, 0, 14, true},
+    {"open2d_deep", 2, {96, 60, 1}, false, true, 100, 14, true},
+    {"closed_periodic2d", 2, {64, 30, 1}, true, false, 100, 16, true},
+    {"open3d", 3, {24, 18, 12}, false, true, 200, 14, true},
+    {"odd_periodic2d", 2, {45, 27, 1}, true, false, 100, 40, false},
+};
+
 }  // namespace
 
 int main(int argc, char** argv) {
-  if (PetscInitialize(&argc, &argv, nullptr, nullptr) != 0) return 1;
-  usePetscExceptions();
-  int status = 0;
-  try {
-    // Iteration bounds: the serial V-cycle's count on the case plus a margin for the rank-local
-    // aggregation (measured: see the printed counts).
-    check({"open2d", 2, {96, 60, 1}, false, true, 0, 14, true});
-    check({"open2d_deep", 2, {96, 60, 1}, false, true, 100, 14, true});
-    check({"closed_periodic2d", 2, {64, 30, 1}, true, false, 100, 16, true});
-    check({"open3d", 3, {24, 18, 12}, false, true, 200, 14, true});
-    check({"odd_periodic2d", 2, {45, 27, 1}, true, false, 100, 40, false});
-    int failed = test_support::tally().failed;
-    int rank = 0;
-    MPI_Comm_rank(PETSC_COMM_WORLD, &rank);
-    if (rank == 0) std::printf("%d passed, %d failed\n", test_support::tally().passed, failed);
-    status = failed > 0 ? 1 : 0;
-  } catch (const std::exception& e) {
-    std::fprintf(stderr, "error: %s\n", e.what());
-    status = 2;
-  }
-  PetscFinalize();
-  return status;
+  return test_support::runChecks(argc, argv, "pressure_ranks",
+                                 test_support::checksOf(kCases, check));
 }

@@ -1,8 +1,6 @@
 // Verification of the Richards solver through the library (issue 6). Usage:
-//   richards_checks CHECK        CHECK: celia2 | celia1 | picard_newton | seepage | ranks | urea |
-//   urea_full
-// (ranks needs 2 MPI ranks). Each check prints its numbers and "ok"/"FAILED" lines and exits
-// non-zero on any failure.
+//   richards_checks CHECK     one check per run (support/check_harness.hpp); ranks needs 2 MPI
+//                             ranks. Each check prints its numbers and "ok"/"FAIL" lines.
 //   celia2         Celia et al. (1990) problem 2: front depth at h = -2, -5, -8 m within 5 mm of
 //                  the reference profiles at 17, 50, 95 ks (tests/data/reference/richards)
 //   celia1         problem 1 at 360 s: θ-midpoint front at 14.87 ± 0.3 cm; mixed-form mass
@@ -14,9 +12,11 @@
 //   switching      Celia 1 with the switching form: mass balance within 1e-6, front as the mixed
 //   column3d       a 2 x 2 x N 3-D column equals the 1 x N 2-D column (Celia 2, fixed Δt)
 //   flux_fixed     flux-fed column stores q A t; a fixed-head cell fills a closed box
-//   hydrostatically restart        Celia 2 restarted from a checkpoint equals the uninterrupted run
-//   (1e-12) urea           urea drainage on a 2 cm grid for 10 min: the exit point never rises,
-//   mass
+//                  hydrostatically
+//   restart        Celia 2 restarted from a checkpoint equals the uninterrupted run (1e-12)
+//   steep_dry      a very steep retention curve on a dry start stops at min_dt with a message
+//                  that names the dry cells and the remedy
+//   urea           urea drainage on a 2 cm grid for 10 min: the exit point never rises, mass
 //                  balance ratio within 1e-6 of 1 (urea_full: the shipped 1 cm case, 40 min)
 //   urea_picard    the 2 cm urea run with Picard for 2 min (it needs the backtracking line
 //                  search to start: the seepage faces of the saturated block)
@@ -24,7 +24,6 @@
 //                  Dupuit-Charny with the capillary fringe, a seepage face above the bed
 
 #include <petscsys.h>
-#include <unistd.h>
 
 #include <cmath>
 #include <cstdio>
@@ -39,13 +38,14 @@
 #include "granflow/solvers/richards.hpp"
 #include "granflow/util/divergence_error.hpp"
 #include "granflow/util/petsc_error.hpp"
+#include "support/scratch_run.hpp"
 
 using namespace granflow;
 
 namespace {
 
-int g_failed = 0, g_passed = 0;
-std::vector<std::filesystem::path> g_scratch;
+using test_support::expect;
+using test_support::scratchRun;
 
 int rank() {
   int r = 0;
@@ -58,27 +58,6 @@ void report(const char* format, double a = 0, double b = 0, double c = 0, double
     std::printf(format, a, b, c, d);
     std::printf("\n");
   }
-}
-
-void expect(bool ok, const std::string& what) {
-  ok ? ++g_passed : ++g_failed;
-  if (rank() == 0) std::printf("%s: %s\n", ok ? "ok" : "FAILED", what.c_str());
-}
-
-RunOptions scratchRun(const std::string& name, MPI_Comm comm = PETSC_COMM_WORLD) {
-  int size = 1;
-  long id = static_cast<long>(getpid());
-  MPI_Comm_size(comm, &size);
-  MPI_Bcast(&id, 1, MPI_LONG, 0, comm);
-  RunOptions options;
-  options.output_folder =
-      std::filesystem::temp_directory_path() /
-      ("richards_" + name + "_np" + std::to_string(size) + "_" + std::to_string(id));
-  g_scratch.push_back(options.output_folder);
-  options.force = true;
-  options.echo_log = false;
-  options.progress = false;
-  return options;
 }
 
 CaseConfig shippedCase(const std::string& name) {
@@ -608,50 +587,19 @@ void ureaSteady() {
 }  // namespace
 
 int main(int argc, char** argv) {
-  if (PetscInitialize(&argc, &argv, nullptr, nullptr) != 0) return 1;
-  usePetscExceptions();
-  int status = 0;
-  try {
-    const std::string check = argc > 1 ? argv[1] : "";
-    if (check == "celia2")
-      celia2();
-    else if (check == "celia1")
-      celia1();
-    else if (check == "picard_newton")
-      picardNewton();
-    else if (check == "seepage")
-      seepage();
-    else if (check == "ranks")
-      ranks();
-    else if (check == "urea")
-      urea(false);
-    else if (check == "restart")
-      restart();
-    else if (check == "steep_dry")
-      steepDry();
-    else if (check == "switching")
-      switching();
-    else if (check == "column3d")
-      column3d();
-    else if (check == "flux_fixed")
-      fluxAndFixedPoint();
-    else if (check == "urea_picard")
-      urea(false, "picard");
-    else if (check == "urea_steady")
-      ureaSteady();
-    else if (check == "urea_full")
-      urea(true);
-    else
-      throw std::invalid_argument("unknown check '" + check + "'");
-    if (rank() == 0) {
-      std::printf("richards_checks %s: %d passed, %d failed\n", check.c_str(), g_passed, g_failed);
-      for (const auto& folder : g_scratch) std::filesystem::remove_all(folder);
-    }
-    status = g_failed == 0 ? 0 : 1;
-  } catch (const std::exception& error) {
-    std::fprintf(stderr, "richards_checks: %s\n", error.what());
-    status = 1;
-  }
-  PetscFinalize();
-  return status;
+  return test_support::runChecks(argc, argv, "richards_checks",
+                                 {{"celia2", celia2},
+                                  {"celia1", celia1},
+                                  {"picard_newton", picardNewton},
+                                  {"seepage", seepage},
+                                  {"ranks", ranks},
+                                  {"urea", [] { urea(false); }},
+                                  {"restart", restart},
+                                  {"steep_dry", steepDry},
+                                  {"switching", switching},
+                                  {"column3d", column3d},
+                                  {"flux_fixed", fluxAndFixedPoint},
+                                  {"urea_picard", [] { urea(false, "picard"); }},
+                                  {"urea_steady", ureaSteady},
+                                  {"urea_full", [] { urea(true); }}});
 }

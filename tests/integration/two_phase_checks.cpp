@@ -15,16 +15,13 @@
 //     round-off;
 //   - Coulomb slip: a frictional layer on a 20° slope slides as a block with the acceleration
 //     g (sin θ − μ_bed cos θ) (within 1 %) when μ_bed < tan θ, and stays put when μ_bed > tan θ.
-// Prints "N passed, M failed"; exits non-zero on any failure.
+// One check per run (support/check_harness.hpp); the names are in main().
 
 #include <petscsys.h>
-#include <unistd.h>
 
 #include <cmath>
 #include <cstdio>
-#include <filesystem>
 #include <string>
-#include <vector>
 
 #include "granflow/case/case_parser.hpp"
 #include "granflow/physics/rheology.hpp"
@@ -32,41 +29,14 @@
 #include "granflow/sim/simulation.hpp"
 #include "granflow/solvers/two_phase_ns.hpp"
 #include "granflow/util/petsc_error.hpp"
+#include "support/scratch_run.hpp"
 
 using namespace granflow;
 
 namespace {
 
-int g_passed = 0, g_failed = 0;
-std::vector<std::filesystem::path> g_scratch_folders;  // removed at exit
-
-void expect(bool ok, const std::string& what) {
-  int rank = 0;
-  MPI_Comm_rank(PETSC_COMM_WORLD, &rank);
-  if (ok) {
-    ++g_passed;
-  } else {
-    ++g_failed;
-  }
-  if (rank == 0) std::printf("%s: %s\n", ok ? "ok" : "FAILED", what.c_str());
-}
-
-// Options for a quiet run into a scratch folder (emptied first), unique to this process so that
-// the 1-rank and 2-rank runs of this test may run at the same time.
-RunOptions scratchRun(const std::string& folder) {
-  int size = 1;
-  long id = static_cast<long>(getpid());
-  MPI_Comm_size(PETSC_COMM_WORLD, &size);
-  MPI_Bcast(&id, 1, MPI_LONG, 0, PETSC_COMM_WORLD);
-  RunOptions options;
-  options.output_folder = std::filesystem::temp_directory_path() /
-                          (folder + "_np" + std::to_string(size) + "_" + std::to_string(id));
-  g_scratch_folders.push_back(options.output_folder);
-  options.force = true;
-  options.echo_log = false;
-  options.progress = false;
-  return options;
-}
+using test_support::expect;
+using test_support::scratchRun;
 
 std::string tankCase(int dimension, const std::string& top, double end,
                      double heavy_viscosity = 1.0e-3) {
@@ -109,7 +79,7 @@ double bedPressure(Simulation& sim) {
 }
 
 void hydrostatic(int dimension, const std::string& top, double heavy_viscosity = 1.0e-3) {
-  const RunOptions options = scratchRun("gf_hydro_" + std::to_string(dimension) + top);
+  const RunOptions options = scratchRun("hydro_" + std::to_string(dimension) + top);
   Simulation sim(PETSC_COMM_WORLD,
                  parseCase(tankCase(dimension, top, 1.0, heavy_viscosity), "tank.yaml"), options);
   sim.initialise();
@@ -143,7 +113,7 @@ void hydrostatic(int dimension, const std::string& top, double heavy_viscosity =
 // beyond the open side is hydrostatic in the light phase (projection.hpp AtmosphericPressure),
 // so nothing may move (with p = 0 on the whole side the air ran through it at ~3 m/s).
 void stillAirOpenSide() {
-  const RunOptions options = scratchRun("gf_open_side");
+  const RunOptions options = scratchRun("open_side");
   const std::string text =
       "name: open_side\ngrid: {extent: [0.4, 0.5], cells: [40, 50]}\n"
       "time: {end: 1.0, cfl: 0.5, max_dt: 0.01}\n"
@@ -167,7 +137,7 @@ void stillAirOpenSide() {
 // A water column held by a full-height gate (blocked x-faces at x = 0.1) in a tank open on top.
 // A small 3-D dam break: the heavy-phase volume is conserved to round-off and 0 <= gamma <= 1.
 void damBreak3d() {
-  const RunOptions options = scratchRun("gf_dam3d");
+  const RunOptions options = scratchRun("dam3d");
   const std::string text =
       "name: dam3d\ngrid: {dimension: 3, extent: [0.4, 0.1, 0.2], cells: [32, 8, 16]}\n"
       "time: {end: 0.1, cfl: 0.5, max_dt: 0.01}\n"
@@ -208,7 +178,7 @@ void damBreak3d() {
 // face density) does leave a mismatch above 1e-3, so that the check can tell the two apart (that
 // mismatch is what made air jets grow next to deposits at rest, docs/validation.md).
 double damBreakDensityMismatch(int dimension, const std::string& scheme, double& volume_change) {
-  const RunOptions options = scratchRun("gf_mismatch_" + std::to_string(dimension) + "d_" + scheme);
+  const RunOptions options = scratchRun("mismatch_" + std::to_string(dimension) + "d_" + scheme);
   const std::string geometry =
       dimension == 2
           ? "grid: {extent: [0.4, 0.2], cells: [64, 32]}\ntime: {end: 0.25, cfl: 0.5, max_dt: "
@@ -282,7 +252,7 @@ void granularChannel3d() {
     long long steps = 0;
   };
   auto run = [&](int dimension) {
-    const RunOptions options = scratchRun("gf_channel" + std::to_string(dimension) + "d");
+    const RunOptions options = scratchRun("channel" + std::to_string(dimension) + "d");
     Simulation sim(PETSC_COMM_WORLD, parseCase(text(dimension), "channel.yaml"), options);
     sim.initialise();
     const Field& gamma = sim.fields().get("gamma");
@@ -321,7 +291,7 @@ void granularChannel3d() {
 // 0.2 s: the solid volume is kept to round-off, no NaN appears (the run would stop), and the
 // front moves but stays inside the tank. Not a validation (issue 4).
 void granularColumn() {
-  const RunOptions options = scratchRun("gf_grains");
+  const RunOptions options = scratchRun("grains");
   const std::string text =
       "name: grains\ngrid: {extent: [0.4, 0.2], cells: [40, 20]}\n"
       "time: {end: 0.2, cfl: 0.5, max_dt: 0.005}\n"
@@ -365,8 +335,8 @@ void granularUnderTallAir() {
     return std::string(buffer);
   };
   auto run = [&](double height, bool air_in_pores, double* air_error) {
-    const RunOptions options = scratchRun("gf_tall" + std::to_string(std::lround(height * 10)) +
-                                          (air_in_pores ? "a" : "z"));
+    const RunOptions options =
+        scratchRun("tall" + std::to_string(std::lround(height * 10)) + (air_in_pores ? "a" : "z"));
     const double air_density = 12.0;  // ten times air's, so that the air column matters
     Simulation sim(PETSC_COMM_WORLD, parseCase(text(height, air_density), "tall.yaml"), options);
     auto& solver = dynamic_cast<TwoPhaseSolver&>(sim.solver());
@@ -400,7 +370,7 @@ void granularUnderTallAir() {
 }
 
 void gateHoldsWater() {
-  const RunOptions options = scratchRun("gf_gate");
+  const RunOptions options = scratchRun("gate");
   std::string text = tankCase(2, "open", 0.2);
   const std::string from = "max: [0.2, 0.3]";
   text.replace(text.find(from), from.size(), "max: [0.1, 0.3]");
@@ -438,7 +408,7 @@ void gateHoldsWater() {
 // Grains (constant friction) behind a gate at x = 0.1 m that starts to rise at t = 0.1 s
 // (uniform speed 1 m/s), run to t = 0.25 s.
 void granularGate() {
-  const RunOptions options = scratchRun("gf_grain_gate");
+  const RunOptions options = scratchRun("grain_gate");
   const std::string text =
       "name: grain_gate\ngrid: {extent: [0.4, 0.2], cells: [40, 20]}\n"
       "time: {end: 0.25, cfl: 0.5, max_dt: 0.005}\n"
@@ -499,7 +469,7 @@ void granularGate() {
 // Runs the case `text` to its end; returns the mean x velocity of the heavy phase, Σ γ u / Σ γ,
 // and its max |u|, over the cells with γ ≥ 0.5 (the cells' low x-faces; periodic: all alike).
 std::pair<double, double> heavyPhaseSpeeds(const std::string& text, const std::string& name) {
-  Simulation sim(PETSC_COMM_WORLD, parseCase(text, name + ".yaml"), scratchRun("gf_" + name));
+  Simulation sim(PETSC_COMM_WORLD, parseCase(text, name + ".yaml"), scratchRun("" + name));
   sim.initialise();
   while (!sim.finished()) sim.step();
   sim.finish();
@@ -623,7 +593,7 @@ void gravityWaveStep() {
     if (c_g > 0.0)
       text = text.replace(text.find("cfl: 0.5"), 8, "cfl: 0.5, gravity_wave_cfl: 1.25");
     Simulation sim(PETSC_COMM_WORLD, parseCase(text, "tank.yaml"),
-                   scratchRun(c_g > 0.0 ? "gf_gravity_wave_125" : "gf_gravity_wave_default"));
+                   scratchRun(c_g > 0.0 ? "gravity_wave_125" : "gravity_wave_default"));
     sim.initialise();
     sim.step();
     const double expected = (c_g > 0.0 ? c_g : 0.5) * bound;
@@ -647,37 +617,21 @@ void gravityWaveStep() {
 }  // namespace
 
 int main(int argc, char** argv) {
-  if (PetscInitialize(&argc, &argv, nullptr, nullptr) != 0) return 1;
-  usePetscExceptions();
-  int status = 0;
-  try {
-    hydrostatic(2, "open");
-    hydrostatic(3, "open");
-    hydrostatic(2, "no_slip");
-    hydrostatic(2, "open", 1.0e5);
-    stillAirOpenSide();
-    damBreak3d();
-    faceDensityMismatch(2);
-    faceDensityMismatch(3);
-    granularColumn();
-    granularUnderTallAir();
-    gateHoldsWater();
-    granularGate();
-    granularChannel3d();
-    coulombSlip();
-    sheetOnSlope();
-    gravityWaveStep();
-    int rank = 0;
-    MPI_Comm_rank(PETSC_COMM_WORLD, &rank);
-    if (rank == 0) {
-      std::printf("two_phase_checks: %d passed, %d failed\n", g_passed, g_failed);
-      for (const auto& folder : g_scratch_folders) std::filesystem::remove_all(folder);
-    }
-    status = g_failed == 0 ? 0 : 1;
-  } catch (const std::exception& error) {
-    std::fprintf(stderr, "two_phase_checks: %s\n", error.what());
-    status = 1;
-  }
-  PetscFinalize();
-  return status;
+  return test_support::runChecks(argc, argv, "two_phase_checks",
+                                 {{"hydrostatic_2d", [] { hydrostatic(2, "open"); }},
+                                  {"hydrostatic_3d", [] { hydrostatic(3, "open"); }},
+                                  {"closed_box", [] { hydrostatic(2, "no_slip"); }},
+                                  {"viscous_heavy_phase", [] { hydrostatic(2, "open", 1.0e5); }},
+                                  {"still_air_open_side", stillAirOpenSide},
+                                  {"dam_break_3d", damBreak3d},
+                                  {"face_density_2d", [] { faceDensityMismatch(2); }},
+                                  {"face_density_3d", [] { faceDensityMismatch(3); }},
+                                  {"granular_column", granularColumn},
+                                  {"granular_under_tall_air", granularUnderTallAir},
+                                  {"gate_holds_water", gateHoldsWater},
+                                  {"granular_gate", granularGate},
+                                  {"granular_channel_3d", granularChannel3d},
+                                  {"coulomb_slip", coulombSlip},
+                                  {"sheet_on_slope", [] { sheetOnSlope(); }},
+                                  {"gravity_wave_step", gravityWaveStep}});
 }

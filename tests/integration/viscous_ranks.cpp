@@ -12,7 +12,7 @@
 //   - keeps the blocked (gate) faces at their given value.
 // A viscosity that jumps by 6 decades from cell to cell defeats the V-cycle: there the solve
 // must fall back to BoomerAMG (once per component) and still give its solution.
-// Prints "N passed, M failed"; non-zero exit on any failure.
+// Run under mpirun with 1-4 ranks, one case per run (support/check_harness.hpp).
 
 #include <petscsys.h>
 
@@ -21,6 +21,7 @@
 #include <cstring>
 #include <memory>
 #include <string>
+#include <vector>
 
 #include "granflow/grid/field.hpp"
 #include "granflow/numerics/viscous_diffusion.hpp"
@@ -186,31 +187,21 @@ void check(const Case& c) {
          c.name + ": a fallback per component exactly where the V-cycle fails", grid);
 }
 
+// Iteration bounds: the serial V-cycle's count on the case plus a margin for the rank-local
+// aggregation (measured: see the printed counts). rough2d: a viscosity that jumps by up to 6
+// decades from cell to cell defeats the piecewise-constant aggregation: the V-cycle's solve fails
+// and BoomerAMG redoes it.
+const std::vector<Case> kCases{
+    {"open2d", 2, {96, 60, 1}, false, 16, true},
+    {"periodic2d", 2, {64, 30, 1}, true, 16, true},
+    {"open3d", 3, {24, 18, 12}, false, 16, true},
+    {"odd_periodic2d", 2, {45, 27, 1}, true, 16, false},
+    {"rough2d", 2, {96, 60, 1}, false, 16, true, true},
+};
+
 }  // namespace
 
 int main(int argc, char** argv) {
-  if (PetscInitialize(&argc, &argv, nullptr, nullptr) != 0) return 1;
-  usePetscExceptions();
-  int status = 0;
-  try {
-    // Iteration bounds: the serial V-cycle's count on the case plus a margin for the rank-local
-    // aggregation (measured: see the printed counts).
-    check({"open2d", 2, {96, 60, 1}, false, 16, true});
-    check({"periodic2d", 2, {64, 30, 1}, true, 16, true});
-    check({"open3d", 3, {24, 18, 12}, false, 16, true});
-    check({"odd_periodic2d", 2, {45, 27, 1}, true, 16, false});
-    // A viscosity that jumps by up to 6 decades from cell to cell defeats the piecewise-constant
-    // aggregation: the V-cycle's solve fails and BoomerAMG redoes it.
-    check({"rough2d", 2, {96, 60, 1}, false, 16, true, true});
-    const int failed = test_support::tally().failed;
-    int rank = 0;
-    MPI_Comm_rank(PETSC_COMM_WORLD, &rank);
-    if (rank == 0) std::printf("%d passed, %d failed\n", test_support::tally().passed, failed);
-    status = failed > 0 ? 1 : 0;
-  } catch (const std::exception& e) {
-    std::fprintf(stderr, "error: %s\n", e.what());
-    status = 2;
-  }
-  PetscFinalize();
-  return status;
+  return test_support::runChecks(argc, argv, "viscous_ranks",
+                                 test_support::checksOf(kCases, check));
 }

@@ -1,7 +1,8 @@
 #pragma once
-// Helpers of the MPI solver tests (pressure_ranks, viscous_ranks): collective pass/fail checks
-// on a grid, owned values from a function of the index, and the symmetry and positivity of a
-// preconditioner, which CG needs (a wrong ghost exchange or aggregation breaks them).
+// Helpers of the MPI grid and solver tests (grid_ghosts, pressure_ranks, viscous_ranks):
+// collective pass/fail checks on a grid, owned values from a function of the index, and the
+// symmetry and positivity of a preconditioner, which CG needs (a wrong ghost exchange or
+// aggregation breaks them).
 
 #include <petscksp.h>
 
@@ -10,14 +11,14 @@
 
 #include "granflow/grid/field.hpp"
 #include "granflow/util/petsc_error.hpp"
-#include "support/collective_checks.hpp"
+#include "support/check_harness.hpp"
 #include "support/hashed.hpp"
 
 namespace granflow::test_support {
 
 // Collective over the grid's ranks.
 inline void expect(bool ok, const std::string& what, const Grid& grid) {
-  expectOnAllRanks(ok, what, grid.comm());
+  expect(ok, what, grid.comm());
 }
 
 template <typename F>

@@ -105,33 +105,21 @@ granflow_checks_registered(two_phase_checks)
 
 # Validation against experiments (tens of seconds in Release): label "validation", which the
 # sanitizer pass of scripts/test.sh leaves out.
-add_test(NAME validation_dam_break
-         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_test.sh dam_break ${CMAKE_BINARY_DIR}
-                 ${CMAKE_SOURCE_DIR})
-set_tests_properties(validation_dam_break PROPERTIES LABELS "validation" ENVIRONMENT
-                     "${GRANFLOW_MPI_ENV}" TIMEOUT 900)
-add_test(NAME validation_granular_column
-         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_test.sh granular_column ${CMAKE_BINARY_DIR}
-                 ${CMAKE_SOURCE_DIR})
-set_tests_properties(validation_granular_column PROPERTIES LABELS "validation" ENVIRONMENT
-                     "${GRANFLOW_MPI_ENV}" TIMEOUT 900)
-add_test(NAME validation_granular_sensitivity
-         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_test.sh granular_sensitivity ${CMAKE_BINARY_DIR}
-                 ${CMAKE_SOURCE_DIR})
-set_tests_properties(validation_granular_sensitivity PROPERTIES LABELS "validation" ENVIRONMENT
-                     "${GRANFLOW_MPI_ENV}" TIMEOUT 1200)
+# validation_SCENARIO: cli_test.sh SCENARIO with the labels and time limit given.
+function(granflow_validation_script scenario labels timeout)
+  add_test(NAME validation_${scenario}
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_test.sh ${scenario} ${CMAKE_BINARY_DIR}
+                   ${CMAKE_SOURCE_DIR})
+  set_tests_properties(validation_${scenario} PROPERTIES LABELS "${labels}" ENVIRONMENT
+                       "${GRANFLOW_MPI_ENV}" TIMEOUT ${timeout})
+endfunction()
+granflow_validation_script(dam_break validation 900)
+granflow_validation_script(granular_column validation 900)
+granflow_validation_script(granular_sensitivity validation 1200)
 # Three full-reservoir Rebillout runs (minutes): label "long" (CI sets GRANFLOW_LONG_TESTS=1).
-add_test(NAME validation_rebillout_slopes
-         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_test.sh rebillout_slopes ${CMAKE_BINARY_DIR}
-                 ${CMAKE_SOURCE_DIR})
-set_tests_properties(validation_rebillout_slopes PROPERTIES LABELS "validation;long" ENVIRONMENT
-                     "${GRANFLOW_MPI_ENV}" TIMEOUT 1800)
+granflow_validation_script(rebillout_slopes "validation;long" 1800)
 # Five Mangeney runs (minutes): the mu(I) parameter trends of sec. 4.10.1, label "long".
-add_test(NAME validation_mangeney_sensitivity
-         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_test.sh mangeney_sensitivity ${CMAKE_BINARY_DIR}
-                 ${CMAKE_SOURCE_DIR})
-set_tests_properties(validation_mangeney_sensitivity PROPERTIES LABELS "validation;long" ENVIRONMENT
-                     "${GRANFLOW_MPI_ENV}" TIMEOUT 1800)
+granflow_validation_script(mangeney_sensitivity "validation;long" 1800)
 
 # Porous-medium verification (issue 5): Darcy column, still block, volume (seconds).
 granflow_check_program(porous_checks)

@@ -20,12 +20,7 @@ using namespace granflow;
 namespace {
 
 using test_support::expect;
-
-int worldRank() {
-  int rank = 0;
-  MPI_Comm_rank(PETSC_COMM_WORLD, &rank);
-  return rank;
-}
+using test_support::worldRank;
 
 // What collectively() threw on this rank ("" if nothing).
 std::string thrownBy(int failing_rank, const std::string& message) {

@@ -42,12 +42,7 @@ namespace {
 
 using test_support::expect;
 using test_support::scratchRun;
-
-int rank() {
-  int r = 0;
-  MPI_Comm_rank(PETSC_COMM_WORLD, &r);
-  return r;
-}
+using test_support::worldRank;
 
 std::string format(const char* pattern, double a = 0, double b = 0, double c = 0, double d = 0) {
   char text[512];
@@ -82,9 +77,7 @@ std::string mixtureSection(const std::string& water_regions, const std::string& 
 std::unique_ptr<Simulation> runToEnd(const std::string& text, const std::string& name) {
   auto sim = std::make_unique<Simulation>(PETSC_COMM_WORLD, parseCase(text, name + ".yaml"),
                                           scratchRun(name));
-  sim->initialise();
-  while (!sim->finished()) sim->step();
-  sim->finish();
+  test_support::runToEnd(*sim);
   return sim;
 }
 
@@ -366,12 +359,12 @@ void trends() {
   const Deposit c =
       depositOf(*runToEnd(damBreakCase("trend_phi30", 30.0, 0.5, end), "trend_phi30"));
   const Deposit d = depositOf(*runToEnd(damBreakCase("trend_c5", 35.0, 5.0, end), "trend_c5"));
-  if (rank() == 0)
+  if (worldRank() == 0)
     std::printf(
         "trends at t = %.1f s: c = 0: run-out %.4f m, slope %.2f deg; c = 0.5 Pa: %.4f m, "
         "%.2f deg\n",
         end, a.runout, a.slope_deg, b.runout, b.slope_deg);
-  if (rank() == 0)
+  if (worldRank() == 0)
     std::printf(
         "trends at t = %.1f s: c = 5 Pa: run-out %.4f m, slope %.2f deg; phi = 30 deg "
         "(c = 0.5): %.4f m, %.2f deg\n",
@@ -384,7 +377,7 @@ void trends() {
   // a known miss, not asserted. At c = 5 Pa (a suction stress of 7 Pa, eq 6.8, within the range
   // §6.1.3 gives for sands) the same trend is above the resolution: shorter by more than a cell.
   const bool sub_cell_trend = b.runout < a.runout && b.slope_deg > a.slope_deg;
-  if (rank() == 0)
+  if (worldRank() == 0)
     std::printf(
         "%s: trends: c = 0.5 Pa runs out %.2f mm and deposits %+.3f deg against c = 0 "
         "(shorter and steeper expected; sub-cell%s)\n",

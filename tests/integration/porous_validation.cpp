@@ -118,9 +118,7 @@ void dupuit() {
                 held_rate, 100.0 * (held_rate - exact) / exact);
   expect(true, line);
   const Polyline phreatic = phreaticSurface(sim.fields(), 1.0, 9.81);
-  int rank = 0;
-  MPI_Comm_rank(PETSC_COMM_WORLD, &rank);
-  if (rank == 0) {
+  if (test_support::worldRank() == 0) {
     std::printf("phreatic surface vs Dupuit parabola (x from the upstream face, m):\n");
     for (std::size_t i = 0; i < phreatic.size(); i += 12) {
       const double s = phreatic[i][0] + L;

@@ -29,16 +29,9 @@ using namespace granflow;
 
 namespace {
 
-using test_support::expect;
-using test_support::hashed;
-using test_support::maxAbs;
-using test_support::setOwned;
+using namespace test_support;
 
-struct Case {
-  std::string name;
-  int dimension = 2;
-  std::array<int, 3> cells{1, 1, 1};
-  bool periodic_x = false;
+struct Case : BoxCase {
   bool open_top = true;
   int gather_cells = 0;     // 0: the default
   int max_iterations = 0;   // bound on the default solver's CG iterations
@@ -46,18 +39,9 @@ struct Case {
 };
 
 void check(const Case& c) {
-  GridSpec spec;
-  spec.dimension = c.dimension;
-  spec.cells = c.cells;
-  spec.extent = {1.0, 0.7, c.dimension == 3 ? 0.5 : 1.0};
-  spec.periodic = {c.periodic_x, false, false};
-  Grid grid(PETSC_COMM_WORLD, spec);
+  Grid grid(PETSC_COMM_WORLD, boxGrid(c, {1.0, 0.7, c.dimension == 3 ? 0.5 : 1.0}));
   const int dim = c.dimension;
-  std::array<BoundaryKind, 6> sides{};
-  sides.fill(BoundaryKind::NoSlipWall);
-  if (c.periodic_x)
-    sides[sideOf(0, false, dim)] = sides[sideOf(0, true, dim)] = BoundaryKind::Periodic;
-  if (c.open_top) sides[sideOf(dim - 1, true, dim)] = BoundaryKind::Open;
+  const std::array<BoundaryKind, 6> sides = boxSides(dim, c.periodic_x, c.open_top);
 
   // beta = dt / rho_face: a block of water (1000) in air (1), plus some noise.
   auto rho = [&](int i, int j, int k) {
@@ -165,11 +149,11 @@ void check(const Case& c) {
 // Iteration bounds: the serial V-cycle's count on the case plus a margin for the rank-local
 // aggregation (measured: see the printed counts).
 const std::vector<Case> kCases{
-    {"open2d", 2, {96, 60, 1}, false, true, 0, 14, true},
-    {"open2d_deep", 2, {96, 60, 1}, false, true, 100, 14, true},
-    {"closed_periodic2d", 2, {64, 30, 1}, true, false, 100, 16, true},
-    {"open3d", 3, {24, 18, 12}, false, true, 200, 14, true},
-    {"odd_periodic2d", 2, {45, 27, 1}, true, false, 100, 40, false},
+    {{"open2d", 2, {96, 60, 1}, false}, true, 0, 14, true},
+    {{"open2d_deep", 2, {96, 60, 1}, false}, true, 100, 14, true},
+    {{"closed_periodic2d", 2, {64, 30, 1}, true}, false, 100, 16, true},
+    {{"open3d", 3, {24, 18, 12}, false}, true, 200, 14, true},
+    {{"odd_periodic2d", 2, {45, 27, 1}, true}, false, 100, 40, false},
 };
 
 }  // namespace

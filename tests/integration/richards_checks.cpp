@@ -46,15 +46,10 @@ namespace {
 
 using test_support::expect;
 using test_support::scratchRun;
-
-int rank() {
-  int r = 0;
-  MPI_Comm_rank(PETSC_COMM_WORLD, &r);
-  return r;
-}
+using test_support::worldRank;
 
 void report(const char* format, double a = 0, double b = 0, double c = 0, double d = 0) {
-  if (rank() == 0) {
+  if (worldRank() == 0) {
     std::printf(format, a, b, c, d);
     std::printf("\n");
   }
@@ -264,7 +259,7 @@ void ranks() {
   // The transient part (500 s) is enough to compare, and keeps the test short.
   const SeepageResult parallel = seepageRun(PETSC_COMM_WORLD, "ranks_parallel", 500.0, kRanksGrid);
   double difference = 0.0, discharge_difference = 0.0;
-  if (rank() == 0) {
+  if (worldRank() == 0) {
     const SeepageResult serial = seepageRun(PETSC_COMM_SELF, "ranks_serial", 500.0, kRanksGrid);
     difference = maxDifference(serial.h, parallel.h);
     discharge_difference = std::fabs(serial.discharge - parallel.discharge) / serial.discharge;
@@ -494,7 +489,7 @@ void steepDry() {
   } catch (const DivergenceError& error) {
     message = error.what();
   }
-  if (rank() == 0) std::printf("steep dry start: %s\n", message.c_str());
+  if (worldRank() == 0) std::printf("steep dry start: %s\n", message.c_str());
   expect(message.find("min_dt") != std::string::npos,
          "steep dry start stops at min_dt with a DivergenceError");
   expect(message.find("so dry that theta and K hardly change") != std::string::npos &&

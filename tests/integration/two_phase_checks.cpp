@@ -36,6 +36,7 @@ using namespace granflow;
 namespace {
 
 using test_support::expect;
+using test_support::runToEnd;
 using test_support::scratchRun;
 
 std::string tankCase(int dimension, const std::string& top, double end,
@@ -60,6 +61,13 @@ std::string tankCase(int dimension, const std::string& top, double end,
   return text;
 }
 
+// The relative change of the heavy-phase volume of gamma since construction.
+struct VolumeChange {
+  const Field& gamma;
+  double initial = heavyVolume(gamma);
+  double operator()() const { return std::abs(heavyVolume(gamma) - initial) / initial; }
+};
+
 // Pressure extrapolated to the bed from the two lowest cells of column (0, 0).
 double bedPressure(Simulation& sim) {
   const Field& p = sim.fields().get("pressure");
@@ -82,9 +90,7 @@ void hydrostatic(int dimension, const std::string& top, double heavy_viscosity =
   const RunOptions options = scratchRun("hydro_" + std::to_string(dimension) + top);
   Simulation sim(PETSC_COMM_WORLD,
                  parseCase(tankCase(dimension, top, 1.0, heavy_viscosity), "tank.yaml"), options);
-  sim.initialise();
-  while (!sim.finished()) sim.step();
-  sim.finish();
+  runToEnd(sim);
   std::string label = std::to_string(dimension) + "-D hydrostatic, top " + top;
   if (heavy_viscosity > 1.0) {
     // 1e5 Pa s next to air's 1.8e-5: the implicit viscous solve must be the one taken.
@@ -123,9 +129,7 @@ void stillAirOpenSide() {
       "boundaries: {x_max: open, z_max: open}\n"
       "output: {fields: [gamma], monitors: [volume]}\nsolver: {type: two_phase}\n";
   Simulation sim(PETSC_COMM_WORLD, parseCase(text, "open_side.yaml"), options);
-  sim.initialise();
-  while (!sim.finished()) sim.step();
-  sim.finish();
+  runToEnd(sim);
   const double speed = maxFaceSpeed(sim.fields());
   char line[200];
   std::snprintf(line, sizeof line,
@@ -149,7 +153,7 @@ void damBreak3d() {
   Simulation sim(PETSC_COMM_WORLD, parseCase(text, "dam3d.yaml"), options);
   sim.initialise();
   const Field& gamma = sim.fields().get("gamma");
-  const double initial = heavyVolume(gamma);
+  const VolumeChange heavy_change{gamma};
   double low = 0.0, high = 1.0;
   while (!sim.finished()) {
     sim.step();
@@ -162,7 +166,7 @@ void damBreak3d() {
   sim.finish();
   low = sim.grid().min(low);
   high = sim.grid().max(high);
-  const double change = std::abs(heavyVolume(gamma) - initial) / initial;
+  const double change = heavy_change();
   char line[200];
   std::snprintf(line, sizeof line,
                 "3-D dam break: %lld steps, volume change %.2e (<= 1e-12), gamma in [%.3g, %.17g]",
@@ -198,14 +202,14 @@ double damBreakDensityMismatch(int dimension, const std::string& scheme, double&
   Simulation sim(PETSC_COMM_WORLD, parseCase(text, "mismatch.yaml"), options);
   sim.initialise();
   const Field& gamma = sim.fields().get("gamma");
-  const double initial = heavyVolume(gamma);
+  const VolumeChange heavy_change{gamma};
   double worst = 0.0;
   while (!sim.finished()) {
     sim.step();
     worst = std::max(worst, sim.solver().monitor("face_density_mismatch").value_or(-1.0));
   }
   sim.finish();
-  volume_change = std::abs(heavyVolume(gamma) - initial) / initial;
+  volume_change = heavy_change();
   return worst;
 }
 
@@ -256,7 +260,7 @@ void granularChannel3d() {
     Simulation sim(PETSC_COMM_WORLD, parseCase(text(dimension), "channel.yaml"), options);
     sim.initialise();
     const Field& gamma = sim.fields().get("gamma");
-    const double initial = heavyVolume(gamma);
+    const VolumeChange heavy_change{gamma};
     Result r;
     while (!sim.finished()) {
       sim.step();
@@ -268,7 +272,7 @@ void granularChannel3d() {
     sim.finish();
     r.front = frontPosition(gamma);
     r.volume = heavyVolume(gamma) / (dimension == 3 ? 0.04 : 1.0);
-    r.change = std::abs(heavyVolume(gamma) - initial) / initial;
+    r.change = heavy_change();
     r.steps = sim.stepCount();
     return r;
   };
@@ -303,10 +307,10 @@ void granularColumn() {
   Simulation sim(PETSC_COMM_WORLD, parseCase(text, "grains.yaml"), options);
   sim.initialise();
   const Field& gamma = sim.fields().get("gamma");
-  const double initial = heavyVolume(gamma);
+  const VolumeChange heavy_change{gamma};
   while (!sim.finished()) sim.step();
   sim.finish();
-  const double change = std::abs(heavyVolume(gamma) - initial) / initial;
+  const double change = heavy_change();
   const double front = frontPosition(gamma);
   char line[200];
   std::snprintf(line, sizeof line,
@@ -351,9 +355,7 @@ void granularUnderTallAir() {
       });
       *air_error = sim.grid().max(worst);
     }
-    sim.initialise();
-    while (!sim.finished()) sim.step();
-    sim.finish();
+    runToEnd(sim);
     return frontPosition(sim.fields().get("gamma"));
   };
   double air_error = 0.0;
@@ -381,9 +383,7 @@ void gateHoldsWater() {
     auto b = blocked.writeOwned();
     forEach(blocked.owned(), [&](int i, int j, int k) { b(i, j, k) = i == 10 ? 1.0 : 0.0; });
   }
-  sim.initialise();
-  while (!sim.finished()) sim.step();
-  sim.finish();
+  runToEnd(sim);
   double local = 0.0, through = 0.0;
   {
     const Field& gamma = sim.fields().get("gamma");
@@ -422,7 +422,7 @@ void granularGate() {
   Simulation sim(PETSC_COMM_WORLD, config, options);
   sim.initialise();
   const Field& gamma = sim.fields().get("gamma");
-  const double initial = heavyVolume(gamma);
+  const VolumeChange heavy_change{gamma};
   auto beyondGate = [&] {
     double local = 0.0;
     auto g = gamma.readOwned();
@@ -453,7 +453,7 @@ void granularGate() {
   const double expected_lip =
       std::min(gateLipHeight(config.gate->motion, sim.time()), 0.2);  // capped at the top
   sim.finish();
-  const double change = std::abs(heavyVolume(gamma) - initial) / initial;
+  const double change = heavy_change();
   const double passed = beyondGate();
   char line[400];
   std::snprintf(line, sizeof line,
@@ -469,10 +469,8 @@ void granularGate() {
 // Runs the case `text` to its end; returns the mean x velocity of the heavy phase, Σ γ u / Σ γ,
 // and its max |u|, over the cells with γ ≥ 0.5 (the cells' low x-faces; periodic: all alike).
 std::pair<double, double> heavyPhaseSpeeds(const std::string& text, const std::string& name) {
-  Simulation sim(PETSC_COMM_WORLD, parseCase(text, name + ".yaml"), scratchRun("" + name));
-  sim.initialise();
-  while (!sim.finished()) sim.step();
-  sim.finish();
+  Simulation sim(PETSC_COMM_WORLD, parseCase(text, name + ".yaml"), scratchRun(name));
+  runToEnd(sim);
   double momentum = 0.0, mass = 0.0, fastest = 0.0;
   {
     const Field& gamma = sim.fields().get("gamma");

@@ -32,16 +32,9 @@ using namespace granflow;
 
 namespace {
 
-using test_support::expect;
-using test_support::hashed;
-using test_support::maxAbs;
-using test_support::setOwned;
+using namespace test_support;
 
-struct Case {
-  std::string name;
-  int dimension = 2;
-  std::array<int, 3> cells{1, 1, 1};
-  bool periodic_x = false;
+struct Case : BoxCase {
   int max_iterations = 0;  // bound on the default solver's CG iterations per component
   bool multigrid = true;   // the structured V-cycle expected on several ranks
   bool rough = false;      // eta varies over 6 decades from cell to cell
@@ -50,18 +43,9 @@ struct Case {
 constexpr double kPi = 3.14159265358979323846;
 
 void check(const Case& c) {
-  GridSpec spec;
-  spec.dimension = c.dimension;
-  spec.cells = c.cells;
-  spec.extent = {1.0, 0.6, c.dimension == 3 ? 0.4 : 1.0};
-  spec.periodic = {c.periodic_x, false, false};
-  Grid grid(PETSC_COMM_WORLD, spec);
+  Grid grid(PETSC_COMM_WORLD, boxGrid(c, {1.0, 0.6, c.dimension == 3 ? 0.4 : 1.0}));
   const int dim = c.dimension, vertical = dim - 1;
-  std::array<BoundaryKind, 6> sides{};
-  sides.fill(BoundaryKind::NoSlipWall);
-  if (c.periodic_x)
-    sides[sideOf(0, false, dim)] = sides[sideOf(0, true, dim)] = BoundaryKind::Periodic;
-  sides[sideOf(vertical, true, dim)] = BoundaryKind::Open;
+  const std::array<BoundaryKind, 6> sides = boxSides(dim, c.periodic_x, true);
 
   // The grains fill the lower-left block; their η spans three decades cell by cell.
   const int gate = c.cells[0] / 2;
@@ -192,11 +176,11 @@ void check(const Case& c) {
 // decades from cell to cell defeats the piecewise-constant aggregation: the V-cycle's solve fails
 // and BoomerAMG redoes it.
 const std::vector<Case> kCases{
-    {"open2d", 2, {96, 60, 1}, false, 16, true},
-    {"periodic2d", 2, {64, 30, 1}, true, 16, true},
-    {"open3d", 3, {24, 18, 12}, false, 16, true},
-    {"odd_periodic2d", 2, {45, 27, 1}, true, 16, false},
-    {"rough2d", 2, {96, 60, 1}, false, 16, true, true},
+    {{"open2d", 2, {96, 60, 1}, false}, 16, true},
+    {{"periodic2d", 2, {64, 30, 1}, true}, 16, true},
+    {{"open3d", 3, {24, 18, 12}, false}, 16, true},
+    {{"odd_periodic2d", 2, {45, 27, 1}, true}, 16, false},
+    {{"rough2d", 2, {96, 60, 1}, false}, 16, true, true},
 };
 
 }  // namespace

@@ -42,6 +42,12 @@ inline CheckTally& tally() {
   return counts;
 }
 
+inline int worldRank() {
+  int rank = 0;
+  MPI_Comm_rank(PETSC_COMM_WORLD, &rank);
+  return rank;
+}
+
 // Collective over comm.
 inline void expect(bool ok, const std::string& what, MPI_Comm comm = PETSC_COMM_WORLD) {
   int rank = 0, size = 1;

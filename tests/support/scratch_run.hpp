@@ -31,4 +31,11 @@ inline RunOptions scratchRun(const std::string& name, MPI_Comm comm = PETSC_COMM
   return options;
 }
 
+// Runs sim from its initial state to its end time.
+inline void runToEnd(Simulation& sim) {
+  sim.initialise();
+  while (!sim.finished()) sim.step();
+  sim.finish();
+}
+
 }  // namespace granflow::test_support

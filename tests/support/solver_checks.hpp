@@ -1,14 +1,15 @@
 #pragma once
 // Helpers of the MPI grid and solver tests (grid_ghosts, pressure_ranks, viscous_ranks):
-// collective pass/fail checks on a grid, owned values from a function of the index, and the
-// symmetry and positivity of a preconditioner, which CG needs (a wrong ghost exchange or
-// aggregation breaks them).
+// collective pass/fail checks on a grid, box cases (grid and walls), owned values from a function
+// of the index, and the symmetry and positivity of a preconditioner, which CG needs (a wrong
+// ghost exchange or aggregation breaks them).
 
 #include <petscksp.h>
 
 #include <cmath>
 #include <string>
 
+#include "granflow/case/case_config.hpp"
 #include "granflow/grid/field.hpp"
 #include "granflow/util/petsc_error.hpp"
 #include "support/check_harness.hpp"
@@ -19,6 +20,34 @@ namespace granflow::test_support {
 // Collective over the grid's ranks.
 inline void expect(bool ok, const std::string& what, const Grid& grid) {
   expect(ok, what, grid.comm());
+}
+
+// A test case on a box grid: its name (the check's) and grid.
+struct BoxCase {
+  std::string name;
+  int dimension = 2;
+  std::array<int, 3> cells{1, 1, 1};
+  bool periodic_x = false;
+};
+
+// The case's box, `extent` long (m).
+inline GridSpec boxGrid(const BoxCase& c, std::array<double, 3> extent) {
+  GridSpec spec;
+  spec.dimension = c.dimension;
+  spec.cells = c.cells;
+  spec.extent = extent;
+  spec.periodic = {c.periodic_x, false, false};
+  return spec;
+}
+
+// No-slip walls all round, periodic x sides if asked, an open top if asked.
+inline std::array<BoundaryKind, 6> boxSides(int dimension, bool periodic_x, bool open_top) {
+  std::array<BoundaryKind, 6> sides{};
+  sides.fill(BoundaryKind::NoSlipWall);
+  if (periodic_x)
+    sides[sideOf(0, false, dimension)] = sides[sideOf(0, true, dimension)] = BoundaryKind::Periodic;
+  if (open_top) sides[sideOf(dimension - 1, true, dimension)] = BoundaryKind::Open;
+  return sides;
 }
 
 template <typename F>

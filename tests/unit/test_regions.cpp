@@ -9,12 +9,24 @@
 using namespace granflow;
 
 namespace {
-RegionConfig box(const std::string& material, Vec3 lo, Vec3 hi) {
+RegionConfig region(RegionConfig::Kind kind, const std::string& material) {
   RegionConfig r;
-  r.kind = RegionConfig::Kind::Box;
+  r.kind = kind;
   r.material = material;
+  return r;
+}
+
+RegionConfig box(const std::string& material, Vec3 lo, Vec3 hi) {
+  RegionConfig r = region(RegionConfig::Kind::Box, material);
   r.min = lo;
   r.max = hi;
+  return r;
+}
+
+RegionConfig disk(const std::string& material, Vec3 centre, double radius) {
+  RegionConfig r = region(RegionConfig::Kind::Disk, material);
+  r.centre = centre;
+  r.radius = radius;
   return r;
 }
 }  // namespace
@@ -34,31 +46,23 @@ TEST(Regions, LaterRegionOfTheLightMaterialCarvesTheHeavyOne) {
 }
 
 TEST(Regions, DiskAreaConvergesWithSampling) {
-  RegionConfig disk;
-  disk.kind = RegionConfig::Kind::Disk;
-  disk.material = "water";
-  disk.centre = {0.5, 0.5, 0};
-  disk.radius = 0.3;
+  const RegionConfig circle = disk("water", {0.5, 0.5, 0}, 0.3);
   const int n = 20;
   double area = 0.0;
   for (int j = 0; j < n; ++j)
     for (int i = 0; i < n; ++i)
-      area += initialFraction({disk}, "water", 2, {i * 0.05, j * 0.05, 0},
+      area += initialFraction({circle}, "water", 2, {i * 0.05, j * 0.05, 0},
                               {(i + 1) * 0.05, (j + 1) * 0.05, 0}, 16) *
               0.05 * 0.05;
   EXPECT_NEAR(area, std::numbers::pi * 0.09, 2e-4);
 }
 
 TEST(Regions, PolygonAndHeightProfile) {
-  RegionConfig triangle;
-  triangle.kind = RegionConfig::Kind::Polygon;
-  triangle.material = "sand";
+  RegionConfig triangle = region(RegionConfig::Kind::Polygon, "sand");
   triangle.points = {{0, 0}, {1, 0}, {0, 1}};
   EXPECT_TRUE(regionContains(triangle, 2, {0.2, 0.2, 0}));
   EXPECT_FALSE(regionContains(triangle, 2, {0.6, 0.6, 0}));
-  RegionConfig slope;
-  slope.kind = RegionConfig::Kind::Height;
-  slope.material = "sand";
+  RegionConfig slope = region(RegionConfig::Kind::Height, "sand");
   slope.points = {{0, 0.2}, {1, 0.4}};
   EXPECT_TRUE(regionContains(slope, 2, {0.5, 0.29, 0}));
   EXPECT_FALSE(regionContains(slope, 2, {0.5, 0.31, 0}));
@@ -70,11 +74,7 @@ TEST(Regions, PolygonAndHeightProfile) {
 }
 
 TEST(Regions, SphereIn3D) {
-  RegionConfig sphere;
-  sphere.kind = RegionConfig::Kind::Disk;
-  sphere.material = "water";
-  sphere.centre = {0, 0, 0};
-  sphere.radius = 1.0;
+  const RegionConfig sphere = disk("water", {0, 0, 0}, 1.0);
   EXPECT_TRUE(regionContains(sphere, 3, {0.5, 0.5, 0.5}));
   EXPECT_FALSE(regionContains(sphere, 3, {0.6, 0.6, 0.6}));
 }

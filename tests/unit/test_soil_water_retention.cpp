@@ -12,52 +12,50 @@ using namespace granflow;
 
 namespace {
 
+// The parameters every model has: θr, θs and Ks (m/s).
+SoilHydraulics soil(RetentionModel model, double theta_r, double theta_s, double conductivity) {
+  SoilHydraulics s;
+  s.model = model;
+  s.theta_r = theta_r;
+  s.theta_s = theta_s;
+  s.saturated_conductivity = conductivity;
+  return s;
+}
+
+// van Genuchten-Mualem with α (1/m) and n.
+SoilHydraulics vanGenuchten(double theta_r, double theta_s, double conductivity, double alpha,
+                            double n) {
+  SoilHydraulics s = soil(RetentionModel::VanGenuchten, theta_r, theta_s, conductivity);
+  s.alpha = alpha;
+  s.n = n;
+  return s;
+}
+
 // Celia et al. (1990) problem 2 sand (SI), n = 2.
 SoilHydraulics celiaVanGenuchten() {
-  SoilHydraulics s;
-  s.model = RetentionModel::VanGenuchten;
-  s.theta_r = 0.102;
-  s.theta_s = 0.368;
-  s.alpha = 3.35;
-  s.n = 2.0;
-  s.saturated_conductivity = 9.22e-5;
-  return s;
+  return vanGenuchten(0.102, 0.368, 9.22e-5, 3.35, 2.0);
 }
 
 // Urea, dissertation Table 5.2 (steep curve, n = 10).
 SoilHydraulics urea() {
-  SoilHydraulics s = celiaVanGenuchten();
-  s.theta_r = 0.01;
-  s.theta_s = 0.42;
-  s.alpha = 30.0;
-  s.n = 10.0;
-  s.saturated_conductivity = 0.00851;
-  return s;
+  return vanGenuchten(0.01, 0.42, 0.00851, 30.0, 10.0);
 }
 
 // Celia et al. (1990) problem 1 (Haverkamp sand, h in cm).
 SoilHydraulics celiaHaverkamp() {
-  SoilHydraulics s;
-  s.model = RetentionModel::Haverkamp;
-  s.theta_r = 0.075;
-  s.theta_s = 0.287;
+  SoilHydraulics s = soil(RetentionModel::Haverkamp, 0.075, 0.287, 9.44e-5);
   s.alpha = 1.611e6;
   s.beta = 3.96;
   s.a = 1.175e6;
   s.gamma = 4.74;
   s.head_scale = 0.01;
-  s.saturated_conductivity = 9.44e-5;
   return s;
 }
 
 SoilHydraulics brooksCorey() {
-  SoilHydraulics s;
-  s.model = RetentionModel::BrooksCorey;
-  s.theta_r = 0.05;
-  s.theta_s = 0.4;
+  SoilHydraulics s = soil(RetentionModel::BrooksCorey, 0.05, 0.4, 1e-4);
   s.air_entry = 0.2;
   s.lambda = 0.7;
-  s.saturated_conductivity = 1e-4;
   return s;
 }
 

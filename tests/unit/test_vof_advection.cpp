@@ -222,12 +222,30 @@ RunResult finish(const SerialVofGrid& grid, const std::vector<double>& initial,
   return r;
 }
 
+// Advects grid's γ with its (steady) velocities from t = 0 to 1 at Courant number 0.5.
+RunResult runSteadyToOne(SerialVofGrid& grid) {
+  const auto steps = static_cast<long long>(std::ceil(1.0 / grid.stableDt(0.5)));
+  const double dt = 1.0 / static_cast<double>(steps);
+  const std::vector<double> initial = grid.ownedValues();
+  VofSweepStats stats;
+  for (long long s = 0; s < steps; ++s) stats.merge(grid.step(s, dt));
+  return finish(grid, initial, stats, steps);
+}
+
 void print(const char* name, int n, const RunResult& r) {
   std::printf(
       "[%s N=%d] steps %lld  L1 abs %.4e  rel %.4e  volume err %.2e  gamma in [%.3g, 1%+.3g]  "
       "max excursion %.2e  clipped %zu\n",
       name, n, r.steps, r.l1_absolute, r.l1_relative, r.volume_error, r.min_gamma,
       r.max_gamma - 1.0, r.stats.max_excursion, r.stats.clipped_cells);
+}
+
+// Both runs, the fine one on twice the cells, and the observed order of the L1 error.
+void printConvergence(const char* name, int n, const RunResult& coarse, const RunResult& fine) {
+  print(name, n, coarse);
+  print(name, 2 * n, fine);
+  std::printf("[%s] observed order %d->%d: %.2f\n", name, n, 2 * n,
+              std::log2(coarse.l1_absolute / fine.l1_absolute));
 }
 
 void expectConservativeAndBounded(const RunResult& r) {
@@ -394,12 +412,7 @@ TEST(VofAdvection, ZalesakSlottedDiskOneRevolution) {
           [&](int i, int j, int k) { grid.velocity(0)(i, j, k) = -omega * ((j + 0.5) * h - 0.5); });
   forEach({{0, 0, 0}, {n, n + 1, 1}},
           [&](int i, int j, int k) { grid.velocity(1)(i, j, k) = omega * ((i + 0.5) * h - 0.5); });
-  const auto steps = static_cast<long long>(std::ceil(1.0 / grid.stableDt(0.5)));
-  const double dt = 1.0 / static_cast<double>(steps);
-  const std::vector<double> initial = grid.ownedValues();
-  VofSweepStats stats;
-  for (long long s = 0; s < steps; ++s) stats.merge(grid.step(s, dt));
-  const RunResult r = finish(grid, initial, stats, steps);
+  const RunResult r = runSteadyToOne(grid);
   print("Zalesak PLIC-MYC", n, r);
   expectConservativeAndBounded(r);
   // Measured: L1 abs 1.70e-3, rel 2.93e-2 (N = 100, 1245 steps).
@@ -412,10 +425,7 @@ TEST(VofAdvection, ReversedVortexConverges) {
       runReversedVortex(32, period, VofFluxScheme::Plic, InterfaceNormalMethod::MixedYoungsCentred);
   const RunResult fine =
       runReversedVortex(64, period, VofFluxScheme::Plic, InterfaceNormalMethod::MixedYoungsCentred);
-  print("vortex T=8 PLIC-MYC", 32, coarse);
-  print("vortex T=8 PLIC-MYC", 64, fine);
-  std::printf("[vortex T=8 PLIC-MYC] observed order 32->64: %.2f\n",
-              std::log2(coarse.l1_absolute / fine.l1_absolute));
+  printConvergence("vortex T=8 PLIC-MYC", 32, coarse, fine);
   expectConservativeAndBounded(coarse);
   expectConservativeAndBounded(fine);
   // Measured (absolute L1): 6.75e-2 at 32, 1.57e-2 at 64 -- order 2.1.
@@ -435,10 +445,7 @@ TEST(VofAdvection, LongReversedVortex128) {
                                            InterfaceNormalMethod::MixedYoungsCentred);
   const RunResult youngs =
       runReversedVortex(128, period, VofFluxScheme::Plic, InterfaceNormalMethod::Youngs);
-  print("vortex T=8 PLIC-MYC", 64, coarse);
-  print("vortex T=8 PLIC-MYC", 128, fine);
-  std::printf("[vortex T=8 PLIC-MYC] observed order 64->128: %.2f\n",
-              std::log2(coarse.l1_absolute / fine.l1_absolute));
+  printConvergence("vortex T=8 PLIC-MYC", 64, coarse, fine);
   print("vortex T=8 PLIC-Youngs", 128, youngs);
   expectConservativeAndBounded(fine);
   expectConservativeAndBounded(youngs);
@@ -462,12 +469,7 @@ TEST(VofAdvection, TranslatesSphereIn3D) {
     faces.size[static_cast<std::size_t>(a)] += 1;
     forEach(faces, [&](int i, int j, int k) { grid.velocity(a)(i, j, k) = 1.0; });
   }
-  const auto steps = static_cast<long long>(std::ceil(1.0 / grid.stableDt(0.5)));
-  const double dt = 1.0 / static_cast<double>(steps);
-  const std::vector<double> initial = grid.ownedValues();
-  VofSweepStats stats;
-  for (long long s = 0; s < steps; ++s) stats.merge(grid.step(s, dt));
-  const RunResult r = finish(grid, initial, stats, steps);
+  const RunResult r = runSteadyToOne(grid);
   print("sphere 3-D PLIC-MYC", n, r);
   expectConservativeAndBounded(r);
   EXPECT_LT(r.l1_relative, 0.045);  // measured 3.79e-2 (24^3, 144 steps)
@@ -479,12 +481,7 @@ TEST(VofAdvection, TranslatesDiskOnAnisotropicGrid) {
   grid.fillBySampling([](double x, double y, double) { return inDisk(x, y, 0.45, 0.55, 0.2); }, 16);
   forEach({{0, 0, 0}, {49, 32, 1}}, [&](int i, int j, int k) { grid.velocity(0)(i, j, k) = 1.0; });
   forEach({{0, 0, 0}, {48, 33, 1}}, [&](int i, int j, int k) { grid.velocity(1)(i, j, k) = -1.0; });
-  const auto steps = static_cast<long long>(std::ceil(1.0 / grid.stableDt(0.5)));
-  const double dt = 1.0 / static_cast<double>(steps);
-  const std::vector<double> initial = grid.ownedValues();
-  VofSweepStats stats;
-  for (long long s = 0; s < steps; ++s) stats.merge(grid.step(s, dt));
-  const RunResult r = finish(grid, initial, stats, steps);
+  const RunResult r = runSteadyToOne(grid);
   print("disk anisotropic PLIC-MYC", 48, r);
   expectConservativeAndBounded(r);
   EXPECT_LT(r.l1_relative, 0.013);  // measured 1.06e-2 (160 steps)

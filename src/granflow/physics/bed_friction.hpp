@@ -1,4 +1,6 @@
 #pragma once
+// Equations of Pophet (2019) here (docs/equations.md): none numbered. Coulomb slip at a wall
+// (§4.10.3, §6.3) is coulombWallViscosityCap.
 // Coulomb slip at a wall (design brief §1 "inclined channel, bed friction", dissertation §4.10.3
 // and §6.3), pure functions. The wall holds the material (no slip) while the shear stress it
 // must carry stays below the friction limit, and lets it slide with exactly that stress once it

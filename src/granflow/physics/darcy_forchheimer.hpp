@@ -1,4 +1,11 @@
 #pragma once
+// Equations of Pophet (2019) here (docs/equations.md), one a line, and what implements them:
+//   eq 5.3   F_n = 1.75 / √(150 n³) and the resistance terms of F         forchheimerFunction
+//   eq 5.4b  the sink S of the porous momentum equation                   dragForce, dragRate
+//   eq 5.5   S = −(μ d + ½ ρ |u − Vp| f)(u − Vp)                          dragForce, dragRate
+//   eq 5.6   d = n / k,  f = 2 n² Fn / √k                                  dragCoefficients
+//   eq 6.12  the drag −(μ n / k)(u_w − u_s) of the pore water (Vp = u_s)   dragRate
+// (the solver that applies them: solvers/porous_medium.hpp, PorousMedium::applyImplicitDrag).
 // Darcy-Forchheimer drag of a porous medium on the pore fluid, pure functions (dissertation §5.1,
 // after Wang et al. 2015, "Macroscopic equations for incompressible flow in a moving porous
 // medium"; design brief §3). u is the INTRINSIC (pore) velocity, Vp the medium's velocity:

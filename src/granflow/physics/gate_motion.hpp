@@ -1,4 +1,7 @@
 #pragma once
+// Equations of Pophet (2019) here (docs/equations.md), one a line, and what implements them:
+//   eq 4.21  lip height y(t) of the two-stage gate law    gateLipHeight (gateLipVelocity: dy/dt,
+//                                                          gateTimeToReachHeight: its inverse)
 // Motion of the gate that releases the column (dissertation §4.6, eq 4.21, Table 4.2), pure
 // functions. The gate is a thin vertical wall whose lower edge (the lip) rises from the bed; with
 // τ = t − start_time (s), the lip height above the bed y (m) is

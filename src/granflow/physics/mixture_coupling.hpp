@@ -1,4 +1,12 @@
 #pragma once
+// Equations of Pophet (2019) here (docs/equations.md), one a line, and what implements them:
+//   eq 4.3   ρ_m = (1 − n) ρ_s + n ρ_f (the law of 6.4, φs = 1 − n)      saturatedMixtureDensity
+//   eq 6.3   T′, the diffusion stress                                    diffusionStressCoefficient
+//   eq 6.4   ρ = φs ρs + φf ρf                                           saturatedMixtureDensity
+//   eq 6.5   u = (φs ρs u_s + φf ρf u_f) / ρ, solved for u_s             grainVelocity
+//   eq 6.7   p_eff = p − p_w of the effective viscosity (η: rheology.hpp) effectivePressure
+//   eq 6.8   c = −σ_s tan φ                                              cohesionFromSuctionStress
+//   eq 6.12  stated below; computed by dragRate (darcy_forchheimer.hpp)  (none here)
 // Exchange terms between the grain-water mixture and the pore water (dissertation chapter 6,
 // §2.4.2), pure functions. Subscripts: s grains, f (= w) pore water, no subscript the mixture.
 //

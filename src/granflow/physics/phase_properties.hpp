@@ -1,5 +1,8 @@
 #pragma once
-// Properties of the two-phase medium from the volume fraction γ of the heavy phase (eq 4.5-4.6):
+// Equations of Pophet (2019) here (docs/equations.md), one a line, and what implements them:
+//   eq 4.10  ρ = γ ρ_1 + (1 − γ) ρ_2                            mixtureDensity
+//   eq 4.10  η likewise (§4.2: every property a γ-weighted mean)  mixtureViscosity
+// Properties of the two-phase medium from the volume fraction γ of the heavy phase (eq 4.10):
 //   ρ = γ ρ_heavy + (1 − γ) ρ_light,     η = γ η_heavy + (1 − γ) η_light   (cell centres)
 // Face viscosities across the interface use the harmonic mean (design brief §3), which keeps
 // the stress continuous where the viscosity jumps by orders of magnitude.

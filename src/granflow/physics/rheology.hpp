@@ -1,4 +1,15 @@
 #pragma once
+// Equations of Pophet (2019) here (docs/equations.md), one a line, and what implements them:
+//   eq 4.16  σ = −p I + τ                        (none here: −∇p and ∇·τ are the solver's)
+//   eq 4.17  τ = 2 η_eff D, ‖τ‖ = η ‖D‖           stressNorm, strainRateNorm (‖D‖)
+//   eq 4.18  η_eff = μ p / ‖D‖                    effectiveViscosity (ConstantFriction)
+//   eq 4.19  μ(I)                                 muOfI (effectiveViscosity: MuOfI)
+//   eq 4.20  I = ‖D‖ d / sqrt(p/ρp)               inertialNumber
+//   eq 4.22  F(‖τ‖, p) = ‖τ‖ − μ p                yieldFunction, rheologyDiagnostics
+//   eq 6.6   η_eff = μ p / ‖D‖ (as 4.18)          effectiveViscosity (ConstantFriction)
+//   eq 6.7   η_eff = c + μ p_eff/‖D‖ + k ‖D‖^(n−1) effectiveViscosity (SaturatedMixture)
+//   eq 6.9   τ = (σ − σ_s) tan φ, the yield stress c + μ p_eff
+//                                                 effectiveViscosity (SaturatedMixture)
 // Effective viscosity of the heavy phase (grains, mixture or a viscous fluid), pure functions.
 // Everything lives at cell centres of the MAC cell, as η, p and γ do (design brief §3).
 //
@@ -32,7 +43,7 @@
 // ∂η/∂‖D‖ = dη_model/ds where neither bound is active and exactly 0 where one is.
 //
 // Models return the viscosity of the heavy phase only; the mixing with the light phase by the
-// volume fraction γ (eq 4.6) is phase_properties.hpp's job. γ is carried in the state so that a
+// volume fraction γ (eq 4.10) is phase_properties.hpp's job. γ is carried in the state so that a
 // future model can use it, none does today.
 
 #include <array>

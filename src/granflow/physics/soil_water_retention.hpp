@@ -1,4 +1,10 @@
 #pragma once
+// Equations of Pophet (2019) here (docs/equations.md), one a line, and what implements them:
+//   eq 5.10  C(h) = ∂θ/∂h                        evaluateSoil (capacity), moistureCapacity
+//   eq 5.11  θ(h), van Genuchten                 evaluateSoil (theta), waterContent
+//   eq 5.12  k_r = K/Ks, Mualem                  evaluateSoil (conductivity), conductivity
+//   eqs 5.7, 5.9  S_w = θ/θs of the storage term  saturation (the equations: solvers/richards.hpp)
+//   eq 5.8 (the saturation-based form, with D(θ)) is not implemented.
 // Soil-water retention and unsaturated conductivity, pure functions of the pressure head h (m,
 // negative when unsaturated). Dissertation §2.6 and §5.2.2; every model is θ = θs and K = Ks for
 // h >= 0, and S_w = θ / θs (θs taken as the porosity).

@@ -1,10 +1,13 @@
 #pragma once
+// Equations of Pophet (2019) here (docs/equations.md), one a line, and what implements them:
+//   eq 4.18  η = μ p⁺/‖D‖ at the wall, |τ_w| = μ σ_n   wallViscosity
+//   eq 4.10  mixed with the light phase by γ           wallViscosity
 // Shear stress of a heavy phase on a no-slip wall, from the state AT the wall (pure functions).
 //
 // On the MAC grid the wall shear of the tangential face next to a wall is η_w (u − U_wall)/(h/2)
 // (numerics/viscous_diffusion.hpp). Taking η_w from the two cells beside the face, as inside the
 // domain, evaluates the frictional law (eq 4.18, η = μ p⁺/‖D‖) at the cell centre, half a cell
-// above the wall, and mixes it with the light phase by the cell's γ (eq 4.6). A cell holding a
+// above the wall, and mixes it with the light phase by the cell's γ (eq 4.10). A cell holding a
 // layer of grains thinner than itself then rubs on the wall with γ μ p_centre instead of
 // μ σ_n: on a flat bed γ = 0.06–0.3 films spread with an effective friction of 0.02–0.25
 // (μ = 0.65), and a sheet one cell thick (γ ≈ 0.9) on a 22° slope, whose centre pressure is half

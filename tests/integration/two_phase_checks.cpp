@@ -15,16 +15,13 @@
 //     round-off;
 //   - Coulomb slip: a frictional layer on a 20° slope slides as a block with the acceleration
 //     g (sin θ − μ_bed cos θ) (within 1 %) when μ_bed < tan θ, and stays put when μ_bed > tan θ.
-// Prints "N passed, M failed"; exits non-zero on any failure.
+// One check per run (support/check_harness.hpp); the names are in main().
 
 #include <petscsys.h>
-#include <unistd.h>
 
 #include <cmath>
 #include <cstdio>
-#include <filesystem>
 #include <string>
-#include <vector>
 
 #include "granflow/case/case_parser.hpp"
 #include "granflow/core/diagnostics.hpp"
@@ -32,41 +29,15 @@
 #include "granflow/sim/simulation.hpp"
 #include "granflow/solvers/two_phase/two_phase_solver.hpp"
 #include "granflow/util/petsc_error.hpp"
+#include "support/scratch_run.hpp"
 
 using namespace granflow;
 
 namespace {
 
-int g_passed = 0, g_failed = 0;
-std::vector<std::filesystem::path> g_scratch_folders;  // removed at exit
-
-void expect(bool ok, const std::string& what) {
-  int rank = 0;
-  MPI_Comm_rank(PETSC_COMM_WORLD, &rank);
-  if (ok) {
-    ++g_passed;
-  } else {
-    ++g_failed;
-  }
-  if (rank == 0) std::printf("%s: %s\n", ok ? "ok" : "FAILED", what.c_str());
-}
-
-// Options for a quiet run into a scratch folder (emptied first), unique to this process so that
-// the 1-rank and 2-rank runs of this test may run at the same time.
-RunOptions scratchRun(const std::string& folder) {
-  int size = 1;
-  long id = static_cast<long>(getpid());
-  MPI_Comm_size(PETSC_COMM_WORLD, &size);
-  MPI_Bcast(&id, 1, MPI_LONG, 0, PETSC_COMM_WORLD);
-  RunOptions options;
-  options.output_folder = std::filesystem::temp_directory_path() /
-                          (folder + "_np" + std::to_string(size) + "_" + std::to_string(id));
-  g_scratch_folders.push_back(options.output_folder);
-  options.force = true;
-  options.echo_log = false;
-  options.progress = false;
-  return options;
-}
+using test_support::expect;
+using test_support::runToEnd;
+using test_support::scratchRun;
 
 std::string tankCase(int dimension, const std::string& top, double end,
                      double heavy_viscosity = 1.0e-3) {
@@ -90,6 +61,13 @@ std::string tankCase(int dimension, const std::string& top, double end,
   return text;
 }
 
+// The relative change of the heavy-phase volume of gamma since construction.
+struct VolumeChange {
+  const Field& gamma;
+  double initial = heavyVolume(gamma);
+  double operator()() const { return std::abs(heavyVolume(gamma) - initial) / initial; }
+};
+
 // Pressure extrapolated to the bed from the two lowest cells of column (0, 0).
 double bedPressure(Simulation& sim) {
   const Field& p = sim.fields().get("pressure");
@@ -109,12 +87,10 @@ double bedPressure(Simulation& sim) {
 }
 
 void hydrostatic(int dimension, const std::string& top, double heavy_viscosity = 1.0e-3) {
-  const RunOptions options = scratchRun("gf_hydro_" + std::to_string(dimension) + top);
+  const RunOptions options = scratchRun("hydro_" + std::to_string(dimension) + top);
   Simulation sim(PETSC_COMM_WORLD,
                  parseCase(tankCase(dimension, top, 1.0, heavy_viscosity), "tank.yaml"), options);
-  sim.initialise();
-  while (!sim.finished()) sim.step();
-  sim.finish();
+  runToEnd(sim);
   std::string label = std::to_string(dimension) + "-D hydrostatic, top " + top;
   if (heavy_viscosity > 1.0) {
     // 1e5 Pa s next to air's 1.8e-5: the implicit viscous solve must be the one taken.
@@ -143,7 +119,7 @@ void hydrostatic(int dimension, const std::string& top, double heavy_viscosity =
 // beyond the open side is hydrostatic in the light phase (projection.hpp AtmosphericPressure),
 // so nothing may move (with p = 0 on the whole side the air ran through it at ~3 m/s).
 void stillAirOpenSide() {
-  const RunOptions options = scratchRun("gf_open_side");
+  const RunOptions options = scratchRun("open_side");
   const std::string text =
       "name: open_side\ngrid: {extent: [0.4, 0.5], cells: [40, 50]}\n"
       "time: {end: 1.0, cfl: 0.5, max_dt: 0.01}\n"
@@ -153,9 +129,7 @@ void stillAirOpenSide() {
       "boundaries: {x_max: open, z_max: open}\n"
       "output: {fields: [gamma], monitors: [volume]}\nsolver: {type: two_phase}\n";
   Simulation sim(PETSC_COMM_WORLD, parseCase(text, "open_side.yaml"), options);
-  sim.initialise();
-  while (!sim.finished()) sim.step();
-  sim.finish();
+  runToEnd(sim);
   const double speed = maxFaceSpeed(sim.fields());
   char line[200];
   std::snprintf(line, sizeof line,
@@ -167,7 +141,7 @@ void stillAirOpenSide() {
 // A water column held by a full-height gate (blocked x-faces at x = 0.1) in a tank open on top.
 // A small 3-D dam break: the heavy-phase volume is conserved to round-off and 0 <= gamma <= 1.
 void damBreak3d() {
-  const RunOptions options = scratchRun("gf_dam3d");
+  const RunOptions options = scratchRun("dam3d");
   const std::string text =
       "name: dam3d\ngrid: {dimension: 3, extent: [0.4, 0.1, 0.2], cells: [32, 8, 16]}\n"
       "time: {end: 0.1, cfl: 0.5, max_dt: 0.01}\n"
@@ -179,7 +153,7 @@ void damBreak3d() {
   Simulation sim(PETSC_COMM_WORLD, parseCase(text, "dam3d.yaml"), options);
   sim.initialise();
   const Field& gamma = sim.fields().get("gamma");
-  const double initial = heavyVolume(gamma);
+  const VolumeChange heavy_change{gamma};
   double low = 0.0, high = 1.0;
   while (!sim.finished()) {
     sim.step();
@@ -192,7 +166,7 @@ void damBreak3d() {
   sim.finish();
   low = sim.grid().min(low);
   high = sim.grid().max(high);
-  const double change = std::abs(heavyVolume(gamma) - initial) / initial;
+  const double change = heavy_change();
   char line[200];
   std::snprintf(line, sizeof line,
                 "3-D dam break: %lld steps, volume change %.2e (<= 1e-12), gamma in [%.3g, %.17g]",
@@ -208,7 +182,7 @@ void damBreak3d() {
 // face density) does leave a mismatch above 1e-3, so that the check can tell the two apart (that
 // mismatch is what made air jets grow next to deposits at rest, docs/validation.md).
 double damBreakDensityMismatch(int dimension, const std::string& scheme, double& volume_change) {
-  const RunOptions options = scratchRun("gf_mismatch_" + std::to_string(dimension) + "d_" + scheme);
+  const RunOptions options = scratchRun("mismatch_" + std::to_string(dimension) + "d_" + scheme);
   const std::string geometry =
       dimension == 2
           ? "grid: {extent: [0.4, 0.2], cells: [64, 32]}\ntime: {end: 0.25, cfl: 0.5, max_dt: "
@@ -228,14 +202,14 @@ double damBreakDensityMismatch(int dimension, const std::string& scheme, double&
   Simulation sim(PETSC_COMM_WORLD, parseCase(text, "mismatch.yaml"), options);
   sim.initialise();
   const Field& gamma = sim.fields().get("gamma");
-  const double initial = heavyVolume(gamma);
+  const VolumeChange heavy_change{gamma};
   double worst = 0.0;
   while (!sim.finished()) {
     sim.step();
     worst = std::max(worst, sim.solver().monitor("face_density_mismatch").value_or(-1.0));
   }
   sim.finish();
-  volume_change = std::abs(heavyVolume(gamma) - initial) / initial;
+  volume_change = heavy_change();
   return worst;
 }
 
@@ -282,11 +256,11 @@ void granularChannel3d() {
     long long steps = 0;
   };
   auto run = [&](int dimension) {
-    const RunOptions options = scratchRun("gf_channel" + std::to_string(dimension) + "d");
+    const RunOptions options = scratchRun("channel" + std::to_string(dimension) + "d");
     Simulation sim(PETSC_COMM_WORLD, parseCase(text(dimension), "channel.yaml"), options);
     sim.initialise();
     const Field& gamma = sim.fields().get("gamma");
-    const double initial = heavyVolume(gamma);
+    const VolumeChange heavy_change{gamma};
     Result r;
     while (!sim.finished()) {
       sim.step();
@@ -298,7 +272,7 @@ void granularChannel3d() {
     sim.finish();
     r.front = frontPosition(gamma);
     r.volume = heavyVolume(gamma) / (dimension == 3 ? 0.04 : 1.0);
-    r.change = std::abs(heavyVolume(gamma) - initial) / initial;
+    r.change = heavy_change();
     r.steps = sim.stepCount();
     return r;
   };
@@ -321,7 +295,7 @@ void granularChannel3d() {
 // 0.2 s: the solid volume is kept to round-off, no NaN appears (the run would stop), and the
 // front moves but stays inside the tank. Not a validation (issue 4).
 void granularColumn() {
-  const RunOptions options = scratchRun("gf_grains");
+  const RunOptions options = scratchRun("grains");
   const std::string text =
       "name: grains\ngrid: {extent: [0.4, 0.2], cells: [40, 20]}\n"
       "time: {end: 0.2, cfl: 0.5, max_dt: 0.005}\n"
@@ -333,10 +307,10 @@ void granularColumn() {
   Simulation sim(PETSC_COMM_WORLD, parseCase(text, "grains.yaml"), options);
   sim.initialise();
   const Field& gamma = sim.fields().get("gamma");
-  const double initial = heavyVolume(gamma);
+  const VolumeChange heavy_change{gamma};
   while (!sim.finished()) sim.step();
   sim.finish();
-  const double change = std::abs(heavyVolume(gamma) - initial) / initial;
+  const double change = heavy_change();
   const double front = frontPosition(gamma);
   char line[200];
   std::snprintf(line, sizeof line,
@@ -365,8 +339,8 @@ void granularUnderTallAir() {
     return std::string(buffer);
   };
   auto run = [&](double height, bool air_in_pores, double* air_error) {
-    const RunOptions options = scratchRun("gf_tall" + std::to_string(std::lround(height * 10)) +
-                                          (air_in_pores ? "a" : "z"));
+    const RunOptions options =
+        scratchRun("tall" + std::to_string(std::lround(height * 10)) + (air_in_pores ? "a" : "z"));
     const double air_density = 12.0;  // ten times air's, so that the air column matters
     Simulation sim(PETSC_COMM_WORLD, parseCase(text(height, air_density), "tall.yaml"), options);
     auto& solver = dynamic_cast<TwoPhaseSolver&>(sim.solver());
@@ -381,9 +355,7 @@ void granularUnderTallAir() {
       });
       *air_error = sim.grid().max(worst);
     }
-    sim.initialise();
-    while (!sim.finished()) sim.step();
-    sim.finish();
+    runToEnd(sim);
     return frontPosition(sim.fields().get("gamma"));
   };
   double air_error = 0.0;
@@ -400,7 +372,7 @@ void granularUnderTallAir() {
 }
 
 void gateHoldsWater() {
-  const RunOptions options = scratchRun("gf_gate");
+  const RunOptions options = scratchRun("gate");
   std::string text = tankCase(2, "open", 0.2);
   const std::string from = "max: [0.2, 0.3]";
   text.replace(text.find(from), from.size(), "max: [0.1, 0.3]");
@@ -411,9 +383,7 @@ void gateHoldsWater() {
     auto b = blocked.writeOwned();
     forEach(blocked.owned(), [&](int i, int j, int k) { b(i, j, k) = i == 10 ? 1.0 : 0.0; });
   }
-  sim.initialise();
-  while (!sim.finished()) sim.step();
-  sim.finish();
+  runToEnd(sim);
   double local = 0.0, through = 0.0;
   {
     const Field& gamma = sim.fields().get("gamma");
@@ -438,7 +408,7 @@ void gateHoldsWater() {
 // Grains (constant friction) behind a gate at x = 0.1 m that starts to rise at t = 0.1 s
 // (uniform speed 1 m/s), run to t = 0.25 s.
 void granularGate() {
-  const RunOptions options = scratchRun("gf_grain_gate");
+  const RunOptions options = scratchRun("grain_gate");
   const std::string text =
       "name: grain_gate\ngrid: {extent: [0.4, 0.2], cells: [40, 20]}\n"
       "time: {end: 0.25, cfl: 0.5, max_dt: 0.005}\n"
@@ -452,7 +422,7 @@ void granularGate() {
   Simulation sim(PETSC_COMM_WORLD, config, options);
   sim.initialise();
   const Field& gamma = sim.fields().get("gamma");
-  const double initial = heavyVolume(gamma);
+  const VolumeChange heavy_change{gamma};
   auto beyondGate = [&] {
     double local = 0.0;
     auto g = gamma.readOwned();
@@ -483,7 +453,7 @@ void granularGate() {
   const double expected_lip =
       std::min(gateLipHeight(config.gate->motion, sim.time()), 0.2);  // capped at the top
   sim.finish();
-  const double change = std::abs(heavyVolume(gamma) - initial) / initial;
+  const double change = heavy_change();
   const double passed = beyondGate();
   char line[400];
   std::snprintf(line, sizeof line,
@@ -499,10 +469,8 @@ void granularGate() {
 // Runs the case `text` to its end; returns the mean x velocity of the heavy phase, Σ γ u / Σ γ,
 // and its max |u|, over the cells with γ ≥ 0.5 (the cells' low x-faces; periodic: all alike).
 std::pair<double, double> heavyPhaseSpeeds(const std::string& text, const std::string& name) {
-  Simulation sim(PETSC_COMM_WORLD, parseCase(text, name + ".yaml"), scratchRun("gf_" + name));
-  sim.initialise();
-  while (!sim.finished()) sim.step();
-  sim.finish();
+  Simulation sim(PETSC_COMM_WORLD, parseCase(text, name + ".yaml"), scratchRun(name));
+  runToEnd(sim);
   double momentum = 0.0, mass = 0.0, fastest = 0.0;
   {
     const Field& gamma = sim.fields().get("gamma");
@@ -623,7 +591,7 @@ void gravityWaveStep() {
     if (c_g > 0.0)
       text = text.replace(text.find("cfl: 0.5"), 8, "cfl: 0.5, gravity_wave_cfl: 1.25");
     Simulation sim(PETSC_COMM_WORLD, parseCase(text, "tank.yaml"),
-                   scratchRun(c_g > 0.0 ? "gf_gravity_wave_125" : "gf_gravity_wave_default"));
+                   scratchRun(c_g > 0.0 ? "gravity_wave_125" : "gravity_wave_default"));
     sim.initialise();
     sim.step();
     const double expected = (c_g > 0.0 ? c_g : 0.5) * bound;
@@ -647,37 +615,21 @@ void gravityWaveStep() {
 }  // namespace
 
 int main(int argc, char** argv) {
-  if (PetscInitialize(&argc, &argv, nullptr, nullptr) != 0) return 1;
-  usePetscExceptions();
-  int status = 0;
-  try {
-    hydrostatic(2, "open");
-    hydrostatic(3, "open");
-    hydrostatic(2, "no_slip");
-    hydrostatic(2, "open", 1.0e5);
-    stillAirOpenSide();
-    damBreak3d();
-    faceDensityMismatch(2);
-    faceDensityMismatch(3);
-    granularColumn();
-    granularUnderTallAir();
-    gateHoldsWater();
-    granularGate();
-    granularChannel3d();
-    coulombSlip();
-    sheetOnSlope();
-    gravityWaveStep();
-    int rank = 0;
-    MPI_Comm_rank(PETSC_COMM_WORLD, &rank);
-    if (rank == 0) {
-      std::printf("two_phase_checks: %d passed, %d failed\n", g_passed, g_failed);
-      for (const auto& folder : g_scratch_folders) std::filesystem::remove_all(folder);
-    }
-    status = g_failed == 0 ? 0 : 1;
-  } catch (const std::exception& error) {
-    std::fprintf(stderr, "two_phase_checks: %s\n", error.what());
-    status = 1;
-  }
-  PetscFinalize();
-  return status;
+  return test_support::runChecks(argc, argv, "two_phase_checks",
+                                 {{"hydrostatic_2d", [] { hydrostatic(2, "open"); }},
+                                  {"hydrostatic_3d", [] { hydrostatic(3, "open"); }},
+                                  {"closed_box", [] { hydrostatic(2, "no_slip"); }},
+                                  {"viscous_heavy_phase", [] { hydrostatic(2, "open", 1.0e5); }},
+                                  {"still_air_open_side", stillAirOpenSide},
+                                  {"dam_break_3d", damBreak3d},
+                                  {"face_density_2d", [] { faceDensityMismatch(2); }},
+                                  {"face_density_3d", [] { faceDensityMismatch(3); }},
+                                  {"granular_column", granularColumn},
+                                  {"granular_under_tall_air", granularUnderTallAir},
+                                  {"gate_holds_water", gateHoldsWater},
+                                  {"granular_gate", granularGate},
+                                  {"granular_channel_3d", granularChannel3d},
+                                  {"coulomb_slip", coulombSlip},
+                                  {"sheet_on_slope", [] { sheetOnSlope(); }},
+                                  {"gravity_wave_step", gravityWaveStep}});
 }

@@ -1,8 +1,8 @@
 #pragma once
-// Implicit viscous step of the fractional-step two-phase Navier-Stokes solver (eq 4.10-4.14).
+// Implicit viscous step of the fractional-step two-phase Navier-Stokes solver (eqs 4.5, 4.6, 4.14).
 //
-// The momentum equation (eq 4.10) carries the viscous stress tau = eta (grad u + (grad u)^T)
-// (eq 4.11-4.12). Its divergence is split (eq 4.13-4.14): the Laplacian-like part backward Euler,
+// The momentum equation (eq 4.5) carries the viscous stress tau = eta (grad u + (grad u)^T)
+// (eq 4.6). Its divergence is split (eq 4.14): the Laplacian-like part backward Euler,
 // the transposed-gradient part explicit (eq 4.14), so per velocity component a
 //
 //   (rho_f/dt) u**_a - sum_b d_b(eta d_b u**_a) = (rho_f/dt) u*_a + sum_b d_b(eta d_a u*_b)   (*)

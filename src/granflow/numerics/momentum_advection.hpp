@@ -1,5 +1,5 @@
 #pragma once
-// Momentum advection on the MAC grid, conservative form (the convective term of eq 4.10):
+// Momentum advection on the MAC grid, conservative form (the convective term of eq 4.5):
 //
 //   A_a = sum_b d_b (u_b u_a)          at the faces of component a
 //

@@ -6,7 +6,8 @@
 //   D = (∇u + ∇uᵀ)/2                                               1/s
 //   ‖D‖ = sqrt(2 D_ij D_ij)        (simple shear u_x = S z gives ‖D‖ = |S|)   1/s
 //   η_eff = μ p / ‖D‖                                              (4.18)  Pa s
-// used in τ = 2 η_eff D (4.17), whose divergence the momentum equation (4.11-4.13) carries.
+// used in τ = 2 η_eff D (4.17), whose divergence the momentum equation (4.5, split as 4.14)
+// carries.
 //
 // Discretisation (h_a the spacing of axis a, c a cell, e_a the unit index step along a):
 //   normal   D_aa(c) = (u_a(c + e_a) − u_a(c)) / h_a                         exact on the MAC cell

@@ -1,6 +1,6 @@
 #pragma once
 // Explicit viscous force on the MAC grid, f_a = [∇·(η (∇u + ∇uᵀ))]_a at the faces of component a
-// (eqs 4.11-4.13), with the same discretisation as the implicit step (viscous_diffusion.hpp):
+// (eqs 4.6, 4.14), with the same discretisation as the implicit step (viscous_diffusion.hpp):
 //   normal stress  τ_aa = 2 η_c ∂_a u_a at the cell centres on either side of the face;
 //   shear stress   τ_ab = η_e (∂_b u_a + ∂_a u_b) at the edges F ± e_b/2, η_e the harmonic mean
 //                  of the four cells around the edge (continuous stress across an interface).

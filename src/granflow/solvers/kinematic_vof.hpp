@@ -4,7 +4,7 @@
 // interface-capturing numerics on the classic tests (Zalesak's slotted disk in solid rotation,
 // the time-reversed single vortex) and serves as the platform's default case.
 //
-//   ∂γ/∂t + ∇·(γ u) = 0,  ∇·u = 0      (eq 4.8 of the dissertation, with u given)
+//   ∂γ/∂t + ∇·(γ u) = 0,  ∇·u = 0      (eqs 4.7, 4.1 of the dissertation, u given)
 //
 // Velocities come from a stream function ψ sampled at cell corners, u_x = ∂ψ/∂z, u_z = −∂ψ/∂x
 // differenced across each face, so the discrete divergence of every cell is zero to round-off:

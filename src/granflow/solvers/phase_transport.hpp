@@ -2,10 +2,10 @@
 // What every solver that carries a volume fraction γ shares: one step of split VOF advection on
 // the distributed grid (the driver of numerics/vof_advection.hpp: dilation indicator, sweeps in
 // alternating order with a ghost exchange before each, zero-gradient ghosts outside the domain),
-// and the phase properties from γ, computed here and nowhere else (eqs 4.5-4.6):
+// and the phase properties from γ, computed here and nowhere else (eq 4.10):
 //   ρ = γ ρ_heavy + (1 − γ) ρ_light,   η = γ η_heavy + (1 − γ) η_light   (cell centres),
 // where a granular or viscoplastic heavy phase has η_heavy = η_eff(‖D‖, p) from
-// physics/rheology.hpp (eqs 4.16-4.20), evaluated with the cell's strain-rate norm and the
+// physics/rheology.hpp (eqs 4.17-4.20), evaluated with the cell's strain-rate norm and the
 // pressure of the previous step (negative pressure clipped to 0 and counted).
 
 #include <array>

@@ -1,6 +1,7 @@
 #pragma once
-// The projection of the two-phase step (dissertation eqs 4.12-4.13; Wang et al.'s porous form,
-// solvers/porous_medium.hpp):
+// The projection of the two-phase step: continuity (dissertation eq 4.1) for the −∇p of the
+// momentum equation (4.5), in Wang et al.'s porous form where there is a medium (eqs 5.2a/5.4a as
+// ∇·(n u) = 0, solvers/porous_medium.hpp):
 //   ∇·(n_f β_f ∇p) = ∇·(n_f u*) [+ Δn/Δt for a moving medium],   uⁿ⁺¹ = u* − β_f ∇p,
 // for p itself or, with an incremental splitting, for δp = pⁿ⁺¹ − pⁿ (0 beyond open sides,
 // where pⁿ already holds the atmosphere's value). Models that scale u* and β_f before the solve

@@ -3,11 +3,12 @@
 // (water, grains, mixture) and air, interface captured by the volume fraction γ
 // (dissertation §4.1-4.3; design brief §3).
 //
-//   ∂γ/∂t + ∇·(γ u) = 0                                          (eq 4.8)
-//   ∇·u = 0                                                       (eq 4.9)
-//   ρ (∂u/∂t + ∇·(u u)) = −∇p + ∇·(η (∇u + ∇uᵀ)) + ρ g             (eq 4.10)
-//   ρ = γ ρ_heavy + (1 − γ) ρ_light,  η likewise                  (eqs 4.5-4.6)
-//   a granular heavy phase: η_heavy = η_eff(‖D‖ⁿ, pⁿ)              (eqs 4.16-4.20)
+// (equation numbers of the dissertation's text; docs/equations.md maps each to its function)
+//   ∂γ/∂t + ∇·(γ u) = 0                                          (eq 4.7)
+//   ∇·u = 0                                                       (eq 4.1)
+//   ρ (∂u/∂t + ∇·(u u)) = −∇p + ∇·τ + ρ g,  τ = η (∇u + ∇uᵀ)      (eqs 4.5-4.6, F_s = 0)
+//   ρ = γ ρ_heavy + (1 − γ) ρ_light,  η likewise                  (eq 4.10)
+//   a granular heavy phase: η_heavy = η_eff(‖D‖ⁿ, pⁿ)              (eqs 4.17-4.20)
 // p is the true pressure (gravity is a body force), as the granular rheology needs.
 //
 // This class keeps the state and the skeleton of a step; its parts are chosen once, at
@@ -24,7 +25,8 @@
 //                        viscous (viscous_step)               eq 4.14, implicit or explicit
 //                        gate_drag (modules/gate)             no-slip on the gate's face
 //                        body_forces (splitting_step)         g Δt (standard), blocked faces
-//   projection           pressure_poisson (pressure_projection)  eqs 4.12-4.13, the porous drag
+//   projection           pressure_poisson (pressure_projection)  eq 4.1 for 4.5's ∇p; the porous
+//   drag
 //                                                             (modules/porous_drag) inside it
 //   post_step            held_level (solvers/porous_medium)
 // A module attaches its actions at the solver's positions (two_phase_slot); each is its own

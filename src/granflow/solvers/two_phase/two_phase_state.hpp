@@ -4,18 +4,18 @@
 // modules (gate, wall models, sources). Fields that are state live in the FieldSet (gamma,
 // pressure, velocity_*); the face fields here are rebuilt every step.
 //
-//   ρ_f = ρ(γ_f), γ_f the mean of the two cells' γ                 (eq 4.5 at the faces)
+//   ρ_f = ρ(γ_f), γ_f the mean of the two cells' γ                 (eq 4.10 at the faces)
 //   β_f = (1 − b_f) Δt / ρ_f                                        (the projection's coefficient;
 //                                                                    b_f the blocked fraction)
 
 #include <array>
 #include <memory>
 
+#include "granflow/core/field_set.hpp"
+#include "granflow/core/stage_pipeline.hpp"
 #include "granflow/numerics/projection.hpp"
 #include "granflow/numerics/velocity_boundaries.hpp"
 #include "granflow/solvers/phase_transport.hpp"
-#include "granflow/core/field_set.hpp"
-#include "granflow/core/stage_pipeline.hpp"
 
 namespace granflow {
 

@@ -1,5 +1,5 @@
 #pragma once
-// The viscous part of the momentum step (dissertation eq 4.14):
+// The viscous part of the momentum step, ∇·τ with τ of eq 4.6 split as in eq 4.14:
 //   ρ_f (u** − u*)/Δt = ∇·(ηⁿ ∇u**) + ∇·(ηⁿ (∇u*)ᵀ)
 // implicit (numerics/viscous_diffusion.hpp: a granular η as the edges' mean stress over mean
 // ‖D‖), or all explicit when the diffusion number Δt η/(ρ h²) is far below forward Euler's

@@ -59,7 +59,7 @@ void TwoPhaseSolver::attach(StagePipeline& pipeline) {
   pipeline.add("interface_advection", "vof_plic",
                [this](const StepContext& c) { advectInterface(c); });
   pipeline.add(
-      "momentum", "momentum_advection", [this](const StepContext& c) { advanceMomentum(c); },
+      "momentum", "momentum_advection", [this](const StepContext& c) { advectMomentum(c); },
       kAdvection);
   if (splitting_->hasPredictor())
     pipeline.add(
@@ -248,7 +248,7 @@ void TwoPhaseSolver::correctForPorosityChange(const Field& new_cell_porosity) {
   clipped_volume_ += state_.grid.sum(clipped) * state_.grid.cellVolume();
 }
 
-void TwoPhaseSolver::advanceMomentum(const StepContext& context) {
+void TwoPhaseSolver::advectMomentum(const StepContext& context) {
   advection_form_->advance(context);
   for (int a = 0; a < state_.grid.dimension(); ++a) state_.enforceWallNormalVelocity(a);
   state_.computeFaceDensities(state_.face_density);  // of γⁿ⁺¹, for the rest of the step

@@ -118,7 +118,7 @@ class TwoPhaseSolver : public Solver {
  private:
   void updateCellProperties();
   void advectInterface(const StepContext& context);
-  void advanceMomentum(const StepContext& context);
+  void advectMomentum(const StepContext& context);
   void project(const StepContext& context);
 
   const CaseConfig& config_;

@@ -23,6 +23,7 @@
 #include <string>
 
 #include "granflow/grid/field.hpp"
+#include "granflow/linear/multigrid_pc.hpp"
 #include "granflow/linear/viscous_diffusion.hpp"
 #include "granflow/util/petsc_error.hpp"
 #include "support/solver_checks.hpp"
@@ -141,10 +142,10 @@ void check(const Case& c) {
     PCType type = nullptr, type_amg = nullptr;
     GF_PETSC(PCGetType(pc, &type));
     GF_PETSC(PCGetType(pc_amg, &type_amg));
-    const bool shell = std::strcmp(type, PCSHELL) == 0;
+    const bool shell = std::strcmp(type, kMultigridPCType) == 0;
     expect(shell == (!c.rough && (!several || c.multigrid)),
            what + (c.rough ? ": BoomerAMG took over" : ": structured V-cycle in use"), grid);
-    expect(std::strcmp(type_amg, PCSHELL) != 0, what + ": -pc_smg false leaves it", grid);
+    expect(std::strcmp(type_amg, kMultigridPCType) != 0, what + ": -pc_smg false leaves it", grid);
     PetscInt iterations = 0;
     GF_PETSC(KSPGetIterationNumber(viscous.ksp(a), &iterations));
 

@@ -9,6 +9,7 @@
 #include <stdexcept>
 
 #include "granflow/linear/distributed_multigrid.hpp"
+#include "granflow/linear/multigrid_pc.hpp"
 #include "granflow/linear/stopwatch.hpp"
 #include "granflow/linear/structured_multigrid.hpp"
 #include "granflow/numerics/projection.hpp"
@@ -66,14 +67,11 @@ PressurePoisson::PressurePoisson(const Grid& grid, std::array<BoundaryKind, 6> s
   GF_PETSC(KSPSetTolerances(ksp_, settings_.rtol, settings_.atol, PETSC_DEFAULT,
                             settings_.max_iterations));
   GF_PETSC(KSPSetInitialGuessNonzero(ksp_, PETSC_TRUE));
+  registerMultigridPC();
+  readOptions();
   configurePreconditioner();
-  PetscInt interval = settings_.rebuild_interval;
-  PetscBool set = PETSC_FALSE;
-  GF_PETSC(PetscOptionsGetInt(nullptr, prefix_.c_str(), "-pc_rebuild_interval", &interval, &set));
-  settings_.rebuild_interval = std::max<int>(1, static_cast<int>(interval));
-  PetscReal overcorrection = settings_.multigrid_overcorrection;
-  GF_PETSC(PetscOptionsGetReal(nullptr, prefix_.c_str(), "-pc_mg_overcorrection", &overcorrection,
-                               nullptr));
+  settings_.rebuild_interval = std::max<int>(1, static_cast<int>(options_.rebuild_interval));
+  const PetscReal overcorrection = options_.overcorrection;
   overcorrection_ = overcorrection > 0.0 ? static_cast<double>(overcorrection) : 1.0;
   GF_PETSC(KSPSetFromOptions(ksp_));
   // The options may have replaced the multigrid default by another preconditioner.
@@ -81,9 +79,13 @@ PressurePoisson::PressurePoisson(const Grid& grid, std::array<BoundaryKind, 6> s
   PetscBool is_mg = PETSC_FALSE;
   GF_PETSC(KSPGetPC(ksp_, &pc));
   GF_PETSC(PetscObjectTypeCompare(reinterpret_cast<PetscObject>(pc), PCMG, &is_mg));
-  PetscBool is_shell = PETSC_FALSE;
-  GF_PETSC(PetscObjectTypeCompare(reinterpret_cast<PetscObject>(pc), PCSHELL, &is_shell));
-  if (!is_shell) {
+  if (isMultigridPC(pc) && !structured_ && !distributed_)
+    throw std::invalid_argument("-" + prefix_ + "pc_type " + kMultigridPCType +
+                                ": the structured V-cycle cannot serve this pressure solve (" +
+                                "lexicographic smoothing on several ranks, a periodic axis of " +
+                                "odd count, a coarsest grid too big, or -" + prefix_ +
+                                "pc_smg false); leave -" + prefix_ + "pc_type unset");
+  if (!isMultigridPC(pc)) {
     structured_.reset();
     distributed_.reset();
     if (operator_) {  // another preconditioner needs the assembled matrix
@@ -95,6 +97,54 @@ PressurePoisson::PressurePoisson(const Grid& grid, std::array<BoundaryKind, 6> s
       (settings_.preconditioner == PressurePreconditioner::GeometricMultigrid && is_mg) ||
       structured_ != nullptr || distributed_ != nullptr;
   if (!manages_multigrid_) levels_ = 0;
+}
+
+namespace {
+
+PetscErrorCode readPressureOptions(MPI_Comm comm, const char* prefix, PressureOptionValues& v) {
+  PetscOptionsBegin(comm, prefix, "granflow pressure solve (linear/pressure_poisson.hpp)", nullptr);
+  PetscCall(PetscOptionsInt("-pc_rebuild_interval",
+                            "Reuse the preconditioner for up to N solves (1: rebuild every one)",
+                            nullptr, v.rebuild_interval, &v.rebuild_interval, nullptr));
+  PetscCall(PetscOptionsReal("-pc_mg_overcorrection",
+                             "Coarse operators P^T A P / this (multigrid V-cycles and PCMG)",
+                             nullptr, v.overcorrection, &v.overcorrection, nullptr));
+  PetscCall(PetscOptionsBool("-pc_smg",
+                             "The structured V-cycle (PC granflow_mg) by default; false: PCMG",
+                             nullptr, v.structured, &v.structured, nullptr));
+  PetscCall(PetscOptionsBool("-pc_smg_odd_aggregation",
+                             "V-cycle: odd cell counts coarsen too (last aggregate of 3 cells)",
+                             nullptr, v.odd_aggregation, &v.odd_aggregation, nullptr));
+  PetscCall(
+      PetscOptionsBool("-pc_smg_scale_odd",
+                       "V-cycle: an odd axis's coarse scale is overcorrection x (n / n_coarse) / 2",
+                       nullptr, v.scale_odd, &v.scale_odd, nullptr));
+  PetscCall(declareMultigridOptions(PetscOptionsObject, v.multigrid));
+  PetscCall(PetscOptionsBool("-pc_smg_semi_coarsening",
+                             "V-cycle: coarsen the axes that can be (false: all axes or none)",
+                             nullptr, v.semi_coarsening, &v.semi_coarsening, nullptr));
+  PetscCall(PetscOptionsBool("-pc_smg_red_black",
+                             "V-cycle: red-black Gauss-Seidel (false: lexicographic)", nullptr,
+                             v.red_black, &v.red_black, nullptr));
+  PetscOptionsEnd();
+  return 0;
+}
+
+}  // namespace
+
+void PressurePoisson::readOptions() {
+  PressureOptionValues& v = options_;
+  v.rebuild_interval = settings_.rebuild_interval;
+  v.overcorrection = settings_.multigrid_overcorrection;
+  v.structured = PETSC_TRUE;
+  v.odd_aggregation = settings_.multigrid_odd_aggregation ? PETSC_TRUE : PETSC_FALSE;
+  v.scale_odd = PETSC_TRUE;
+  v.multigrid.smooths = settings_.multigrid_smoothing_steps;
+  v.multigrid.coarse_cells = settings_.multigrid_coarse_cells;
+  v.multigrid.gather_cells = settings_.multigrid_gather_cells;
+  v.semi_coarsening = settings_.multigrid_semi_coarsening ? PETSC_TRUE : PETSC_FALSE;
+  v.red_black = settings_.multigrid_red_black ? PETSC_TRUE : PETSC_FALSE;
+  GF_PETSC(readPressureOptions(grid_->comm(), prefix_.c_str(), v));
 }
 
 PressurePoisson::~PressurePoisson() {

@@ -46,7 +46,7 @@
 //   from ~23 to ~10 ms per step (wall, busy machine; 12.1 -> 8.9 CG iterations per step).
 //
 // StructuredMultigrid (the default on one rank; PressurePoisson::usesStructuredMultigrid(),
-// linear/structured_multigrid.hpp) is a PCSHELL V-cycle written on the cell arrays (5-/7-point
+// linear/structured_multigrid.hpp) is a V-cycle written on the cell arrays (5-/7-point
 // coefficients per cell), the same kind of multigrid as the PCMG one below but a few plain array
 // sweeps per level:
 //   piecewise-constant P with aggregates of 2 cells per coarsened axis, the last one of an odd
@@ -63,7 +63,9 @@
 //     multigrid_red_black = false;
 //   a banded Cholesky on the coarsest grid (a zero pivot, the constant mode of a closed box,
 //     drops its unknown).
-// Options: -<prefix>pc_smg false (use PCMG instead), -<prefix>pc_smg_smooths N,
+// It is the PC type granflow_mg (linear/multigrid_pc.hpp; -<prefix>pc_type granflow_mg selects it
+// explicitly, the default where it can serve). Options: -<prefix>pc_smg false (use PCMG instead),
+// -<prefix>pc_smg_smooths N,
 // -<prefix>pc_smg_coarse_cells N, -<prefix>pc_smg_red_black, -<prefix>pc_smg_odd_aggregation,
 // -<prefix>pc_smg_semi_coarsening, -<prefix>pc_mg_overcorrection.
 // On several ranks the default is DistributedMultigrid (linear/distributed_multigrid.hpp;
@@ -112,6 +114,7 @@
 
 #include "granflow/core/boundary_kind.hpp"
 #include "granflow/grid/field.hpp"
+#include "granflow/linear/multigrid_pc.hpp"
 #include "granflow/numerics/projection.hpp"
 
 namespace granflow {
@@ -156,6 +159,20 @@ struct PressureSolverSettings {
 struct StructuredMultigrid;  // structured_multigrid.hpp
 class DistributedMultigrid;  // distributed_multigrid.hpp
 
+// The options the pressure solve reads itself, under its prefix (-ns_pc_smg_smooths, ...; listed
+// by -help with their defaults, which come from the PressureSolverSettings). The KSP and PC
+// options (-ns_ksp_rtol, -ns_pc_type, ...) are PETSc's own.
+struct PressureOptionValues {
+  PetscInt rebuild_interval = 1;           // -pc_rebuild_interval
+  PetscReal overcorrection = 2.0;          // -pc_mg_overcorrection
+  PetscBool structured = PETSC_TRUE;       // -pc_smg (false: PCMG instead of the V-cycle)
+  PetscBool odd_aggregation = PETSC_TRUE;  // -pc_smg_odd_aggregation
+  PetscBool scale_odd = PETSC_TRUE;        // -pc_smg_scale_odd
+  MultigridOptionValues multigrid;         // -pc_smg_smooths, _coarse_cells, _gather_cells
+  PetscBool semi_coarsening = PETSC_TRUE;  // -pc_smg_semi_coarsening
+  PetscBool red_black = PETSC_TRUE;        // -pc_smg_red_black
+};
+
 class PressurePoisson {
  public:
   PressurePoisson(const Grid& grid, std::array<BoundaryKind, 6> sides,
@@ -190,6 +207,7 @@ class PressurePoisson {
   Mat matrix() const { return operator_ ? operator_ : matrix_; }
 
  private:
+  void readOptions();      // options_ from the options database (a PetscOptionsBegin block)
   void setGamgDefaults();  // option defaults of smoothed aggregation (under the prefix)
   void configurePreconditioner();
   void updateCoarseOperators();
@@ -198,6 +216,7 @@ class PressurePoisson {
   std::array<BoundaryKind, 6> sides_;
   std::string prefix_;
   PressureSolverSettings settings_;
+  PressureOptionValues options_;
   DM da_ = nullptr;  // star stencil, width 1, the cell DMDA's ownership ranges
   Mat matrix_ = nullptr;
   Mat operator_ = nullptr;      // matrix-free operator of the distributed multigrid, if in use

@@ -10,7 +10,7 @@
 #include <vector>
 
 #include "granflow/linear/distributed_multigrid.hpp"
-#include "granflow/linear/multigrid_shell.hpp"
+#include "granflow/linear/multigrid_pc.hpp"
 #include "granflow/linear/pressure_poisson.hpp"
 #include "granflow/linear/structured_multigrid.hpp"
 #include "granflow/util/petsc_error.hpp"
@@ -201,14 +201,8 @@ PetscErrorCode multiplyDistributed(Mat a, Vec x, Vec y) {
   void* context = nullptr;
   PetscCall(MatShellGetContext(a, &context));
   auto* mg = static_cast<DistributedMultigrid*>(context);
-  const PetscScalar* in = nullptr;
-  PetscScalar* out = nullptr;
-  PetscCall(VecGetArrayRead(x, &in));
-  PetscCall(VecGetArray(y, &out));
-  mg->multiply(in, out);
-  PetscCall(VecRestoreArray(y, &out));
-  PetscCall(VecRestoreArrayRead(x, &in));
-  return 0;
+  return applyOnArrays(x, y,
+                       [mg](const PetscScalar* in, PetscScalar* out) { mg->multiply(in, out); });
 }
 }  // namespace
 
@@ -226,28 +220,18 @@ void PressurePoisson::configurePreconditioner() {
   PC pc = nullptr;
   GF_PETSC(KSPGetPC(ksp_, &pc));
   const int dim = grid_->dimension();
-  PetscBool use_structured = PETSC_TRUE;  // -<prefix>pc_smg false: the PCMG version instead
-  GF_PETSC(PetscOptionsGetBool(nullptr, prefix_.c_str(), "-pc_smg", &use_structured, nullptr));
-  if (!use_structured && settings_.preconditioner == PressurePreconditioner::StructuredMultigrid)
+  // -<prefix>pc_smg false: the PCMG version instead
+  if (!options_.structured &&
+      settings_.preconditioner == PressurePreconditioner::StructuredMultigrid)
     settings_.preconditioner = PressurePreconditioner::GeometricMultigrid;
   if (settings_.preconditioner == PressurePreconditioner::StructuredMultigrid) {
-    PetscInt smooths = settings_.multigrid_smoothing_steps;
-    PetscInt coarse_cells = settings_.multigrid_coarse_cells;
-    PetscBool semi = settings_.multigrid_semi_coarsening ? PETSC_TRUE : PETSC_FALSE;
-    PetscBool red_black = settings_.multigrid_red_black ? PETSC_TRUE : PETSC_FALSE;
-    PetscBool odd = settings_.multigrid_odd_aggregation ? PETSC_TRUE : PETSC_FALSE;
-    PetscBool scale_odd = PETSC_TRUE;
-    GF_PETSC(
-        PetscOptionsGetBool(nullptr, prefix_.c_str(), "-pc_smg_odd_aggregation", &odd, nullptr));
-    GF_PETSC(
-        PetscOptionsGetBool(nullptr, prefix_.c_str(), "-pc_smg_scale_odd", &scale_odd, nullptr));
-    const char* p = prefix_.c_str();
-    GF_PETSC(PetscOptionsGetInt(nullptr, p, "-pc_smg_smooths", &smooths, nullptr));
-    GF_PETSC(PetscOptionsGetInt(nullptr, p, "-pc_smg_coarse_cells", &coarse_cells, nullptr));
-    PetscInt gather_cells = settings_.multigrid_gather_cells;
-    GF_PETSC(PetscOptionsGetInt(nullptr, p, "-pc_smg_gather_cells", &gather_cells, nullptr));
-    GF_PETSC(PetscOptionsGetBool(nullptr, p, "-pc_smg_semi_coarsening", &semi, nullptr));
-    GF_PETSC(PetscOptionsGetBool(nullptr, p, "-pc_smg_red_black", &red_black, nullptr));
+    const PetscInt smooths = options_.multigrid.smooths;
+    const PetscInt coarse_cells = options_.multigrid.coarse_cells;
+    const PetscInt gather_cells = options_.multigrid.gather_cells;
+    const PetscBool semi = options_.semi_coarsening;
+    const PetscBool red_black = options_.red_black;
+    const PetscBool odd = options_.odd_aggregation;
+    const PetscBool scale_odd = options_.scale_odd;
     PetscBool is_seqaij = PETSC_FALSE;
     GF_PETSC(PetscObjectTypeCompare(reinterpret_cast<PetscObject>(matrix_), MATSEQAIJ, &is_seqaij));
     PetscInt procs[3] = {1, 1, 1};
@@ -268,10 +252,7 @@ void PressurePoisson::configurePreconditioner() {
         mg->scale_odd = scale_odd;
         levels_ = static_cast<int>(mg->levels.size());
         structured_ = std::move(mg);
-        GF_PETSC(PCSetType(pc, PCSHELL));
-        GF_PETSC(PCShellSetContext(pc, structured_.get()));
-        GF_PETSC(PCShellSetApply(pc, applyMultigridShell<StructuredMultigrid>));
-        GF_PETSC(PCShellSetName(pc, "granflow structured multigrid V-cycle"));
+        setMultigridPC(pc, *structured_);
         return;
       }
     } else if (grid_->ranks() > 1 && red_black) {
@@ -289,10 +270,7 @@ void PressurePoisson::configurePreconditioner() {
       if (mg->properColouring() && mg->coarseSolveCost() <= 50'000'000) {
         levels_ = mg->levelCount();
         distributed_ = std::move(mg);
-        GF_PETSC(PCSetType(pc, PCSHELL));
-        GF_PETSC(PCShellSetContext(pc, distributed_.get()));
-        GF_PETSC(PCShellSetApply(pc, applyMultigridShell<DistributedMultigrid>));
-        GF_PETSC(PCShellSetName(pc, "granflow distributed structured multigrid V-cycle"));
+        setMultigridPC(pc, *distributed_);
         // The operator too is the multigrid's fine level, matrix-free.
         Vec v = nullptr;
         PetscInt local = 0, global = 0;

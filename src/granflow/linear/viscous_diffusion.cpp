@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "granflow/grid/boundary_ghosts.hpp"
+#include "granflow/linear/multigrid_pc.hpp"
 #include "granflow/linear/structured_multigrid.hpp"
 #include "granflow/linear/viscous_stencil.hpp"
 #include "granflow/util/divergence_error.hpp"
@@ -67,14 +68,8 @@ ViscousDiffusion::ViscousDiffusion(const Grid& grid, std::array<BoundaryKind, 6>
   user_chose_pc_ = flag == PETSC_TRUE;
   GF_PETSC(PetscHasExternalPackage("hypre", &flag));
   have_hypre_ = flag == PETSC_TRUE;
-  PetscReal threshold = jacobi_diffusion_number_;
-  GF_PETSC(PetscOptionsGetReal(nullptr, prefix_.c_str(), "-jacobi_diffusion_number", &threshold,
-                               nullptr));
-  jacobi_diffusion_number_ = threshold;
-  PetscReal overcorrection = multigrid_overcorrection_;
-  GF_PETSC(PetscOptionsGetReal(nullptr, prefix_.c_str(), "-pc_smg_overcorrection", &overcorrection,
-                               nullptr));
-  multigrid_overcorrection_ = overcorrection;
+  readOptions();
+  registerMultigridPC();
 
   for (int a = 0; a < dim; ++a) {
     Component& c = components_[static_cast<std::size_t>(a)];
@@ -118,6 +113,16 @@ ViscousDiffusion::ViscousDiffusion(const Grid& grid, std::array<BoundaryKind, 6>
     GF_PETSC(KSPGetPC(c.ksp, &pc));
     GF_PETSC(PCSetType(pc, PCJACOBI));
     GF_PETSC(KSPSetFromOptions(c.ksp));
+    if (isMultigridPC(pc)) {  // -<prefix>pc_type granflow_mg
+      if (!c.multigrid && !c.distributed)
+        throw std::invalid_argument("-" + prefix_ + "pc_type " + kMultigridPCType +
+                                    ": the structured V-cycle cannot serve the viscous solve of " +
+                                    componentName(a, dim) + " (a coarsest grid too big, or -" +
+                                    prefix_ + "pc_smg false); leave -" + prefix_ + "pc_type unset");
+      attachMultigrid(a, pc);
+      c.kind = Preconditioner::Multigrid;
+      user_chose_multigrid_ = true;
+    }
     PetscInt max_iterations = 0;
     GF_PETSC(KSPGetTolerances(c.ksp, nullptr, nullptr, nullptr, &max_iterations));
     max_iterations_ = static_cast<int>(max_iterations);  // the same for every component
@@ -128,6 +133,48 @@ ViscousDiffusion::ViscousDiffusion(const Grid& grid, std::array<BoundaryKind, 6>
 }
 
 ViscousDiffusion::~ViscousDiffusion() = default;
+
+namespace {
+
+struct ViscousOptionValues {
+  PetscReal jacobi_diffusion_number;
+  PetscReal overcorrection;
+  PetscBool use_multigrid;
+  MultigridOptionValues multigrid;
+};
+
+PetscErrorCode readViscousOptions(MPI_Comm comm, const char* prefix, ViscousOptionValues& v) {
+  PetscOptionsBegin(comm, prefix, "granflow implicit viscous solve (linear/viscous_diffusion.hpp)",
+                    nullptr);
+  PetscCall(PetscOptionsReal("-jacobi_diffusion_number",
+                             "Point Jacobi up to this diffusion number, a V-cycle above", nullptr,
+                             v.jacobi_diffusion_number, &v.jacobi_diffusion_number, nullptr));
+  PetscCall(PetscOptionsReal("-pc_smg_overcorrection", "V-cycle: coarse operators P^T A P / this",
+                             nullptr, v.overcorrection, &v.overcorrection, nullptr));
+  PetscCall(PetscOptionsBool("-pc_smg",
+                             "The structured V-cycle (PC granflow_mg) above Jacobi's range; "
+                             "false: BoomerAMG",
+                             nullptr, v.use_multigrid, &v.use_multigrid, nullptr));
+  PetscCall(declareMultigridOptions(PetscOptionsObject, v.multigrid));
+  PetscOptionsEnd();
+  return 0;
+}
+
+}  // namespace
+
+void ViscousDiffusion::readOptions() {
+  ViscousOptionValues v{jacobi_diffusion_number_,
+                        multigrid_overcorrection_,
+                        use_multigrid_ ? PETSC_TRUE : PETSC_FALSE,
+                        {multigrid_smooths_, multigrid_coarse_cells_, multigrid_gather_cells_}};
+  GF_PETSC(readViscousOptions(grid_->comm(), prefix_.c_str(), v));
+  jacobi_diffusion_number_ = v.jacobi_diffusion_number;
+  multigrid_overcorrection_ = v.overcorrection;
+  use_multigrid_ = v.use_multigrid == PETSC_TRUE;
+  multigrid_smooths_ = static_cast<int>(v.multigrid.smooths);
+  multigrid_coarse_cells_ = static_cast<int>(v.multigrid.coarse_cells);
+  multigrid_gather_cells_ = static_cast<int>(v.multigrid.gather_cells);
+}
 
 void ViscousDiffusion::setWallVelocity(int side, std::array<double, 3> velocity) {
   if (side < 0 || side >= 6) throw std::out_of_range("ViscousDiffusion: side out of range");
@@ -272,7 +319,8 @@ int ViscousDiffusion::solve(double dt, const Field& eta_cells,
     PetscInt iterations = 0;
     for (;;) {
       choosePreconditioner(a, last_diffusion_number_);
-      const bool multigrid = !user_chose_pc_ && comp.kind == Preconditioner::Multigrid;
+      const bool multigrid =
+          (!user_chose_pc_ || user_chose_multigrid_) && comp.kind == Preconditioner::Multigrid;
       if (multigrid) setupMultigrid(a);
       GF_PETSC(KSPSetTolerances(
           comp.ksp, PETSC_DEFAULT, PETSC_DEFAULT, PETSC_DEFAULT,
@@ -282,7 +330,7 @@ int ViscousDiffusion::solve(double dt, const Field& eta_cells,
       GF_PETSC(KSPGetConvergedReason(comp.ksp, &reason));
       GF_PETSC(KSPGetIterationNumber(comp.ksp, &iterations));
       total_iterations += static_cast<int>(iterations);
-      if (reason >= 0 || !multigrid) break;
+      if (reason >= 0 || !multigrid || user_chose_pc_) break;  // no fallback from a chosen PC
       // The V-cycle failed this operator: BoomerAMG from u* again, and for the next
       // kMultigridHoldoffSolves solves of this component.
       comp.multigrid_holdoff = kMultigridHoldoffSolves;

@@ -92,7 +92,9 @@
 //     viscous_multigrid_fallbacks). BoomerAMG is also used where the V-cycle does not apply (an
 //     odd periodic axis on several ranks, a coarsest grid too big for its banded Cholesky) and
 //     with -<prefix>pc_smg false.
-// An explicit -<prefix>pc_type switches the adaptive choice off. Tolerance: rtol 1e-10 (relative to
+// The V-cycle is the PC type granflow_mg (linear/multigrid_pc.hpp). An explicit -<prefix>pc_type
+// switches the adaptive choice off (-<prefix>pc_type granflow_mg: the V-cycle for every solve,
+// without the BoomerAMG fallback). Tolerance: rtol 1e-10 (relative to
 // the preconditioned right-hand side; the initial guess is u*).
 
 #include <petscksp.h>
@@ -207,6 +209,9 @@ class ViscousDiffusion {
   void createMultigrid(int a);
   // Fills component a's V-cycle from its assembled entries and sets it up (collective).
   void setupMultigrid(int a);
+  // Sets component a's PC (pc) to the PC type granflow_mg applying its V-cycle.
+  void attachMultigrid(int a, PC pc);
+  void readOptions();  // the members below from the options database (PetscOptionsBegin block)
 
   const Grid* grid_;
   std::array<BoundaryKind, 6> sides_;
@@ -225,7 +230,12 @@ class ViscousDiffusion {
   std::array<std::unique_ptr<Field>, 3> blocked_mask_;  // copies with ghosts, when given
   std::array<bool, 3> has_mask_{false, false, false};
   bool user_chose_pc_ = false;
-  double multigrid_overcorrection_ = 2.0;
+  bool user_chose_multigrid_ = false;  // -<prefix>pc_type granflow_mg: the V-cycle throughout
+  bool use_multigrid_ = true;          // -<prefix>pc_smg (false: BoomerAMG above Jacobi's range)
+  int multigrid_smooths_ = 2;          // -<prefix>pc_smg_smooths
+  int multigrid_coarse_cells_ = 256;   // -<prefix>pc_smg_coarse_cells
+  int multigrid_gather_cells_ = 1024;  // -<prefix>pc_smg_gather_cells
+  double multigrid_overcorrection_ = 2.0;                    // -<prefix>pc_smg_overcorrection
   double jacobi_diffusion_number_ = kJacobiDiffusionNumber;  // -<prefix>jacobi_diffusion_number
   int max_iterations_ = 2000;                                // of a solve (-<prefix>ksp_max_it)
   long multigrid_fallbacks_ = 0;

@@ -6,7 +6,7 @@
 #include <vector>
 
 #include "granflow/linear/distributed_multigrid.hpp"
-#include "granflow/linear/multigrid_shell.hpp"
+#include "granflow/linear/multigrid_pc.hpp"
 #include "granflow/linear/structured_multigrid.hpp"
 #include "granflow/linear/viscous_diffusion.hpp"
 #include "granflow/linear/viscous_stencil.hpp"
@@ -32,9 +32,7 @@ using viscous_detail::hasNeighbour;
 using viscous_detail::Index;
 
 void ViscousDiffusion::createMultigrid(int a) {
-  PetscBool use = PETSC_TRUE;  // -<prefix>pc_smg false: BoomerAMG (or GAMG) instead
-  GF_PETSC(PetscOptionsGetBool(nullptr, prefix_.c_str(), "-pc_smg", &use, nullptr));
-  if (!use) return;
+  if (!use_multigrid_) return;  // -<prefix>pc_smg false: BoomerAMG (or GAMG) instead
   const Grid& grid = *grid_;
   const int dim = grid.dimension();
   Component& comp = components_[static_cast<std::size_t>(a)];
@@ -45,12 +43,8 @@ void ViscousDiffusion::createMultigrid(int a) {
     points[static_cast<std::size_t>(s)] = grid.points(where, s);
     periodic[static_cast<std::size_t>(s)] = grid.periodic(s);
   }
-  PetscInt smooths = 2, coarse_cells = 256, gather_cells = 1024;
-  GF_PETSC(PetscOptionsGetInt(nullptr, prefix_.c_str(), "-pc_smg_smooths", &smooths, nullptr));
-  GF_PETSC(
-      PetscOptionsGetInt(nullptr, prefix_.c_str(), "-pc_smg_coarse_cells", &coarse_cells, nullptr));
-  GF_PETSC(
-      PetscOptionsGetInt(nullptr, prefix_.c_str(), "-pc_smg_gather_cells", &gather_cells, nullptr));
+  const int smooths = multigrid_smooths_, coarse_cells = multigrid_coarse_cells_,
+            gather_cells = multigrid_gather_cells_;
   // A coarsest grid too large for the banded Cholesky keeps the algebraic multigrid.
   constexpr std::size_t kMaxCoarseSolveCost = 50'000'000;
   if (grid.ranks() == 1) {
@@ -76,6 +70,14 @@ void ViscousDiffusion::createMultigrid(int a) {
     comp.distributed = std::move(mg);
 }
 
+void ViscousDiffusion::attachMultigrid(int a, PC pc) {
+  Component& comp = components_[static_cast<std::size_t>(a)];
+  if (comp.multigrid)
+    setMultigridPC(pc, *comp.multigrid);
+  else
+    setMultigridPC(pc, *comp.distributed);
+}
+
 void ViscousDiffusion::choosePreconditioner(int a, double diffusion_number) {
   if (user_chose_pc_) return;
   Component& comp = components_[static_cast<std::size_t>(a)];
@@ -93,16 +95,7 @@ void ViscousDiffusion::choosePreconditioner(int a, double diffusion_number) {
       GF_PETSC(PCSetType(pc, PCJACOBI));
       break;
     case Preconditioner::Multigrid:
-      GF_PETSC(PCSetType(pc, PCSHELL));
-      if (comp.multigrid) {
-        GF_PETSC(PCShellSetContext(pc, comp.multigrid.get()));
-        GF_PETSC(PCShellSetApply(pc, applyMultigridShell<StructuredMultigrid>));
-        GF_PETSC(PCShellSetName(pc, "granflow structured multigrid V-cycle"));
-      } else {
-        GF_PETSC(PCShellSetContext(pc, comp.distributed.get()));
-        GF_PETSC(PCShellSetApply(pc, applyMultigridShell<DistributedMultigrid>));
-        GF_PETSC(PCShellSetName(pc, "granflow distributed structured multigrid V-cycle"));
-      }
+      attachMultigrid(a, pc);
       return;
     case Preconditioner::Amg:
       GF_PETSC(PCSetType(pc, have_hypre_ ? PCHYPRE : PCGAMG));

@@ -9,6 +9,7 @@
 #include <sstream>
 
 #include "granflow/case/case_parser.hpp"
+#include "granflow/linear/multigrid_pc.hpp"
 #include "granflow/solvers/coupled_mixture.hpp"
 #include "granflow/solvers/kinematic_vof.hpp"
 #include "granflow/solvers/richards.hpp"
@@ -71,6 +72,7 @@ struct Maker {
 // PC or SNES type is refused here, before anything is allocated, naming the case's
 // solver_options entry or, for an option given on the command line, the option.
 void checkSolverOptions(const CaseConfig& config) {
+  registerMultigridPC();  // -<prefix>pc_type granflow_mg is known before a KSP reads it
   for (const std::string& prefix : solverOptionPrefixes()) {
     const std::string with_underscore = prefix + "_";
     // Creates a solver object with the prefix, reads the options into it, destroys it.

@@ -49,6 +49,16 @@ struct Simulation::Outputs {
 
 namespace {
 
+// The options of the run itself (listed by -help): fault injection for the tests.
+PetscErrorCode readRunOptions(MPI_Comm comm, PetscInt& inject, PetscBool& set) {
+  PetscOptionsBegin(comm, nullptr, "granflow run (sim/simulation.hpp)", nullptr);
+  PetscCall(PetscOptionsInt("-granflow_inject_nan_step",
+                            "Test only: make the state NaN in step N (-1: never)", nullptr, inject,
+                            &inject, &set));
+  PetscOptionsEnd();
+  return 0;
+}
+
 GridSpec gridSpecOf(const CaseConfig& config) {
   GridSpec spec;
   spec.dimension = config.grid.dimension;
@@ -161,7 +171,7 @@ Simulation::Simulation(MPI_Comm comm, CaseConfig config, RunOptions options)
   solver_->attach(pipeline_);
   PetscInt inject = -1;
   PetscBool set = PETSC_FALSE;
-  GF_PETSC(PetscOptionsGetInt(nullptr, nullptr, "-granflow_inject_nan_step", &inject, &set));
+  GF_PETSC(readRunOptions(grid_->comm(), inject, set));
   if (set) inject_nan_step_ = inject;
 }
 

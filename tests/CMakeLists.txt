@@ -21,3 +21,17 @@ if(CLANG_FORMAT_EXECUTABLE)
            WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
   set_tests_properties(format_check PROPERTIES LABELS "style")
 endif()
+
+# Layers only point down (issue 24): every #include "granflow/..." in src/ and app/, against the
+# order in tests/structure/check_layers.py (docs/architecture.md, "Layers").
+find_package(Python3 REQUIRED COMPONENTS Interpreter)
+add_test(NAME include_layers
+         COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/structure/check_layers.py
+                 ${CMAKE_SOURCE_DIR})
+set_tests_properties(include_layers PROPERTIES LABELS "style" TIMEOUT 60)
+# Every PETSc option the code reads is listed by `granflow run CASE -help` with its default.
+add_test(NAME options_help
+         COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/structure/check_options.py
+                 $<TARGET_FILE:granflow_cli> ${CMAKE_SOURCE_DIR}
+                 ${CMAKE_CURRENT_SOURCE_DIR}/data/cases/hydrostatic.yaml)
+set_tests_properties(options_help PROPERTIES LABELS "cli" TIMEOUT 120)

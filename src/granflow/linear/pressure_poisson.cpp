@@ -1,245 +1,22 @@
+// The pressure solve: set-up of the operator and the KSP, and the solve itself. The assembly of
+// the matrix is in pressure_assembly.cpp, the choice and set-up of the preconditioner in
+// pressure_preconditioner.cpp.
 #include "granflow/linear/pressure_poisson.hpp"
 
 #include <algorithm>
 #include <chrono>
-#include <cmath>
-#include <memory>
 #include <sstream>
 #include <stdexcept>
-#include <vector>
 
 #include "granflow/linear/distributed_multigrid.hpp"
-#include "granflow/linear/multigrid_shell.hpp"
+#include "granflow/linear/multigrid_pc.hpp"
+#include "granflow/linear/stopwatch.hpp"
 #include "granflow/linear/structured_multigrid.hpp"
 #include "granflow/numerics/projection.hpp"
 #include "granflow/util/divergence_error.hpp"
 #include "granflow/util/petsc_error.hpp"
 
 namespace granflow {
-namespace {
-
-double secondsSince(std::chrono::steady_clock::time_point start) {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-}
-
-// Sets a default in the options database under `prefix` unless the user already set it, so
-// KSPSetFromOptions applies it and the command line still wins.
-void setOptionDefault(const std::string& prefix, const std::string& name, const char* value) {
-  PetscBool present = PETSC_FALSE;
-  GF_PETSC(PetscOptionsHasName(nullptr, prefix.c_str(), name.c_str(), &present));
-  if (present) return;
-  const std::string full = "-" + prefix + name.substr(1);
-  GF_PETSC(PetscOptionsSetValue(nullptr, full.c_str(), value));
-}
-
-// Gathers a face field's owned values with their neighbours into a pooled local vector.
-class GatheredFace {
- public:
-  GatheredFace(const Field& field) : dm_(field.grid().dm(field.location())) {
-    GF_PETSC(DMGetLocalVector(dm_, &local_));
-    GF_PETSC(DMGlobalToLocalBegin(dm_, field.global(), INSERT_VALUES, local_));
-    GF_PETSC(DMGlobalToLocalEnd(dm_, field.global(), INSERT_VALUES, local_));
-    GF_PETSC(VecGetArrayRead(local_, &data_));
-    view_ = ConstFieldView(data_, field.ghosted());
-  }
-  ~GatheredFace() {
-    VecRestoreArrayRead(local_, &data_);
-    DMRestoreLocalVector(dm_, &local_);
-  }
-  GatheredFace(const GatheredFace&) = delete;
-  GatheredFace& operator=(const GatheredFace&) = delete;
-  const ConstFieldView& view() const { return view_; }
-
- private:
-  DM dm_;
-  Vec local_ = nullptr;
-  const PetscScalar* data_ = nullptr;
-  ConstFieldView view_;
-};
-
-// One level of the PCMG hierarchy: cell counts and, per axis, each rank's share of them.
-struct MultigridLevelLayout {
-  std::array<PetscInt, 3> n{1, 1, 1};
-  std::array<std::vector<PetscInt>, 3> counts;  // per axis, cells owned by each rank's slab
-};
-
-// The PCMG levels from the fine DMDA down: like the structured V-cycle, every axis is coarsened
-// together (floor(n / 2): the last aggregate of an odd count takes 3 cells, if odd_aggregation)
-// while the grid has more than coarse_cells cells, each axis keeps >= 2 cells and each rank
-// keeps >= 1 coarse cell per axis (coarse cell c belongs to the rank owning fine cell 2c, so
-// the prolongation is rank-local but for the aggregates that straddle a rank boundary). An
-// axis that cannot halve ends the coarsening: halving the others alone would stretch the cells
-// (point smoothing fails there) and make the one scale of the coarse operators wrong.
-std::vector<MultigridLevelLayout> multigridHierarchy(const Grid& grid, DM fine, int max_levels,
-                                                     int coarse_cells, bool odd_aggregation) {
-  const int dim = grid.dimension();
-  PetscInt procs[3] = {1, 1, 1};
-  GF_PETSC(DMDAGetInfo(fine, nullptr, nullptr, nullptr, nullptr, &procs[0], &procs[1], &procs[2],
-                       nullptr, nullptr, nullptr, nullptr, nullptr, nullptr));
-  const PetscInt* ranges[3] = {nullptr, nullptr, nullptr};
-  GF_PETSC(DMDAGetOwnershipRanges(fine, &ranges[0], &ranges[1], &ranges[2]));
-  std::vector<MultigridLevelLayout> levels(1);
-  for (int a = 0; a < dim; ++a) {
-    const auto slot = static_cast<std::size_t>(a);
-    levels[0].n[slot] = grid.cells(a);
-    levels[0].counts[slot].assign(ranges[a], ranges[a] + procs[a]);
-  }
-  for (;;) {
-    const MultigridLevelLayout& current = levels.back();
-    PetscInt total = 1;
-    for (int a = 0; a < dim; ++a) total *= current.n[static_cast<std::size_t>(a)];
-    if (total <= std::max(1, coarse_cells)) break;
-    if (max_levels > 0 && static_cast<int>(levels.size()) >= max_levels) break;
-    MultigridLevelLayout coarse;
-    bool can = true;
-    for (int a = 0; a < dim && can; ++a) {
-      const auto slot = static_cast<std::size_t>(a);
-      const PetscInt n = current.n[slot];
-      can = n >= 4 && (odd_aggregation || n % 2 == 0);
-      coarse.n[slot] = n / 2;
-      PetscInt start = 0;
-      for (const PetscInt count : current.counts[slot]) {
-        // Coarse cells c < n / 2 with 2c in [start, start + count).
-        const PetscInt first = (start + 1) / 2;
-        const PetscInt end = std::min((start + count + 1) / 2, coarse.n[slot]);
-        coarse.counts[slot].push_back(end - first);
-        can = can && end - first >= 1;
-        start += count;
-      }
-    }
-    if (!can) break;
-    levels.push_back(std::move(coarse));
-  }
-  return levels;
-}
-
-DM createCoarseDmda(const Grid& grid, const MultigridLevelLayout& layout) {
-  auto boundary = [&](int a) { return grid.periodic(a) ? DM_BOUNDARY_PERIODIC : DM_BOUNDARY_NONE; };
-  auto procs = [&](int a) {
-    return static_cast<PetscInt>(layout.counts[static_cast<std::size_t>(a)].size());
-  };
-  DM dm = nullptr;
-  if (grid.dimension() == 2) {
-    GF_PETSC(DMDACreate2d(grid.comm(), boundary(0), boundary(1), DMDA_STENCIL_STAR, layout.n[0],
-                          layout.n[1], procs(0), procs(1), 1, 1, layout.counts[0].data(),
-                          layout.counts[1].data(), &dm));
-  } else {
-    GF_PETSC(DMDACreate3d(grid.comm(), boundary(0), boundary(1), boundary(2), DMDA_STENCIL_STAR,
-                          layout.n[0], layout.n[1], layout.n[2], procs(0), procs(1), procs(2), 1, 1,
-                          layout.counts[0].data(), layout.counts[1].data(), layout.counts[2].data(),
-                          &dm));
-  }
-  GF_PETSC(DMSetUp(dm));
-  return dm;
-}
-
-// Prolongation from a cell-centred coarse DMDA (floor(M / 2) cells on a coarsened axis, M on one
-// that is not) to the fine one, as a tensor product of 1-D weights: piecewise constant (fine cell
-// i takes coarse cell min(i / 2, M_c − 1), so the last aggregate of an odd count has 3 cells) or
-// linear between coarse centres (3/4 from i / 2, 1/4 from its neighbour on i's side; at a
-// non-periodic boundary the missing neighbour is replaced by i / 2 itself, a zero-gradient
-// extrapolation; only where the axis halves exactly, piecewise constant otherwise).
-Mat createCellInterpolation(DM coarse, DM fine, int dim, MultigridInterpolation kind) {
-  std::array<PetscInt, 3> mc{1, 1, 1}, mf{1, 1, 1};
-  DMBoundaryType bc[3] = {DM_BOUNDARY_NONE, DM_BOUNDARY_NONE, DM_BOUNDARY_NONE};
-  GF_PETSC(DMDAGetInfo(coarse, nullptr, &mc[0], &mc[1], &mc[2], nullptr, nullptr, nullptr, nullptr,
-                       nullptr, nullptr, nullptr, nullptr, nullptr));
-  GF_PETSC(DMDAGetInfo(fine, nullptr, &mf[0], &mf[1], &mf[2], nullptr, nullptr, nullptr, nullptr,
-                       nullptr, &bc[0], &bc[1], &bc[2], nullptr));
-  std::array<bool, 3> coarsened{false, false, false}, exact{true, true, true};
-  for (int a = 0; a < dim; ++a) {
-    const auto slot = static_cast<std::size_t>(a);
-    coarsened[slot] = mc[a] != mf[a];
-    exact[slot] = !coarsened[slot] || mf[a] == 2 * mc[a];
-    if (coarsened[slot] && mc[a] != mf[a] / 2)
-      throw std::logic_error("a multigrid level must halve an axis (floor) or keep it");
-  }
-  PetscInt xs[3] = {0, 0, 0}, xm[3] = {1, 1, 1};
-  GF_PETSC(DMDAGetCorners(fine, &xs[0], &xs[1], &xs[2], &xm[0], &xm[1], &xm[2]));
-  PetscInt fine_local = 0, coarse_local = 0;
-  {
-    Vec v = nullptr;
-    GF_PETSC(DMGetGlobalVector(fine, &v));
-    GF_PETSC(VecGetLocalSize(v, &fine_local));
-    GF_PETSC(DMRestoreGlobalVector(fine, &v));
-    GF_PETSC(DMGetGlobalVector(coarse, &v));
-    GF_PETSC(VecGetLocalSize(v, &coarse_local));
-    GF_PETSC(DMRestoreGlobalVector(coarse, &v));
-  }
-  const PetscInt per_row = kind == MultigridInterpolation::Linear ? (1 << dim) : 1;
-  // Natural (i + M j + M N k) indices of rows and columns, mapped to PETSc's ordering at once.
-  std::vector<PetscInt> rows, columns;
-  std::vector<PetscScalar> weights;
-  rows.reserve(static_cast<std::size_t>(fine_local));
-  columns.reserve(static_cast<std::size_t>(fine_local * per_row));
-  weights.reserve(columns.capacity());
-  for (PetscInt k = xs[2]; k < xs[2] + xm[2]; ++k)
-    for (PetscInt j = xs[1]; j < xs[1] + xm[1]; ++j)
-      for (PetscInt i = xs[0]; i < xs[0] + xm[0]; ++i) {
-        const PetscInt fine_index[3] = {i, j, k};
-        rows.push_back(i + mf[0] * (j + mf[1] * k));
-        std::array<std::array<PetscInt, 2>, 3> index{};
-        std::array<std::array<double, 2>, 3> weight{};
-        for (int a = 0; a < 3; ++a) {
-          const auto slot = static_cast<std::size_t>(a);
-          PetscInt parent = 0;
-          if (a < dim)
-            parent = coarsened[slot] ? std::min(fine_index[a] / 2, mc[a] - 1) : fine_index[a];
-          index[a] = {parent, parent};
-          weight[a] = {1.0, 0.0};
-          if (a >= dim || kind != MultigridInterpolation::Linear || !coarsened[slot] ||
-              !exact[slot])
-            continue;
-          PetscInt other = fine_index[a] % 2 == 0 ? parent - 1 : parent + 1;
-          if (bc[a] == DM_BOUNDARY_PERIODIC)
-            other = (other + mc[a]) % mc[a];
-          else if (other < 0 || other >= mc[a])
-            other = parent;
-          index[a] = {parent, other};
-          weight[a] = {0.75, 0.25};
-        }
-        for (int c = 0; c < per_row; ++c) {
-          const int bi = c & 1, bj = (c >> 1) & 1, bk = (c >> 2) & 1;
-          columns.push_back(index[0][static_cast<std::size_t>(bi)] +
-                            mc[0] * (index[1][static_cast<std::size_t>(bj)] +
-                                     mc[1] * index[2][static_cast<std::size_t>(bk)]));
-          weights.push_back(weight[0][static_cast<std::size_t>(bi)] *
-                            (dim > 1 ? weight[1][static_cast<std::size_t>(bj)] : 1.0) *
-                            (dim > 2 ? weight[2][static_cast<std::size_t>(bk)] : 1.0));
-        }
-      }
-  AO fine_ao = nullptr, coarse_ao = nullptr;
-  GF_PETSC(DMDAGetAO(fine, &fine_ao));
-  GF_PETSC(DMDAGetAO(coarse, &coarse_ao));
-  GF_PETSC(AOApplicationToPetsc(fine_ao, static_cast<PetscInt>(rows.size()), rows.data()));
-  GF_PETSC(AOApplicationToPetsc(coarse_ao, static_cast<PetscInt>(columns.size()), columns.data()));
-  Mat p = nullptr;
-  GF_PETSC(MatCreateAIJ(PetscObjectComm(reinterpret_cast<PetscObject>(fine)), fine_local,
-                        coarse_local, PETSC_DETERMINE, PETSC_DETERMINE, per_row, nullptr, per_row,
-                        nullptr, &p));
-  for (std::size_t r = 0; r < rows.size(); ++r)
-    GF_PETSC(MatSetValues(p, 1, &rows[r], per_row, &columns[r * static_cast<std::size_t>(per_row)],
-                          &weights[r * static_cast<std::size_t>(per_row)], ADD_VALUES));
-  GF_PETSC(MatAssemblyBegin(p, MAT_FINAL_ASSEMBLY));
-  GF_PETSC(MatAssemblyEnd(p, MAT_FINAL_ASSEMBLY));
-  return p;
-}
-
-// MATSHELL product of the distributed multigrid's fine operator: y = A x.
-PetscErrorCode multiplyDistributed(Mat a, Vec x, Vec y) {
-  void* context = nullptr;
-  PetscCall(MatShellGetContext(a, &context));
-  auto* mg = static_cast<DistributedMultigrid*>(context);
-  const PetscScalar* in = nullptr;
-  PetscScalar* out = nullptr;
-  PetscCall(VecGetArrayRead(x, &in));
-  PetscCall(VecGetArray(y, &out));
-  mg->multiply(in, out);
-  PetscCall(VecRestoreArray(y, &out));
-  PetscCall(VecRestoreArrayRead(x, &in));
-  return 0;
-}
-}  // namespace
 
 PressurePoisson::PressurePoisson(const Grid& grid, std::array<BoundaryKind, 6> sides,
                                  std::string options_prefix, PressureSolverSettings settings)
@@ -290,14 +67,11 @@ PressurePoisson::PressurePoisson(const Grid& grid, std::array<BoundaryKind, 6> s
   GF_PETSC(KSPSetTolerances(ksp_, settings_.rtol, settings_.atol, PETSC_DEFAULT,
                             settings_.max_iterations));
   GF_PETSC(KSPSetInitialGuessNonzero(ksp_, PETSC_TRUE));
+  registerMultigridPC();
+  readOptions();
   configurePreconditioner();
-  PetscInt interval = settings_.rebuild_interval;
-  PetscBool set = PETSC_FALSE;
-  GF_PETSC(PetscOptionsGetInt(nullptr, prefix_.c_str(), "-pc_rebuild_interval", &interval, &set));
-  settings_.rebuild_interval = std::max<int>(1, static_cast<int>(interval));
-  PetscReal overcorrection = settings_.multigrid_overcorrection;
-  GF_PETSC(PetscOptionsGetReal(nullptr, prefix_.c_str(), "-pc_mg_overcorrection", &overcorrection,
-                               nullptr));
+  settings_.rebuild_interval = std::max<int>(1, static_cast<int>(options_.rebuild_interval));
+  const PetscReal overcorrection = options_.overcorrection;
   overcorrection_ = overcorrection > 0.0 ? static_cast<double>(overcorrection) : 1.0;
   GF_PETSC(KSPSetFromOptions(ksp_));
   // The options may have replaced the multigrid default by another preconditioner.
@@ -305,9 +79,13 @@ PressurePoisson::PressurePoisson(const Grid& grid, std::array<BoundaryKind, 6> s
   PetscBool is_mg = PETSC_FALSE;
   GF_PETSC(KSPGetPC(ksp_, &pc));
   GF_PETSC(PetscObjectTypeCompare(reinterpret_cast<PetscObject>(pc), PCMG, &is_mg));
-  PetscBool is_shell = PETSC_FALSE;
-  GF_PETSC(PetscObjectTypeCompare(reinterpret_cast<PetscObject>(pc), PCSHELL, &is_shell));
-  if (!is_shell) {
+  if (isMultigridPC(pc) && !structured_ && !distributed_)
+    throw std::invalid_argument("-" + prefix_ + "pc_type " + kMultigridPCType +
+                                ": the structured V-cycle cannot serve this pressure solve (" +
+                                "lexicographic smoothing on several ranks, a periodic axis of " +
+                                "odd count, a coarsest grid too big, or -" + prefix_ +
+                                "pc_smg false); leave -" + prefix_ + "pc_type unset");
+  if (!isMultigridPC(pc)) {
     structured_.reset();
     distributed_.reset();
     if (operator_) {  // another preconditioner needs the assembled matrix
@@ -319,6 +97,54 @@ PressurePoisson::PressurePoisson(const Grid& grid, std::array<BoundaryKind, 6> s
       (settings_.preconditioner == PressurePreconditioner::GeometricMultigrid && is_mg) ||
       structured_ != nullptr || distributed_ != nullptr;
   if (!manages_multigrid_) levels_ = 0;
+}
+
+namespace {
+
+PetscErrorCode readPressureOptions(MPI_Comm comm, const char* prefix, PressureOptionValues& v) {
+  PetscOptionsBegin(comm, prefix, "granflow pressure solve (linear/pressure_poisson.hpp)", nullptr);
+  PetscCall(PetscOptionsInt("-pc_rebuild_interval",
+                            "Reuse the preconditioner for up to N solves (1: rebuild every one)",
+                            nullptr, v.rebuild_interval, &v.rebuild_interval, nullptr));
+  PetscCall(PetscOptionsReal("-pc_mg_overcorrection",
+                             "Coarse operators P^T A P / this (multigrid V-cycles and PCMG)",
+                             nullptr, v.overcorrection, &v.overcorrection, nullptr));
+  PetscCall(PetscOptionsBool("-pc_smg",
+                             "The structured V-cycle (PC granflow_mg) by default; false: PCMG",
+                             nullptr, v.structured, &v.structured, nullptr));
+  PetscCall(PetscOptionsBool("-pc_smg_odd_aggregation",
+                             "V-cycle: odd cell counts coarsen too (last aggregate of 3 cells)",
+                             nullptr, v.odd_aggregation, &v.odd_aggregation, nullptr));
+  PetscCall(
+      PetscOptionsBool("-pc_smg_scale_odd",
+                       "V-cycle: an odd axis's coarse scale is overcorrection x (n / n_coarse) / 2",
+                       nullptr, v.scale_odd, &v.scale_odd, nullptr));
+  PetscCall(declareMultigridOptions(PetscOptionsObject, v.multigrid));
+  PetscCall(PetscOptionsBool("-pc_smg_semi_coarsening",
+                             "V-cycle: coarsen the axes that can be (false: all axes or none)",
+                             nullptr, v.semi_coarsening, &v.semi_coarsening, nullptr));
+  PetscCall(PetscOptionsBool("-pc_smg_red_black",
+                             "V-cycle: red-black Gauss-Seidel (false: lexicographic)", nullptr,
+                             v.red_black, &v.red_black, nullptr));
+  PetscOptionsEnd();
+  return 0;
+}
+
+}  // namespace
+
+void PressurePoisson::readOptions() {
+  PressureOptionValues& v = options_;
+  v.rebuild_interval = settings_.rebuild_interval;
+  v.overcorrection = settings_.multigrid_overcorrection;
+  v.structured = PETSC_TRUE;
+  v.odd_aggregation = settings_.multigrid_odd_aggregation ? PETSC_TRUE : PETSC_FALSE;
+  v.scale_odd = PETSC_TRUE;
+  v.multigrid.smooths = settings_.multigrid_smoothing_steps;
+  v.multigrid.coarse_cells = settings_.multigrid_coarse_cells;
+  v.multigrid.gather_cells = settings_.multigrid_gather_cells;
+  v.semi_coarsening = settings_.multigrid_semi_coarsening ? PETSC_TRUE : PETSC_FALSE;
+  v.red_black = settings_.multigrid_red_black ? PETSC_TRUE : PETSC_FALSE;
+  GF_PETSC(readPressureOptions(grid_->comm(), prefix_.c_str(), v));
 }
 
 PressurePoisson::~PressurePoisson() {
@@ -333,496 +159,6 @@ PressurePoisson::~PressurePoisson() {
   if (operator_) MatDestroy(&operator_);
   if (matrix_) MatDestroy(&matrix_);
   if (da_) DMDestroy(&da_);
-}
-
-void PressurePoisson::setGamgDefaults() {
-  setOptionDefault(prefix_, "-pc_gamg_reuse_interpolation", "true");
-  // The Chebyshev smoothers' upper eigenvalue bound is a few Krylov steps' estimate times a
-  // safety factor (1.1 by default). Where the coefficients jump by 1e3 (water or mixture next to
-  // air) the estimate can fall short, and a smoother that amplifies the top of the spectrum makes
-  // the preconditioner indefinite for CG (DIVERGED_INDEFINITE_PC, seen on the saturated dam break
-  // on 2 ranks). 1.3 costs a little smoothing and holds there.
-  setOptionDefault(prefix_, "-mg_levels_ksp_chebyshev_esteig", "0,0.1,0,1.3");
-}
-
-void PressurePoisson::configurePreconditioner() {
-  PC pc = nullptr;
-  GF_PETSC(KSPGetPC(ksp_, &pc));
-  const int dim = grid_->dimension();
-  PetscBool use_structured = PETSC_TRUE;  // -<prefix>pc_smg false: the PCMG version instead
-  GF_PETSC(PetscOptionsGetBool(nullptr, prefix_.c_str(), "-pc_smg", &use_structured, nullptr));
-  if (!use_structured && settings_.preconditioner == PressurePreconditioner::StructuredMultigrid)
-    settings_.preconditioner = PressurePreconditioner::GeometricMultigrid;
-  if (settings_.preconditioner == PressurePreconditioner::StructuredMultigrid) {
-    PetscInt smooths = settings_.multigrid_smoothing_steps;
-    PetscInt coarse_cells = settings_.multigrid_coarse_cells;
-    PetscBool semi = settings_.multigrid_semi_coarsening ? PETSC_TRUE : PETSC_FALSE;
-    PetscBool red_black = settings_.multigrid_red_black ? PETSC_TRUE : PETSC_FALSE;
-    PetscBool odd = settings_.multigrid_odd_aggregation ? PETSC_TRUE : PETSC_FALSE;
-    PetscBool scale_odd = PETSC_TRUE;
-    GF_PETSC(
-        PetscOptionsGetBool(nullptr, prefix_.c_str(), "-pc_smg_odd_aggregation", &odd, nullptr));
-    GF_PETSC(
-        PetscOptionsGetBool(nullptr, prefix_.c_str(), "-pc_smg_scale_odd", &scale_odd, nullptr));
-    const char* p = prefix_.c_str();
-    GF_PETSC(PetscOptionsGetInt(nullptr, p, "-pc_smg_smooths", &smooths, nullptr));
-    GF_PETSC(PetscOptionsGetInt(nullptr, p, "-pc_smg_coarse_cells", &coarse_cells, nullptr));
-    PetscInt gather_cells = settings_.multigrid_gather_cells;
-    GF_PETSC(PetscOptionsGetInt(nullptr, p, "-pc_smg_gather_cells", &gather_cells, nullptr));
-    GF_PETSC(PetscOptionsGetBool(nullptr, p, "-pc_smg_semi_coarsening", &semi, nullptr));
-    GF_PETSC(PetscOptionsGetBool(nullptr, p, "-pc_smg_red_black", &red_black, nullptr));
-    PetscBool is_seqaij = PETSC_FALSE;
-    GF_PETSC(PetscObjectTypeCompare(reinterpret_cast<PetscObject>(matrix_), MATSEQAIJ, &is_seqaij));
-    PetscInt procs[3] = {1, 1, 1};
-    GF_PETSC(DMDAGetInfo(da_, nullptr, nullptr, nullptr, nullptr, &procs[0], &procs[1], &procs[2],
-                         nullptr, nullptr, nullptr, nullptr, nullptr, nullptr));
-    const PetscInt* ranges[3] = {nullptr, nullptr, nullptr};
-    GF_PETSC(DMDAGetOwnershipRanges(da_, &ranges[0], &ranges[1], &ranges[2]));
-    if (grid_->ranks() == 1 && is_seqaij) {
-      std::array<bool, 3> periodic{false, false, false};
-      for (int a = 0; a < dim; ++a) periodic[static_cast<std::size_t>(a)] = grid_->periodic(a);
-      auto mg = std::make_unique<StructuredMultigrid>(
-          std::array<int, 3>{grid_->cells(0), grid_->cells(1), dim == 3 ? grid_->cells(2) : 1}, dim,
-          periodic, settings_.multigrid_levels, static_cast<int>(coarse_cells), semi, odd);
-      // A coarsest grid too large for a banded factorisation goes to PCMG (LU, nested dissection).
-      if (mg->coarseSolveCost() <= 50'000'000) {
-        mg->smooths = std::max<int>(1, static_cast<int>(smooths));
-        mg->red_black = red_black;
-        mg->scale_odd = scale_odd;
-        levels_ = static_cast<int>(mg->levels.size());
-        structured_ = std::move(mg);
-        GF_PETSC(PCSetType(pc, PCSHELL));
-        GF_PETSC(PCShellSetContext(pc, structured_.get()));
-        GF_PETSC(PCShellSetApply(pc, applyMultigridShell<StructuredMultigrid>));
-        GF_PETSC(PCShellSetName(pc, "granflow structured multigrid V-cycle"));
-        return;
-      }
-    } else if (grid_->ranks() > 1 && red_black) {
-      // Several ranks: the same V-cycle on each rank's block (distributed_multigrid.hpp).
-      std::array<std::vector<PetscInt>, 3> slabs;
-      for (int a = 0; a < dim; ++a)
-        slabs[static_cast<std::size_t>(a)].assign(ranges[a], ranges[a] + procs[a]);
-      std::array<bool, 3> periodic{false, false, false};
-      for (int a = 0; a < dim; ++a) periodic[static_cast<std::size_t>(a)] = grid_->periodic(a);
-      auto mg = std::make_unique<DistributedMultigrid>(
-          grid_->comm(), dim,
-          std::array<int, 3>{grid_->cells(0), grid_->cells(1), dim == 3 ? grid_->cells(2) : 1},
-          slabs, periodic, settings_.multigrid_levels, static_cast<int>(gather_cells),
-          static_cast<int>(coarse_cells), static_cast<int>(smooths));
-      if (mg->properColouring() && mg->coarseSolveCost() <= 50'000'000) {
-        levels_ = mg->levelCount();
-        distributed_ = std::move(mg);
-        GF_PETSC(PCSetType(pc, PCSHELL));
-        GF_PETSC(PCShellSetContext(pc, distributed_.get()));
-        GF_PETSC(PCShellSetApply(pc, applyMultigridShell<DistributedMultigrid>));
-        GF_PETSC(PCShellSetName(pc, "granflow distributed structured multigrid V-cycle"));
-        // The operator too is the multigrid's fine level, matrix-free.
-        Vec v = nullptr;
-        PetscInt local = 0, global = 0;
-        GF_PETSC(DMGetGlobalVector(da_, &v));
-        GF_PETSC(VecGetLocalSize(v, &local));
-        GF_PETSC(VecGetSize(v, &global));
-        GF_PETSC(DMRestoreGlobalVector(da_, &v));
-        GF_PETSC(MatCreateShell(grid_->comm(), local, local, global, global, distributed_.get(),
-                                &operator_));
-        GF_PETSC(MatShellSetOperation(operator_, MATOP_MULT,
-                                      reinterpret_cast<void (*)(void)>(multiplyDistributed)));
-        GF_PETSC(MatSetOption(operator_, MAT_SYMMETRIC, PETSC_TRUE));
-        if (null_space_) GF_PETSC(MatSetNullSpace(operator_, null_space_));
-        GF_PETSC(KSPSetOperators(ksp_, operator_, operator_));
-        return;
-      }
-    }
-    // Otherwise (lexicographic smoothing asked for on several ranks, an odd periodic axis, a
-    // coarsest grid too big for a banded factorisation): PCMG.
-    settings_.preconditioner = PressurePreconditioner::GeometricMultigrid;
-  }
-  switch (settings_.preconditioner) {
-    case PressurePreconditioner::StructuredMultigrid:
-    case PressurePreconditioner::GeometricMultigrid: {
-      const std::vector<MultigridLevelLayout> hierarchy =
-          multigridHierarchy(*grid_, da_, settings_.multigrid_levels,
-                             settings_.multigrid_coarse_cells, settings_.multigrid_odd_aggregation);
-      levels_ = static_cast<int>(hierarchy.size());
-      if (levels_ == 1 && grid_->ranks() > 1) {
-        // No level can be coarsened (an axis under 4 cells, or a rank's slab under 2): PCMG
-        // would be a single level, i.e. a redundant LU of the whole matrix rebuilt at every
-        // step. Smoothed aggregation needs no coarsenable grid.
-        settings_.preconditioner = PressurePreconditioner::GAMG;
-        levels_ = 0;
-        GF_PETSC(PCSetType(pc, PCGAMG));
-        setGamgDefaults();
-        return;
-      }
-      GF_PETSC(PCSetType(pc, PCMG));
-      GF_PETSC(PCMGSetLevels(pc, levels_, nullptr));
-      GF_PETSC(PCMGSetType(pc, PC_MG_MULTIPLICATIVE));
-      GF_PETSC(PCMGSetCycleType(pc, PC_MG_CYCLE_V));
-      // Coarse operators are ours (updateCoarseOperators): P^T A P / overcorrection.
-      GF_PETSC(PCMGSetGalerkin(pc, PC_MG_GALERKIN_NONE));
-      {
-        DM fine = da_;
-        GF_PETSC(PetscObjectReference(reinterpret_cast<PetscObject>(fine)));
-        interpolations_.assign(static_cast<std::size_t>(levels_), nullptr);
-        for (int level = levels_ - 1; level > 0; --level) {
-          // hierarchy[0] is the fine grid, PCMG's level levels_ − 1.
-          DM coarse_dm =
-              createCoarseDmda(*grid_, hierarchy[static_cast<std::size_t>(levels_ - level)]);
-          Mat& interpolation = interpolations_[static_cast<std::size_t>(level)];
-          interpolation =
-              createCellInterpolation(coarse_dm, fine, dim, settings_.multigrid_interpolation);
-          GF_PETSC(PCMGSetInterpolation(pc, level, interpolation));  // restriction: P^T
-          GF_PETSC(DMDestroy(&fine));
-          fine = coarse_dm;
-        }
-        GF_PETSC(DMDestroy(&fine));
-      }
-      for (int level = 1; level < levels_; ++level) {
-        // One Gauss-Seidel sweep forward before the coarse correction and one backward after it
-        // (each the adjoint of the other, so the V-cycle is symmetric), or symmetric SOR both.
-        KSP down = nullptr, up = nullptr;
-        PC down_pc = nullptr, up_pc = nullptr;
-        // (PCMGGetSmootherDown would split the level's single smoother into two.)
-        if (settings_.multigrid_split_sweeps)
-          GF_PETSC(PCMGGetSmootherDown(pc, level, &down));
-        else
-          GF_PETSC(PCMGGetSmoother(pc, level, &down));
-        GF_PETSC(KSPSetType(down, KSPRICHARDSON));
-        GF_PETSC(KSPGetPC(down, &down_pc));
-        GF_PETSC(PCSetType(down_pc, PCSOR));
-        if (settings_.multigrid_split_sweeps) {
-          GF_PETSC(PCSORSetSymmetric(down_pc, SOR_LOCAL_FORWARD_SWEEP));
-          GF_PETSC(PCMGGetSmootherUp(pc, level, &up));
-          GF_PETSC(KSPSetType(up, KSPRICHARDSON));
-          GF_PETSC(KSPGetPC(up, &up_pc));
-          GF_PETSC(PCSetType(up_pc, PCSOR));
-          GF_PETSC(PCSORSetSymmetric(up_pc, SOR_LOCAL_BACKWARD_SWEEP));
-        }
-      }
-      GF_PETSC(PCMGSetNumberSmooth(pc, 1));
-      KSP coarse = nullptr;
-      PC coarse_pc = nullptr;
-      GF_PETSC(PCMGGetCoarseSolve(pc, &coarse));
-      GF_PETSC(KSPSetType(coarse, KSPPREONLY));
-      GF_PETSC(KSPGetPC(coarse, &coarse_pc));
-      if (grid_->ranks() > 1) {
-        GF_PETSC(PCSetType(coarse_pc, PCREDUNDANT));
-        KSP inner = nullptr;
-        GF_PETSC(PCRedundantGetKSP(coarse_pc, &inner));
-        GF_PETSC(KSPGetPC(inner, &coarse_pc));
-      }
-      GF_PETSC(PCSetType(coarse_pc, PCLU));
-      // The Galerkin coarse operator of a pure-Neumann problem is singular too.
-      if (null_space_) GF_PETSC(PCFactorSetShiftType(coarse_pc, MAT_SHIFT_NONZERO));
-      break;
-    }
-    case PressurePreconditioner::BoomerAMG:
-      GF_PETSC(PCSetType(pc, PCHYPRE));
-      GF_PETSC(PCHYPRESetType(pc, "boomeramg"));
-      setOptionDefault(prefix_, "-pc_hypre_boomeramg_coarsen_type", "HMIS");
-      setOptionDefault(prefix_, "-pc_hypre_boomeramg_interp_type", "ext+i");
-      setOptionDefault(prefix_, "-pc_hypre_boomeramg_P_max", "4");
-      setOptionDefault(prefix_, "-pc_hypre_boomeramg_strong_threshold", dim == 2 ? "0.25" : "0.5");
-      break;
-    case PressurePreconditioner::GAMG:
-      GF_PETSC(PCSetType(pc, PCGAMG));
-      setGamgDefaults();
-      break;
-    case PressurePreconditioner::FromOptions:
-      // Lets -<prefix>pc_type mg build its levels from the DMDA (Q0 interpolation).
-      GF_PETSC(KSPSetDM(ksp_, da_));
-      GF_PETSC(KSPSetDMActive(ksp_, PETSC_FALSE));
-      break;
-  }
-}
-
-void PressurePoisson::updateCoarseOperators() {
-  if (structured_) {
-    structured_->setup(overcorrection_);
-    return;
-  }
-  if (distributed_) {
-    distributed_->setup(overcorrection_);
-    return;
-  }
-  if (levels_ < 2) return;
-  PC pc = nullptr;
-  GF_PETSC(KSPGetPC(ksp_, &pc));
-  const bool first = coarse_operators_.empty();
-  if (first) coarse_operators_.assign(static_cast<std::size_t>(levels_ - 1), nullptr);
-  const double scale = 1.0 / overcorrection_;
-  for (int level = levels_ - 1; level > 0; --level) {
-    Mat fine = level == levels_ - 1 ? matrix_ : coarse_operators_[static_cast<std::size_t>(level)];
-    Mat& coarse = coarse_operators_[static_cast<std::size_t>(level - 1)];
-    GF_PETSC(MatPtAP(fine, interpolations_[static_cast<std::size_t>(level)],
-                     first ? MAT_INITIAL_MATRIX : MAT_REUSE_MATRIX, PETSC_DEFAULT, &coarse));
-    if (scale != 1.0) GF_PETSC(MatScale(coarse, scale));
-  }
-  if (first) {
-    for (int level = 0; level < levels_; ++level) {
-      KSP smoother = nullptr;
-      GF_PETSC(PCMGGetSmoother(pc, level, &smoother));
-      Mat op = level == levels_ - 1 ? matrix_ : coarse_operators_[static_cast<std::size_t>(level)];
-      GF_PETSC(KSPSetOperators(smoother, op, op));
-      if (level > 0 && settings_.multigrid_split_sweeps) {
-        GF_PETSC(PCMGGetSmootherUp(pc, level, &smoother));
-        GF_PETSC(KSPSetOperators(smoother, op, op));
-      }
-    }
-  }
-}
-
-void PressurePoisson::assemble(const std::array<const Field*, 3>& beta,
-                               const AtmosphericPressure& p_atmosphere) {
-  const auto start = std::chrono::steady_clock::now();
-  const Grid& grid = *grid_;
-  const int dim = grid.dimension();
-  std::vector<std::unique_ptr<GatheredFace>> faces;
-  for (int a = 0; a < dim; ++a) {
-    if (!beta[a] || beta[a]->location() != Location::faceNormalTo(a))
-      throw std::invalid_argument("PressurePoisson::assemble: beta[" + std::to_string(a) +
-                                  "] must be a field on the faces normal to axis " +
-                                  std::to_string(a));
-    faces.push_back(std::make_unique<GatheredFace>(*beta[a]));
-  }
-  std::array<double, 3> inv_h2{0, 0, 0};
-  std::array<int, 3> n{1, 1, 1};
-  std::array<bool, 3> periodic{false, false, false};
-  std::array<BoundaryKind, 3> low{}, high{};
-  for (int a = 0; a < dim; ++a) {
-    inv_h2[a] = 1.0 / (grid.spacing(a) * grid.spacing(a));
-    n[a] = grid.cells(a);
-    periodic[a] = grid.periodic(a);
-    low[a] = sides_[sideOf(a, false, dim)];
-    high[a] = sides_[sideOf(a, true, dim)];
-  }
-
-  // One rank: the values go straight into the AIJ arrays (the DMDA pattern holds every stencil
-  // entry, so the slots are found once); the structured multigrid's fine level is filled alike.
-  PetscBool is_seqaij = PETSC_FALSE;
-  GF_PETSC(PetscObjectTypeCompare(reinterpret_cast<PetscObject>(matrix_), MATSEQAIJ, &is_seqaij));
-  const bool direct = is_seqaij && grid.ranks() == 1;
-  const IndexBox& owned = grid.ownedCells();
-  const std::size_t slots = static_cast<std::size_t>(1 + 2 * dim);
-  if (direct && row_offsets_.empty()) {
-    PetscInt rows = 0;
-    const PetscInt *ia = nullptr, *ja = nullptr;
-    PetscBool done = PETSC_FALSE;
-    GF_PETSC(MatGetRowIJ(matrix_, 0, PETSC_FALSE, PETSC_FALSE, &rows, &ia, &ja, &done));
-    if (!done || static_cast<std::size_t>(rows) != owned.count())
-      throw std::logic_error("PressurePoisson::assemble: unexpected matrix layout");
-    row_offsets_.assign(owned.count() * slots, -1);
-    auto find = [&](PetscInt row, PetscInt column) {
-      for (PetscInt q = ia[row]; q < ia[row + 1]; ++q)
-        if (ja[q] == column) return q;
-      throw std::logic_error("PressurePoisson::assemble: stencil entry missing from the matrix");
-    };
-    forEach(owned, [&](int i, int j, int k) {
-      const std::array<int, 3> cell{i, j, k};
-      const PetscInt row = i + n[0] * (j + n[1] * k);
-      PetscInt* slot = &row_offsets_[static_cast<std::size_t>(row) * slots];
-      slot[0] = find(row, row);
-      for (int a = 0; a < dim; ++a)
-        for (int up = 0; up < 2; ++up) {
-          std::array<int, 3> nb = cell;
-          nb[static_cast<std::size_t>(a)] += up ? 1 : -1;
-          int& m = nb[static_cast<std::size_t>(a)];
-          if (m < 0 || m >= n[static_cast<std::size_t>(a)]) {
-            if (!periodic[static_cast<std::size_t>(a)]) continue;
-            m = (m + n[static_cast<std::size_t>(a)]) % n[static_cast<std::size_t>(a)];
-          }
-          slot[1 + 2 * a + up] = find(row, nb[0] + n[0] * (nb[1] + n[1] * nb[2]));
-        }
-    });
-    value_count_ = ia[rows];
-    GF_PETSC(MatRestoreRowIJ(matrix_, 0, PETSC_FALSE, PETSC_FALSE, &rows, &ia, &ja, &done));
-  }
-  PetscScalar* values = nullptr;
-  if (direct) {
-    GF_PETSC(MatSeqAIJGetArray(matrix_, &values));
-    std::fill(values, values + value_count_, 0.0);
-  } else if (!operator_) {
-    GF_PETSC(MatZeroEntries(matrix_));
-  }
-  StructuredMultigrid::Level* fine = structured_ ? &structured_->levels[0] : nullptr;
-  if (fine) {
-    for (int a = 0; a < dim; ++a) {
-      std::fill(fine->w[static_cast<std::size_t>(a)].begin(),
-                fine->w[static_cast<std::size_t>(a)].end(), 0.0);
-      std::fill(fine->e[static_cast<std::size_t>(a)].begin(),
-                fine->e[static_cast<std::size_t>(a)].end(), 0.0);
-    }
-    std::fill(fine->iso.begin(), fine->iso.end(), 0.0);
-  }
-  PetscScalar* boundary_data = nullptr;
-  GF_PETSC(VecGetArray(boundary_rhs_, &boundary_data));
-  if (direct && fine) {
-    // One rank with the structured multigrid: flat sweeps. Per axis, the coupling across each
-    // cell's low face (wrapped when periodic, 0 on a wall or a blocked face) and the Dirichlet
-    // terms of open faces; then every row from them.
-    const std::size_t nx = static_cast<std::size_t>(n[0]), ny = static_cast<std::size_t>(n[1]),
-                      nz = static_cast<std::size_t>(n[2]);
-    const std::size_t cells = nx * ny * nz;
-    std::fill(boundary_data, boundary_data + cells, 0.0);
-    for (int a = 0; a < dim; ++a) {
-      const std::size_t axis = static_cast<std::size_t>(a);
-      const ConstFieldView& b = faces[axis]->view();
-      double* w = fine->w[axis].data();
-      double* e = fine->e[axis].data();
-      const std::size_t na = static_cast<std::size_t>(n[axis]);
-      const bool open_low = low[axis] == BoundaryKind::Open,
-                 open_high = high[axis] == BoundaryKind::Open;
-      for (std::size_t k = 0; k < nz; ++k)
-        for (std::size_t j = 0; j < ny; ++j) {
-          const double* row = &b(0, static_cast<int>(j), static_cast<int>(k));
-          const std::size_t base = nx * (j + ny * k);
-          const std::size_t index[3] = {0, j, k};
-          for (std::size_t i = 0; i < nx; ++i) {
-            const double coefficient = row[i] * inv_h2[axis];
-            w[base + i] = coefficient > 0.0 ? coefficient : 0.0;
-          }
-          if (periodic[axis]) continue;
-          // Boundary faces: the low one of the first cell, the high one of the last.
-          // The boundary face of cell (i, j, k) on side `up` of this axis (one rank: global
-          // indices are local ones).
-          auto wall = [&](std::size_t c, double coefficient, bool open, std::size_t i, bool up) {
-            if (!(coefficient > 0.0) || !open) return;
-            e[c] += 2.0 * coefficient;
-            const std::array<int, 3> cell{static_cast<int>(i), static_cast<int>(j),
-                                          static_cast<int>(k)};
-            boundary_data[c] +=
-                2.0 * coefficient * boundaryFaceAtmosphere(grid, p_atmosphere, a, up, cell);
-          };
-          if (a == 0) {
-            w[base] = 0.0;
-            wall(base, row[0] * inv_h2[0], open_low, 0, false);
-            wall(base + nx - 1, row[nx] * inv_h2[0], open_high, nx - 1, true);
-          } else if (index[axis] == 0 || index[axis] == na - 1) {
-            const int jj = static_cast<int>(j), kk = static_cast<int>(k);
-            const double* high_row = a == 1 ? &b(0, jj + 1, kk) : &b(0, jj, kk + 1);
-            for (std::size_t i = 0; i < nx; ++i) {
-              if (index[axis] == 0) {
-                wall(base + i, w[base + i], open_low, i, false);
-                w[base + i] = 0.0;
-              }
-              if (index[axis] == na - 1)
-                wall(base + i, high_row[i] * inv_h2[axis], open_high, i, true);
-            }
-          }
-        }
-    }
-    for (std::size_t c = 0; c < cells; ++c) fine->iso[c] = 0.0;
-    structured_->computeDiagonal(*fine);
-    for (std::size_t k = 0; k < nz; ++k)
-      for (std::size_t j = 0; j < ny; ++j)
-        for (std::size_t i = 0; i < nx; ++i) {
-          const std::size_t c = i + nx * (j + ny * k);
-          const std::size_t up[3] = {i + 1 < nx ? c + 1 : c + 1 - nx,
-                                     j + 1 < ny ? c + nx : c + nx - nx * ny,
-                                     k + 1 < nz ? c + nx * ny : c + nx * ny - cells};
-          const PetscInt* slot = &row_offsets_[c * slots];
-          if (!(fine->diag[c] > 0.0)) {  // an isolated cell: identity row
-            fine->iso[c] = 1.0;
-            fine->diag[c] = 1.0;
-            fine->inv_diag[c] = 1.0;
-          }
-          values[slot[0]] += fine->diag[c];
-          for (int a = 0; a < dim; ++a) {
-            const std::size_t axis = static_cast<std::size_t>(a);
-            if (slot[1 + 2 * a] >= 0) values[slot[1 + 2 * a]] -= fine->w[axis][c];
-            if (slot[2 + 2 * a] >= 0) values[slot[2 + 2 * a]] -= fine->w[axis][up[axis]];
-          }
-        }
-    fine = nullptr;  // done: the generic loop below is skipped
-  } else {
-    // The fine level of the structured (one rank) or distributed multigrid, if in use.
-    std::array<double*, 3> fine_w{nullptr, nullptr, nullptr}, fine_e{nullptr, nullptr, nullptr};
-    double* fine_iso = nullptr;
-    if (fine) {
-      for (int a = 0; a < dim; ++a) {
-        fine_w[static_cast<std::size_t>(a)] = fine->w[static_cast<std::size_t>(a)].data();
-        fine_e[static_cast<std::size_t>(a)] = fine->e[static_cast<std::size_t>(a)].data();
-      }
-      fine_iso = fine->iso.data();
-    } else if (distributed_) {
-      distributed_->clearFineCoefficients();
-      for (int a = 0; a < dim; ++a) {
-        fine_w[static_cast<std::size_t>(a)] = distributed_->fineCoupling(a);
-        fine_e[static_cast<std::size_t>(a)] = distributed_->fineDirichlet(a);
-      }
-      fine_iso = distributed_->fineIdentity();
-    }
-    const FieldView boundary_rhs(boundary_data, grid.ownedCells());
-    MatStencil row{};
-    std::array<MatStencil, 7> columns{};
-    std::array<PetscScalar, 7> entries{};
-    forEach(grid.ownedCells(), [&](int i, int j, int k) {
-      row.i = i;
-      row.j = j;
-      row.k = k;
-      int count = 1;
-      double diagonal = 0.0, rhs = 0.0;
-      const std::array<int, 3> cell{i, j, k};
-      const std::size_t local = static_cast<std::size_t>(
-          (i - owned.lo[0]) +
-          owned.size[0] * ((j - owned.lo[1]) + owned.size[1] * (k - owned.lo[2])));
-      const PetscInt* slot = direct ? &row_offsets_[local * slots] : nullptr;
-      for (int a = 0; a < dim; ++a) {
-        const ConstFieldView& b = faces[static_cast<std::size_t>(a)]->view();
-        for (bool up : {false, true}) {
-          std::array<int, 3> face = cell;
-          if (up) face[a] += 1;
-          const double coefficient = b(face[0], face[1], face[2]) * inv_h2[a];
-          if (coefficient <= 0.0) continue;  // blocked face: homogeneous Neumann
-          const bool on_boundary = !periodic[a] && (up ? cell[a] == n[a] - 1 : cell[a] == 0);
-          if (on_boundary) {
-            if ((up ? high[a] : low[a]) != BoundaryKind::Open) continue;  // wall: Neumann
-            diagonal += 2.0 * coefficient;  // Dirichlet p_atm at the face
-            rhs += 2.0 * coefficient * boundaryFaceAtmosphere(grid, p_atmosphere, a, up, cell);
-            if (fine_iso) fine_e[static_cast<std::size_t>(a)][local] += 2.0 * coefficient;
-            continue;
-          }
-          diagonal += coefficient;
-          if (fine_iso && !up) fine_w[static_cast<std::size_t>(a)][local] = coefficient;
-          if (direct) {
-            values[slot[1 + 2 * a + (up ? 1 : 0)]] -= coefficient;
-            continue;
-          }
-          std::array<int, 3> neighbour = cell;
-          neighbour[a] += up ? 1 : -1;
-          MatStencil& column = columns[static_cast<std::size_t>(count)];
-          column.i = neighbour[0];
-          column.j = neighbour[1];
-          column.k = neighbour[2];
-          entries[static_cast<std::size_t>(count)] = -coefficient;
-          ++count;
-        }
-      }
-      const double diagonal_entry = diagonal > 0.0 ? diagonal : 1.0;  // isolated cell: identity row
-      if (fine_iso && !(diagonal > 0.0)) fine_iso[local] = 1.0;
-      boundary_rhs(i, j, k) = rhs;
-      if (direct) {
-        values[slot[0]] += diagonal_entry;
-        return;
-      }
-      if (operator_) return;  // matrix-free: the multigrid's fine level is the operator
-      columns[0] = row;
-      entries[0] = diagonal_entry;
-      const PetscErrorCode code =
-          MatSetValuesStencil(matrix_, 1, &row, count, columns.data(), entries.data(), ADD_VALUES);
-      if (code != 0) throwPetscFailure(code, "MatSetValuesStencil", __FILE__, __LINE__);
-    });
-    if (fine) structured_->computeDiagonal(*fine);
-    if (distributed_) distributed_->updateFineLevel();
-  }
-  if (direct) GF_PETSC(MatSeqAIJRestoreArray(matrix_, &values));
-  GF_PETSC(VecRestoreArray(boundary_rhs_, &boundary_data));
-  if (!operator_) {
-    GF_PETSC(MatAssemblyBegin(matrix_, MAT_FINAL_ASSEMBLY));
-    GF_PETSC(MatAssemblyEnd(matrix_, MAT_FINAL_ASSEMBLY));
-  }
-  assembled_ = true;
-  last_assembly_s_ = secondsSince(start);
 }
 
 int PressurePoisson::solve(const Field& divergence_star, Field& p) {

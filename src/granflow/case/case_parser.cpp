@@ -25,6 +25,8 @@
 #include "granflow/case/mixture_parser.hpp"
 #include "granflow/case/porous_parser.hpp"
 #include "granflow/case/richards_parser.hpp"
+#include "granflow/case/section_parsers.hpp"
+#include "granflow/case/solver_registry.hpp"
 #include "granflow/physics/mixture_coupling.hpp"
 #include "granflow/physics/rheology.hpp"
 
@@ -43,16 +45,6 @@ constexpr Range kSlopeRange{-90.0, 90.0, true, true};  // degrees, (-90, 90)
 
 // ---------------------------------------------------------------------------------------------
 // Small shared checks
-
-template <typename T>
-void copyInto(std::array<T, 3>& target, const std::vector<T>& values) {
-  std::copy(values.begin(), values.end(), target.begin());
-}
-
-double optionalNumber(const Map& map, std::string_view key, double fallback, const Range& range) {
-  const auto value = map.find(key);
-  return value ? toNumber(*value, range) : fallback;
-}
 
 // A section that may be absent reads as an empty one, with errors pointing at the parent's line.
 Value section(const Map& top, std::string_view key) {
@@ -179,6 +171,11 @@ TimeConfig parseTime(const Value& v) {
 // The material models are the rheologies of physics/rheology.hpp (kRheologyModels): "newtonian"
 // takes `viscosity`; every other model requires each of its parameters, and makeRheologyModel
 // builds it and checks their ranges (its message names the parameter).
+constexpr std::string_view kNewtonianKeys[] = {"model", "density", "viscosity"};
+constexpr std::string_view kRegularisationKeys[] = {"strain_rate_floor", "viscosity_min",
+                                                    "viscosity_max"};
+constexpr std::string_view kSuctionKey = "suction_stress";
+
 MaterialConfig parseMaterial(const std::string& name, const Value& v) {
   const Map map(v);
   MaterialConfig material;
@@ -188,18 +185,17 @@ MaterialConfig parseMaterial(const std::string& name, const Value& v) {
   material.model_name = model->name;
   material.density = toNumber(map.require("density"), kPositive);
   if (model->kind == RheologyModelKind::Newtonian) {
-    constexpr std::string_view kNewtonianKeys[] = {"model", "density", "viscosity"};
     map.allowOnly(kNewtonianKeys);
     material.viscosity = optionalNumber(map, "viscosity", 0.0, kNonNegative);
     return material;
   }
-  std::vector<std::string_view> allowed{"model", "density", "strain_rate_floor", "viscosity_min",
-                                        "viscosity_max"};
+  std::vector<std::string_view> allowed{"model", "density"};
+  allowed.insert(allowed.end(), std::begin(kRegularisationKeys), std::end(kRegularisationKeys));
   for (const auto& parameter : model->parameters) allowed.push_back(parameter.name);
   // A saturated mixture may give its cohesion as a suction stress instead (eq 6.8).
   const bool saturated = model->kind == RheologyModelKind::SaturatedMixture ||
                          model->kind == RheologyModelKind::SaturatedMixtureMuOfI;
-  if (saturated) allowed.push_back("suction_stress");
+  if (saturated) allowed.push_back(kSuctionKey);
   map.allowOnly(allowed);
   std::optional<double> cohesion_from_suction;
   if (const auto suction = map.find("suction_stress")) {
@@ -562,118 +558,6 @@ OutputConfig parseOutput(const Value& v, double end_time) {
 // ---------------------------------------------------------------------------------------------
 // solver
 
-using VelocityReader = void (*)(const Map&, int dimension, PrescribedVelocityConfig&);
-struct VelocityType {
-  std::string_view name;
-  PrescribedVelocityConfig::Kind kind;
-  Names keys;
-  VelocityReader read;
-};
-
-void readUniformVelocity(const Map& map, int dimension, PrescribedVelocityConfig& velocity) {
-  copyInto(velocity.velocity,
-           toNumbers(map.require("velocity"), static_cast<std::size_t>(dimension)));
-}
-void readRotation(const Map& map, int dimension, PrescribedVelocityConfig& velocity) {
-  copyInto(velocity.centre, toNumbers(map.require("centre"), static_cast<std::size_t>(dimension)));
-  velocity.angular_velocity = toNumber(map.require("angular_velocity"));
-}
-void readSingleVortex(const Map& map, int, PrescribedVelocityConfig& velocity) {
-  velocity.period = toNumber(map.require("period"), kPositive);
-}
-
-constexpr std::string_view kUniformKeys[] = {"type", "velocity"};
-constexpr std::string_view kRotationKeys[] = {"type", "centre", "angular_velocity"};
-constexpr std::string_view kSingleVortexKeys[] = {"type", "period"};
-constexpr VelocityType kVelocityTypes[] = {
-    {"uniform", PrescribedVelocityConfig::Kind::Uniform, kUniformKeys, readUniformVelocity},
-    {"rotation", PrescribedVelocityConfig::Kind::Rotation, kRotationKeys, readRotation},
-    {"single_vortex", PrescribedVelocityConfig::Kind::SingleVortex, kSingleVortexKeys,
-     readSingleVortex},
-};
-
-PrescribedVelocityConfig parseVelocity(const Value& v, int dimension) {
-  const Map map(v);
-  const VelocityType& type = toEntry(map.require("type"), kVelocityTypes);
-  map.allowOnly(type.keys);
-  PrescribedVelocityConfig velocity;
-  velocity.kind = type.kind;
-  type.read(map, dimension, velocity);
-  return velocity;
-}
-
-using SolverReader = void (*)(const Map&, int dimension, SolverConfig&);
-struct SolverEntry {
-  std::string_view name;
-  SolverType type;
-  Names keys;
-  SolverReader read;
-};
-
-void readAdvectionSolver(const Map& map, int dimension, SolverConfig& solver) {
-  if (auto scheme = map.find("advection_scheme"))
-    solver.advection_scheme = toEntry(*scheme, kAdvectionSchemeNames).value;
-  solver.velocity = parseVelocity(map.require("velocity"), dimension);
-}
-
-constexpr Range kPressureToleranceRange{1e-15, 1e-6, false, false};  // [1e-15, 1e-6]
-
-void readTwoPhaseSolver(const Map& map, int, SolverConfig& solver) {
-  if (auto scheme = map.find("momentum_advection"))
-    solver.momentum_advection = toEntry(*scheme, kMomentumAdvectionNames).value;
-  if (auto wall = map.find("granular_wall_stress"))
-    solver.granular_wall_stress = toEntry(*wall, kGranularWallStressNames).value;
-  if (auto splitting = map.find("pressure_splitting"))
-    solver.pressure_splitting = toEntry(*splitting, kPressureSplittingNames).value;
-  if (auto tolerance = map.find("pressure_tolerance"))
-    solver.pressure_tolerance = toNumber(*tolerance, kPressureToleranceRange);
-}
-
-constexpr std::string_view kAdvectionKeys[] = {"type", "advection_scheme", "velocity"};
-constexpr std::string_view kTwoPhaseKeys[] = {"type", "momentum_advection", "granular_wall_stress",
-                                              "pressure_splitting", "pressure_tolerance"};
-constexpr std::string_view kRichardsSolverKeys[] = {"type"};  // the rest: richards section
-void readRichardsSolver(const Map&, int, SolverConfig&) {}
-// One line per solver type; its reader handles the keys beyond "type".
-constexpr SolverEntry kSolverTypes[] = {
-    {"advection", SolverType::Advection, kAdvectionKeys, readAdvectionSolver},
-    {"two_phase", SolverType::TwoPhase, kTwoPhaseKeys, readTwoPhaseSolver},
-    // the rest: mixture section
-    {"coupled_mixture", SolverType::CoupledMixture, kTwoPhaseKeys, readTwoPhaseSolver},
-    {"richards", SolverType::Richards, kRichardsSolverKeys, readRichardsSolver},
-};
-
-// A flow solver needs both phases' materials. The light phase must be Newtonian, and the
-// saturated-mixture models need the pore pressure of the coupled solver (issue 7).
-void checkSolverMaterials(const Value& solver, const CaseConfig& config) {
-  const SolverType type = config.solver.type;
-  if (type == SolverType::Advection || type == SolverType::Richards) return;
-  for (const auto& [name, material] : config.materials) {
-    if (material.saturatedMixture() && type != SolverType::CoupledMixture)
-      solver.fail("solver '" + toString(type) + "' has no pore pressure for '" + name + "' (" +
-                  material.model_name + "): that needs the coupled mixture solver");
-    if (name == config.physics.light_material && !material.newtonian())
-      solver.fail("the light phase '" + name + "' must be newtonian, not " + material.model_name);
-  }
-  if (config.physics.heavy_material.empty())
-    solver.fail("solver '" + toString(type) +
-                "' needs a heavy phase: set physics.heavy_material or an initial region");
-  if (config.physics.light_material.empty())
-    solver.fail("solver '" + toString(type) +
-                "' needs a light phase: set physics.light_material or define a material 'air'");
-}
-
-SolverConfig parseSolver(const Value& v, int dimension) {
-  const Map map(v);
-  SolverConfig solver;
-  const SolverEntry* type = &kSolverTypes[0];
-  if (auto type_value = map.find("type")) type = &toEntry(*type_value, kSolverTypes);
-  map.allowOnly(type->keys);
-  solver.type = type->type;
-  type->read(map, dimension, solver);
-  return solver;
-}
-
 // ---------------------------------------------------------------------------------------------
 // gate
 
@@ -690,8 +574,8 @@ constexpr std::string_view kGateKeys[] = {"position", "motion", "speed", "accele
 GateConfig parseGate(const Value& v, const GridConfig& grid, const SolverConfig& solver) {
   const Map map(v);
   map.allowOnly(kGateKeys);
-  if (solver.type != SolverType::TwoPhase && solver.type != SolverType::CoupledMixture)
-    v.fail("a gate needs solver.type two_phase or coupled_mixture");
+  if (!acceptsSection(solver.type, "gate"))
+    v.fail("a gate needs solver.type " + solversAccepting("gate"));
   GateConfig gate;
   gate.line = v.line;
   const Value position = map.require("position");
@@ -799,11 +683,10 @@ CaseConfig parseDocument(const YAML::Node& root, const std::string& file) {
   if (auto gate = top.find("gate")) config.gate = parseGate(*gate, config.grid, config.solver);
   for (const Side& side : kSides)
     if (config.boundaries[side.index].friction_coefficient &&
-        config.solver.type != SolverType::TwoPhase &&
-        config.solver.type != SolverType::CoupledMixture)
+        !registrationOf(config.solver.type).two_phases)
       Map(section(top, "boundaries"))
           .require(side.name)
-          .fail("coulomb_slip needs solver.type two_phase or coupled_mixture");
+          .fail("coulomb_slip needs solver.type " + twoPhaseSolverNames());
   config.porous = parsePorous(section(top, "porous"), config);
   parseRichardsSection(top, config);
   parseMixtureSection(top, config);
@@ -861,6 +744,37 @@ std::array<BoundaryConfig, 6> case_detail::parseBoundarySection(const Value& v, 
 RegionConfig case_detail::parseRegionShape(const Value& v, const GridConfig& grid,
                                            Names extra_keys) {
   return readRegionShape(v, grid, false, extra_keys);
+}
+
+std::vector<SectionKeys> acceptedKeys() {
+  const auto list = [](auto&&... parts) {
+    std::vector<std::string> keys;
+    const auto add = [&](const auto& part) {
+      for (std::string_view key : part) keys.emplace_back(key);
+    };
+    (add(parts), ...);
+    return keys;
+  };
+  const std::string_view suction[] = {kSuctionKey};
+  std::vector<std::string_view> solver_keys;
+  for (const SolverRegistration& solver : solverRegistry())
+    for (std::string_view key : solver.keys)
+      if (std::find(solver_keys.begin(), solver_keys.end(), key) == solver_keys.end())
+        solver_keys.push_back(key);
+  return {{"Top level", list(kTopKeys)},
+          {"grid", list(kGridKeys)},
+          {"time", list(kTimeKeys)},
+          {"physics", list(kPhysicsKeys)},
+          {"materials", list(kNewtonianKeys, kRegularisationKeys, suction)},
+          {"initial", list(kInitialKeys)},
+          {"boundaries", list(kSideNames3d)},
+          {"output", list(kOutputKeys)},
+          {"solver", list(solver_keys)},
+          {"gate", list(kGateKeys)},
+          {"porous", list(case_detail::porousKeys())},
+          {"richards", list(case_detail::richardsKeys())},
+          {"mixture", list(case_detail::mixtureKeys())},
+          {"solver_options", list(kOptionPrefixes)}};
 }
 
 CaseConfig parseCase(const std::string& yaml_text, const std::string& source_name) {

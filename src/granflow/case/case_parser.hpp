@@ -35,6 +35,14 @@ CaseConfig loadCase(const std::string& path);
 // -ns_ksp_type ...).
 std::vector<std::string> solverOptionPrefixes();
 
+// Every key the parser accepts, by the "## " section of docs/case-format.md whose key tables list
+// them (tests/unit/test_case_format_doc.cpp checks the document against it).
+struct SectionKeys {
+  std::string section;
+  std::vector<std::string> keys;
+};
+std::vector<SectionKeys> acceptedKeys();
+
 // The same for text already in memory; `source_name` stands in for the file name in errors.
 CaseConfig parseCase(const std::string& yaml_text, const std::string& source_name = "<string>");
 

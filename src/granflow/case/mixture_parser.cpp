@@ -5,6 +5,7 @@
 #include <string_view>
 
 #include "granflow/case/porous_parser.hpp"
+#include "granflow/case/solver_registry.hpp"
 #include "granflow/physics/mixture_coupling.hpp"
 
 namespace granflow::case_detail {
@@ -34,7 +35,7 @@ void checkMixtureDensity(const Value& where, const CaseConfig& config, const Mix
 }  // namespace
 
 void parseMixtureSection(const Map& top, CaseConfig& config) {
-  const bool coupled = config.solver.type == SolverType::CoupledMixture;
+  const bool coupled = acceptsSection(config.solver.type, "mixture");
   const auto section = top.find("mixture");
   if (!coupled) {
     if (section)
@@ -100,6 +101,10 @@ void parseMixtureSection(const Map& top, CaseConfig& config) {
     mixture.hold_grains = toChoice(*hold, kBooleans) == "true";
   }
   config.mixture = std::move(mixture);
+}
+
+std::vector<std::string_view> mixtureKeys() {
+  return {std::begin(kMixtureKeys), std::end(kMixtureKeys)};
 }
 
 }  // namespace granflow::case_detail

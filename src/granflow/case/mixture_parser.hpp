@@ -14,4 +14,7 @@ std::array<BoundaryConfig, 6> parseBoundarySection(const Value& v, int dimension
 // with solver type coupled_mixture and refused with any other.
 void parseMixtureSection(const Map& top, CaseConfig& config);
 
+// The keys of the section that docs/case-format.md lists in its "mixture" tables (the doc test).
+std::vector<std::string_view> mixtureKeys();
+
 }  // namespace granflow::case_detail

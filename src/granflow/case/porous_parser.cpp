@@ -5,6 +5,8 @@
 #include <string>
 #include <string_view>
 
+#include "granflow/case/solver_registry.hpp"
+
 namespace granflow::case_detail {
 
 namespace {
@@ -86,9 +88,9 @@ PorousConfig parsePorous(const Value& v, const CaseConfig& config) {
     return porous;
   }
   if (auto held = map.find("held_level")) porous.held_level = parseHeldLevel(*held, config.grid);
-  if (config.solver.type != SolverType::TwoPhase)
-    regions->fail("porous media need solver type two_phase (solver.type is '" +
-                  toString(config.solver.type) + "')");
+  if (!acceptsSection(config.solver.type, "porous"))
+    regions->fail("porous media need solver type " + solversAccepting("porous") +
+                  " (solver.type is '" + toString(config.solver.type) + "')");
   // The projected splitting projects twice per step; the implicit drag belongs to one.
   if (config.solver.pressure_splitting == PressureSplitting::Projected)
     regions->fail(
@@ -96,6 +98,12 @@ PorousConfig parsePorous(const Value& v, const CaseConfig& config) {
         "'projected')");
   for (const Value& item : toList(*regions)) porous.regions.push_back(parseMedium(item, config));
   return porous;
+}
+
+std::vector<std::string_view> porousKeys() {
+  std::vector<std::string_view> keys(std::begin(kPorousKeys), std::end(kPorousKeys));
+  keys.insert(keys.end(), std::begin(kMediumKeys), std::end(kMediumKeys));
+  return keys;
 }
 
 }  // namespace granflow::case_detail

@@ -14,4 +14,7 @@ RegionConfig parseRegionShape(const Value& v, const GridConfig& grid, Names extr
 // Needs config.grid, materials, physics and solver parsed.
 PorousConfig parsePorous(const Value& v, const CaseConfig& config);
 
+// The keys of the section that docs/case-format.md lists in its "porous" tables (the doc test).
+std::vector<std::string_view> porousKeys();
+
 }  // namespace granflow::case_detail

@@ -10,6 +10,8 @@
 #include <optional>
 #include <sstream>
 
+#include "granflow/case/solver_registry.hpp"
+
 namespace granflow {
 
 double TimeSeriesConfig::at(double t) const {
@@ -440,7 +442,7 @@ void checkOutputNames(const Map& top, CaseConfig& config, bool richards) {
 }  // namespace
 
 void parseRichardsSection(const Map& top, CaseConfig& config) {
-  const bool richards = config.solver.type == SolverType::Richards;
+  const bool richards = acceptsSection(config.solver.type, "richards");
   checkOutputNames(top, config, richards);
   if (!richards) {
     if (auto section = top.find("richards"))
@@ -452,6 +454,12 @@ void parseRichardsSection(const Map& top, CaseConfig& config) {
     if (auto section = top.find(key))
       section->fail("not used by solver 'richards': use " + std::string(replacement));
   config.richards = parseRichards(top.require("richards"), config);
+}
+
+std::vector<std::string_view> richardsKeys() {
+  std::vector<std::string_view> keys(std::begin(kRichardsKeys), std::end(kRichardsKeys));
+  keys.insert(keys.end(), std::begin(kNumericsKeys), std::end(kNumericsKeys));
+  return keys;
 }
 
 }  // namespace case_detail

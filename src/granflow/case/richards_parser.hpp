@@ -14,4 +14,7 @@ namespace granflow::case_detail {
 // name is present. Throws CaseError.
 void parseRichardsSection(const Map& top, CaseConfig& config);
 
+// The keys of the section that docs/case-format.md lists in its "richards" tables (the doc test).
+std::vector<std::string_view> richardsKeys();
+
 }  // namespace granflow::case_detail

@@ -35,16 +35,10 @@ Enum valueNamed(const NamedSetting<Enum> (&table)[N], std::string_view name) {
 }
 
 // solver.type
+// The names, keys and readers of the solver types are the solver registry (solver_registry.hpp),
+// which also defines toString(SolverType).
 enum class SolverType { Advection, TwoPhase, CoupledMixture, Richards };
-inline constexpr NamedSetting<SolverType> kSolverTypeNames[] = {
-    {"advection", SolverType::Advection},
-    {"two_phase", SolverType::TwoPhase},
-    {"coupled_mixture", SolverType::CoupledMixture},
-    {"richards", SolverType::Richards},
-};
-inline std::string toString(SolverType value) {
-  return std::string(nameIn(kSolverTypeNames, value));
-}
+std::string toString(SolverType value);
 
 // solver.advection_scheme (type advection)
 enum class AdvectionScheme { Upwind, Plic };

@@ -95,10 +95,29 @@ void KinematicVofSolver::updateProperties() {
                         fields_.get("viscosity"));
 }
 
+// The monitors this solver offers, each a function of its state (clipped_cells is collective).
+std::span<const KinematicVofSolver::MonitorEntry> KinematicVofSolver::monitorTable() {
+  static constexpr MonitorEntry kMonitors[] = {
+      // no linear solves in a kinematic run
+      {"linear_iterations", [](const KinematicVofSolver&) { return 0.0; }},
+      {"clipped_cells",
+       [](const KinematicVofSolver& s) {
+         return static_cast<double>(
+             s.grid_.sum(static_cast<long long>(s.last_stats_.clipped_cells)));
+       }},
+  };
+  return kMonitors;
+}
+
+std::vector<std::string> KinematicVofSolver::monitorNames() {
+  std::vector<std::string> names;
+  for (const MonitorEntry& entry : monitorTable()) names.emplace_back(entry.name);
+  return names;
+}
+
 std::optional<double> KinematicVofSolver::monitor(const std::string& name) const {
-  if (name == "linear_iterations") return 0.0;  // no linear solves in a kinematic run
-  if (name == "clipped_cells")
-    return static_cast<double>(grid_.sum(static_cast<long long>(last_stats_.clipped_cells)));
+  for (const MonitorEntry& entry : monitorTable())
+    if (entry.name == name) return entry.value(*this);
   return std::nullopt;
 }
 

@@ -15,6 +15,8 @@
 // middle of each step. Ghost cells outside the domain take the nearest interior γ.
 // Density and viscosity follow γ through the two materials (physics/phase_properties.hpp).
 
+#include <span>
+#include <string_view>
 #include <vector>
 
 #include "granflow/solvers/phase_transport.hpp"
@@ -36,6 +38,8 @@ class KinematicVofSolver : public Solver {
     return {"gamma", "velocity", "density", "viscosity"};
   }
   std::optional<double> monitor(const std::string& name) const override;
+  // The names monitor() answers, in the order of its table.
+  static std::vector<std::string> monitorNames();
 
   // Sets the face velocities to the prescribed field at time t (owned and ghost faces).
   void setVelocity(double time);
@@ -44,6 +48,12 @@ class KinematicVofSolver : public Solver {
   void updateProperties();
 
  private:
+  struct MonitorEntry {
+    std::string_view name;
+    double (*value)(const KinematicVofSolver&);
+  };
+  static std::span<const MonitorEntry> monitorTable();
+
   double streamFunction(double x, double z, double time) const;
   double velocity(int axis, int i, int j, int k, double time) const;
 

@@ -1,3 +1,9 @@
+// RichardsSolver (richards.hpp): set-up (soils, fixed points, the SNES), checkpoints, the stages
+// it attaches, and the time stepping: adaptive substeps, the convergence test of the nonlinear
+// iteration and the diagnosis of a failed one. The discrete equations (face fluxes, boundary
+// conditions, seepage face, residual, Jacobian) are in richards_equations.cpp; the diagnostic
+// fields, mass balance, monitors and profiles in richards_output.cpp.
+
 #include "granflow/solvers/richards.hpp"
 
 #include <algorithm>
@@ -6,45 +12,21 @@
 #include <limits>
 #include <stdexcept>
 
-#include "granflow/io/atomic_file.hpp"
 #include "granflow/util/divergence_error.hpp"
 #include "granflow/util/petsc_error.hpp"
 #include "granflow/util/stop_signals.hpp"
+#include "granflow/util/text.hpp"
 
 namespace granflow {
 
 namespace {
 
-using Kind = RichardsBoundaryConfig::Kind;
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
-
-// K on a face from the two cells' K (and its derivatives with respect to each), for the
-// arithmetic, harmonic and upstream (by total head) means.
-struct FaceK {
-  double k, dk_a, dk_b;
-};
-using FaceRule = FaceConductivity;
-
-FaceK faceConductivity(FaceRule rule, double ka, double kb, double ha, double hb) {
-  if (rule == FaceRule::Harmonic) {
-    const double sum = ka + kb;
-    if (sum <= 0.0) return {0.0, 0.0, 0.0};
-    return {2.0 * ka * kb / sum, 2.0 * kb * kb / (sum * sum), 2.0 * ka * ka / (sum * sum)};
-  }
-  if (rule == FaceRule::Upstream) return ha >= hb ? FaceK{ka, 1.0, 0.0} : FaceK{kb, 0.0, 1.0};
-  return {0.5 * (ka + kb), 0.5, 0.5};
-}
 
 bool inBox(const SoilRegionConfig& region, const std::array<double, 3>& x, int dim) {
   for (int a = 0; a < dim; ++a)
     if (x[a] < region.min[a] || x[a] > region.max[a]) return false;
   return true;
-}
-
-std::string formatSeconds(double t) {
-  char buffer[32];
-  std::snprintf(buffer, sizeof buffer, "%.6g", t);
-  return buffer;
 }
 
 }  // namespace
@@ -259,209 +241,6 @@ void RichardsSolver::attach(StagePipeline& pipeline) {
                [this](const StepContext&) { updateDiagnostics(); });
 }
 
-// ---- residual --------------------------------------------------------------------------------
-
-// SNES evaluates the Jacobian at the iterate of the last residual (often in another Vec): an
-// iterate equal to the one loaded is not evaluated again (the soil functions are the cost).
-void RichardsSolver::loadIterate(Vec x) {
-  if (iterate_loaded_) {
-    PetscBool same = PETSC_FALSE;
-    GF_PETSC(VecEqual(x, iterate_->global(), &same));
-    if (same) return;
-  }
-  iterate_loaded_ = true;
-  GF_PETSC(VecCopy(x, iterate_->global()));
-  iterate_->updateGhosts();
-  auto h = iterate_->readGhosted();
-  forEach(grid_.ghosted(Location::cell()), [&](int i, int j, int k) {
-    const GridIndex p{i, j, k};
-    if (!inside(p)) return;
-    const std::size_t g = ghostedIndex(p);
-    point_[g] = evaluateSoil(soils_[static_cast<std::size_t>(soil_of_[g])], h(i, j, k));
-  });
-}
-
-// Flux into owned cell c through its face on `axis` (`high` side), at the iterate loaded by
-// loadIterate, boundary values at time t.
-RichardsSolver::FaceFlux RichardsSolver::faceFlux(const ConstFieldView& h, const GridIndex& c,
-                                                  int axis, bool high, double t) const {
-  const FaceRule rule = face_rule_;
-  const double area = grid_.cellVolume() / grid_.spacing(axis);
-  const double hc = at(h, c), zc = zOf(c), head_c = hc + zc;
-  const SoilPoint& pc = point_[ghostedIndex(c)];
-  FaceFlux f;
-  const GridIndex nb = shifted(c, axis, high ? 1 : -1);
-  if (inside(nb)) {
-    const double t_over_d = area / grid_.spacing(axis);
-    const double head_n = at(h, nb) + zOf(nb);
-    const SoilPoint& pn = point_[ghostedIndex(nb)];
-    const FaceK k = faceConductivity(rule, pc.conductivity, pn.conductivity, head_c, head_n);
-    f.q = k.k * t_over_d * (head_n - head_c);
-    f.k_cell = -k.k * t_over_d;
-    f.k_other = k.k * t_over_d;
-    f.dq_cell = f.k_cell + k.dk_a * pc.dconductivity * t_over_d * (head_n - head_c);
-    f.dq_other = f.k_other + k.dk_b * pn.dconductivity * t_over_d * (head_n - head_c);
-    return f;
-  }
-  f.boundary = true;
-  const RichardsBoundaryConfig& bc =
-      richards_.boundaries[static_cast<std::size_t>(sideOf(axis, high, dim_))];
-  const double zf = axis == vertical_ ? grid_.faceCoordinate(axis, c[axis] + (high ? 1 : 0)) : zc;
-  const double t_over_d = 2.0 * area / grid_.spacing(axis);  // half a cell to the face
-  // A face held at head hb: the same flux law with the boundary value in place of a neighbour.
-  const auto dirichlet = [&](double hb) {
-    const SoilHydraulics& soil = soils_[static_cast<std::size_t>(soil_of_[ghostedIndex(c)])];
-    const double kb = conductivity(soil, hb);
-    const FaceK k = faceConductivity(rule, pc.conductivity, kb, head_c, hb + zf);
-    f.q = k.k * t_over_d * (hb + zf - head_c);
-    f.k_cell = -k.k * t_over_d;
-    f.dq_cell = f.k_cell + k.dk_a * pc.dconductivity * t_over_d * (hb + zf - head_c);
-  };
-  switch (bc.kind) {
-    case Kind::NoFlow:
-      break;
-    case Kind::Head:
-      dirichlet(bc.valueAt(t));
-      break;
-    case Kind::TotalHead:
-      dirichlet(bc.valueAt(t) - zf);
-      break;
-    case Kind::Flux:
-      f.q = bc.value * area;
-      break;
-    case Kind::Seepage: {
-      const double level = bc.series.empty() ? bc.level : bc.series.at(t);
-      if (zf < level) {
-        dirichlet(level - zf);
-        break;
-      }
-      // Outflow at h = 0 where the cell is saturated and the flux leaves; else no flow.
-      dirichlet(0.0);
-      if (hc >= 0.0 && f.q < 0.0) {
-        f.seepage_active = true;
-      } else {
-        f = FaceFlux{};
-        f.boundary = true;
-      }
-      break;
-    }
-  }
-  return f;
-}
-
-void RichardsSolver::residual(Vec x, Vec f) {
-  loadIterate(x);
-  const auto h = iterate_->readGhosted();
-  const auto h_old = h_old_->readOwned();
-  Field::Access<double> out(f, grid_.ownedCells(), false);
-  const double volume = grid_.cellVolume();
-  forEach(grid_.ownedCells(), [&](int i, int j, int k) {
-    const GridIndex c{i, j, k};
-    const std::size_t o = ownedIndex(c);
-    const double hc = h(i, j, k), hn = h_old(i, j, k);
-    if (!std::isnan(fixed_value_[o])) {
-      out(i, j, k) = volume / dt_ * (hc - fixed_value_[o]);
-      return;
-    }
-    const SoilHydraulics& soil = soils_[static_cast<std::size_t>(soil_of_[ghostedIndex(c)])];
-    const SoilPoint& p = point_[ghostedIndex(c)];
-    if (form_ == RichardsForm::Switching &&
-        std::fabs(hc - hn) >= richards_.numerics.switch_threshold)
-      mixed_[o] = 1;  // latched for the rest of the substep
-    const bool mixed = mixed_[o] != 0;
-    const double ss = soil.specific_storage * p.theta / soil.theta_s;
-    double rate = 0.0;
-    if (mixed)
-      rate = (p.theta - theta_old_[o] + ss * (hc - hn)) / dt_;
-    else
-      rate = (p.capacity + ss) * (hc - hn) / dt_;
-    double r = volume * rate;
-    for (int a = 0; a < dim_; ++a)
-      for (bool high : {false, true}) r -= faceFlux(h.view(), c, a, high, t_new_).q;
-    out(i, j, k) = r;
-  });
-}
-
-void RichardsSolver::jacobian(Vec x, Mat j_mat) {
-  loadIterate(x);
-  const auto h = iterate_->readGhosted();
-  const auto h_old = h_old_->readOwned();
-  const double volume = grid_.cellVolume();
-  GF_PETSC(MatZeroEntries(j_mat));
-  forEach(grid_.ownedCells(), [&](int i, int j, int k) {
-    const GridIndex c{i, j, k};
-    const std::size_t o = ownedIndex(c);
-    MatStencil row{};
-    row.i = i;
-    row.j = j;
-    row.k = k;
-    if (!std::isnan(fixed_value_[o])) {
-      const double diagonal = volume / dt_;
-      GF_PETSC(MatSetValuesStencil(j_mat, 1, &row, 1, &row, &diagonal, ADD_VALUES));
-      return;
-    }
-    const SoilHydraulics& soil = soils_[static_cast<std::size_t>(soil_of_[ghostedIndex(c)])];
-    const SoilPoint& p = point_[ghostedIndex(c)];
-    const double hc = h(i, j, k), hn = h_old(i, j, k);
-    const bool mixed = mixed_[o] != 0;
-    const double ss_sw = soil.specific_storage * p.theta / soil.theta_s;
-    const double dss_sw = soil.specific_storage * p.capacity / soil.theta_s;
-    double diagonal = 0.0;
-    if (mixed) {
-      diagonal = p.capacity + ss_sw + (newton_ ? dss_sw * (hc - hn) : 0.0);
-    } else {
-      diagonal = p.capacity + ss_sw;
-      if (newton_) {  // d/dh of C(h) by a central difference (C' is not needed elsewhere)
-        const double dh = 1e-7 * std::max(1.0, std::fabs(hc));
-        const double dc =
-            (moistureCapacity(soil, hc + dh) - moistureCapacity(soil, hc - dh)) / (2.0 * dh);
-        diagonal += (dc + dss_sw) * (hc - hn);
-      }
-    }
-    diagonal *= volume / dt_;
-    std::array<MatStencil, 7> cols{};
-    std::array<double, 7> values{};
-    int count = 1;
-    cols[0] = row;
-    for (int a = 0; a < dim_; ++a)
-      for (bool high : {false, true}) {
-        const FaceFlux f = faceFlux(h.view(), c, a, high, t_new_);
-        diagonal -= newton_ ? f.dq_cell : f.k_cell;
-        if (f.boundary) continue;
-        const GridIndex nb = shifted(c, a, high ? 1 : -1);
-        MatStencil col{};
-        col.i = nb[0];
-        col.j = nb[1];
-        col.k = nb[2];
-        cols[static_cast<std::size_t>(count)] = col;
-        values[static_cast<std::size_t>(count)] = -(newton_ ? f.dq_other : f.k_other);
-        ++count;
-      }
-    values[0] = diagonal;
-    GF_PETSC(MatSetValuesStencil(j_mat, 1, &row, count, cols.data(), values.data(), ADD_VALUES));
-  });
-  GF_PETSC(MatAssemblyBegin(j_mat, MAT_FINAL_ASSEMBLY));
-  GF_PETSC(MatAssemblyEnd(j_mat, MAT_FINAL_ASSEMBLY));
-}
-
-PetscErrorCode RichardsSolver::residualCallback(SNES, Vec x, Vec f, void* context) {
-  try {
-    static_cast<RichardsSolver*>(context)->residual(x, f);
-  } catch (const std::exception& e) {
-    SETERRQ(PETSC_COMM_SELF, PETSC_ERR_LIB, "richards residual: %s", e.what());
-  }
-  return 0;
-}
-
-PetscErrorCode RichardsSolver::jacobianCallback(SNES, Vec x, Mat a, Mat, void* context) {
-  try {
-    static_cast<RichardsSolver*>(context)->jacobian(x, a);
-  } catch (const std::exception& e) {
-    SETERRQ(PETSC_COMM_SELF, PETSC_ERR_LIB, "richards jacobian: %s", e.what());
-  }
-  return 0;
-}
-
 // Converged when the last update and the residual (as a water-content error over the step) are
 // both below their tolerances; non-finite residuals and the iteration limit are failures.
 PetscErrorCode RichardsSolver::convergenceCallback(SNES snes, PetscInt it, PetscReal, PetscReal,
@@ -579,7 +358,7 @@ std::string RichardsSolver::failureDiagnosis(int snes_reason) const {
                   "; largest %s %.3g at x = %.4g%s, z = %.4g m (h = %.4g m, "
                   "C = %.3g 1/m, K/Ks = %.3g)",
                   what, cell[0], cell[1],
-                  dim_ == 3 ? (", y = " + formatSeconds(cell[2])).c_str() : "", cell[3], cell[4],
+                  dim_ == 3 ? (", y = " + formatShort(cell[2])).c_str() : "", cell[3], cell[4],
                   cell[5], cell[6]);
     return std::string(line);
   };
@@ -609,7 +388,7 @@ std::string RichardsSolver::failureDiagnosis(int snes_reason) const {
   driest = -grid_.max(-driest);
   dry = dry || dry_cells > 0;
   if (dry)
-    text += ". " + std::to_string(dry_cells) + " cells (down to h = " + formatSeconds(driest) +
+    text += ". " + std::to_string(dry_cells) + " cells (down to h = " + formatShort(driest) +
             " m) are so dry that theta and K hardly change with h (a steep retention curve far "
             "from saturation): the Newton matrix is nearly singular there however small dt is. "
             "Start from a wetter state (initial h closer to 0, e.g. above -3/alpha), use a less "
@@ -626,9 +405,9 @@ std::string RichardsSolver::failureDiagnosis(int snes_reason) const {
                           : soil.model == RetentionModel::BrooksCorey ? soil.air_entry
                                                                       : 0.0;
     if (length > 0.0 && dz > length)
-      text += ". Note: the cells (dz = " + formatSeconds(dz) +
+      text += ". Note: the cells (dz = " + formatShort(dz) +
               " m) are coarse against the capillary length of soil '" + name + "' (" +
-              formatSeconds(length) + " m), so its theta and K jump across a cell: refine the grid";
+              formatShort(length) + " m), so its theta and K jump across a cell: refine the grid";
   }
   return text;
 }
@@ -660,9 +439,9 @@ void RichardsSolver::advance(const StepContext& context) {
       dt_try = sub * 0.5;
       if (dt_try < numerics.min_dt)
         throw DivergenceError(
-            "richards: the nonlinear solve did not converge at t = " + formatSeconds(t) +
-            " s even with dt = " + formatSeconds(sub) +
-            " s (numerics.min_dt = " + formatSeconds(numerics.min_dt) + " s); " + last_failure_);
+            "richards: the nonlinear solve did not converge at t = " + formatShort(t) +
+            " s even with dt = " + formatShort(sub) +
+            " s (numerics.min_dt = " + formatShort(numerics.min_dt) + " s); " + last_failure_);
       continue;
     }
     const long long iterations = step_nonlinear_ - before;
@@ -678,9 +457,9 @@ void RichardsSolver::advance(const StepContext& context) {
     else if (iterations >= iterations_high_)
       dt_try = sub * numerics.dt_decrease;
     if (dt_try < numerics.min_dt)
-      throw DivergenceError("richards: dt fell to " + formatSeconds(dt_try) +
-                            " s at t = " + formatSeconds(t) + " s, below numerics.min_dt = " +
-                            formatSeconds(numerics.min_dt) + " s (substeps converge only in " +
+      throw DivergenceError("richards: dt fell to " + formatShort(dt_try) +
+                            " s at t = " + formatShort(t) + " s, below numerics.min_dt = " +
+                            formatShort(numerics.min_dt) + " s (substeps converge only in " +
                             std::to_string(iterations) + " iterations at this dt)");
   }
   total_.storage_change += last_step_.storage_change;
@@ -734,207 +513,6 @@ void RichardsSolver::accumulateBalance(double dt, Balance& step) const {
   self->seepage_outflow_ = grid_.sum(seepage);
   for (std::size_t side = 0; side < 6; ++side) self->side_inflow_[side] = grid_.sum(side_q[side]);
   self->mixed_cells_ = grid_.sum(mixed_cells);
-}
-
-// ---- diagnostics and outputs -----------------------------------------------------------------
-
-void RichardsSolver::updateDiagnostics() {
-  loadIterate(h_->global());
-  const auto h = iterate_->readGhosted();
-  auto theta = fields_.get("theta").writeOwned();
-  auto sat = fields_.get("saturation").writeOwned();
-  auto kfield = fields_.get("conductivity").writeOwned();
-  auto total = fields_.get("total_head").writeOwned();
-  std::vector<Field::Access<double>> flux;
-  for (int a = 0; a < dim_; ++a)
-    flux.push_back(
-        fields_.get(std::string("darcy_flux_") + (a == vertical_ ? "z" : (a == 0 ? "x" : "y")))
-            .writeOwned());
-  const double t = t_new_;
-  forEach(grid_.ownedCells(), [&](int i, int j, int k) {
-    const GridIndex c{i, j, k};
-    const std::size_t g = ghostedIndex(c);
-    const SoilHydraulics& soil = soils_[static_cast<std::size_t>(soil_of_[g])];
-    theta(i, j, k) = point_[g].theta;
-    sat(i, j, k) = point_[g].theta / soil.theta_s;
-    kfield(i, j, k) = point_[g].conductivity;
-    total(i, j, k) = h(i, j, k) + zOf(c);
-    for (int a = 0; a < dim_; ++a) {
-      const double area = grid_.cellVolume() / grid_.spacing(a);
-      // Flux along +axis: inflow through the low face, outflow through the high face.
-      const double low = faceFlux(h.view(), c, a, false, t).q,
-                   high = -faceFlux(h.view(), c, a, true, t).q;
-      flux[static_cast<std::size_t>(a)](i, j, k) = 0.5 * (low + high) / area;
-    }
-  });
-}
-
-double RichardsSolver::massBalanceRatio() const {
-  if (total_.net_inflow == 0.0) return total_.storage_change == 0.0 ? 1.0 : kNaN;
-  return total_.storage_change / total_.net_inflow;
-}
-
-double RichardsSolver::waterVolume() const {
-  const auto theta = fields_.get("theta").readOwned();
-  double sum = 0.0;
-  forEach(grid_.ownedCells(), [&](int i, int j, int k) { sum += theta(i, j, k); });
-  return grid_.sum(sum) * grid_.cellVolume();
-}
-
-double RichardsSolver::exitPoint() const {
-  const_cast<RichardsSolver*>(this)->loadIterate(h_->global());
-  const auto h = iterate_->readGhosted();
-  double top = -std::numeric_limits<double>::infinity();
-  forEach(grid_.ownedCells(), [&](int i, int j, int k) {
-    const GridIndex c{i, j, k};
-    for (int a = 0; a < dim_; ++a) {
-      if (a == vertical_) continue;
-      for (bool high : {false, true})
-        if (faceFlux(h.view(), c, a, high, t_new_).seepage_active)
-          top = std::max(top, grid_.faceCoordinate(vertical_, c[vertical_] + 1));
-    }
-  });
-  top = grid_.max(top);
-  return std::isfinite(top) ? top : kNaN;
-}
-
-std::optional<double> RichardsSolver::monitor(const std::string& name) const {
-  if (name == "mass_balance") return massBalanceRatio();
-  if (name == "mass_balance_step")
-    return last_step_.net_inflow != 0.0 ? last_step_.storage_change / last_step_.net_inflow : 1.0;
-  if (name == "mass_balance_error")
-    return total_.gross_exchange > 0.0
-               ? std::fabs(total_.storage_change - total_.net_inflow) / total_.gross_exchange
-               : 0.0;
-  if (name == "water_volume") return waterVolume();
-  if (name == "net_inflow") return total_.net_inflow;
-  if (name == "seepage_outflow") return seepage_outflow_;
-  if (name == "exit_point") return exitPoint();
-  if (name == "nonlinear_iterations") return static_cast<double>(step_nonlinear_);
-  if (name == "linear_iterations") return static_cast<double>(step_linear_);
-  if (name == "substeps") return static_cast<double>(step_substeps_);
-  if (name == "rejected_steps") return static_cast<double>(rejected_total_);
-  if (name == "mixed_form_cells") return static_cast<double>(mixed_cells_);
-  return std::nullopt;
-}
-
-// Every cell's value on rank 0, in natural order (x fastest); small problems only.
-std::vector<double> RichardsSolver::gatherCells(const Field& field) const {
-  const auto n0 = static_cast<std::size_t>(grid_.cells(0));
-  const auto n1 = static_cast<std::size_t>(grid_.cells(1));
-  std::vector<double> local(static_cast<std::size_t>(grid_.totalCells()), 0.0), all;
-  const auto values = field.readOwned();
-  forEach(field.owned(), [&](int i, int j, int k) {
-    local[(static_cast<std::size_t>(k) * n1 + static_cast<std::size_t>(j)) * n0 +
-          static_cast<std::size_t>(i)] = values(i, j, k);
-  });
-  all.resize(local.size());
-  MPI_Allreduce(local.data(), all.data(), static_cast<int>(local.size()), MPI_DOUBLE, MPI_SUM,
-                grid_.comm());
-  return all;
-}
-
-std::vector<double> RichardsSolver::columnHeads(const std::array<double, 2>& at) const {
-  const std::vector<double> h = gatherCells(*h_);
-  std::array<int, 2> column{0, 0};
-  for (int a = 0; a + 1 < dim_; ++a)
-    column[static_cast<std::size_t>(a)] =
-        std::clamp(static_cast<int>(std::floor((at[static_cast<std::size_t>(a)] - grid_.origin(a)) /
-                                               grid_.spacing(a))),
-                   0, grid_.cells(a) - 1);
-  std::vector<double> result;
-  for (int v = 0; v < grid_.cells(vertical_); ++v) {
-    GridIndex p{column[0], column[1], 0};
-    if (dim_ == 2)
-      p = {column[0], v, 0};
-    else
-      p[2] = v;
-    result.push_back(h[(static_cast<std::size_t>(p[2]) * static_cast<std::size_t>(grid_.cells(1)) +
-                        static_cast<std::size_t>(p[1])) *
-                           static_cast<std::size_t>(grid_.cells(0)) +
-                       static_cast<std::size_t>(p[0])]);
-  }
-  return result;
-}
-
-bool RichardsSolver::writeProfile(double time, const std::filesystem::path& folder) {
-  const std::vector<double> h = gatherCells(*h_);
-  const std::vector<double> theta = gatherCells(fields_.get("theta"));
-  const std::vector<double> sat = gatherCells(fields_.get("saturation"));
-  const std::vector<double> k = gatherCells(fields_.get("conductivity"));
-  if (grid_.rank() != 0) return true;
-  const int n0 = grid_.cells(0), n1 = grid_.cells(1);
-  const int nv = grid_.cells(vertical_);
-  const int ny = dim_ == 3 ? grid_.cells(1) : 1;
-  const auto index = [&](int i, int y, int v) {
-    const int j = dim_ == 2 ? v : y, kk = dim_ == 2 ? 0 : v;
-    return (static_cast<std::size_t>(kk) * static_cast<std::size_t>(n1) +
-            static_cast<std::size_t>(j)) *
-               static_cast<std::size_t>(n0) +
-           static_cast<std::size_t>(i);
-  };
-  char name[96], line[160];
-  for (const ProfileLineConfig& profile : richards_.profiles) {
-    const int i = std::clamp(
-        static_cast<int>(std::floor((profile.at[0] - grid_.origin(0)) / grid_.spacing(0))), 0,
-        n0 - 1);
-    const int y = dim_ == 3 ? std::clamp(static_cast<int>(std::floor(
-                                             (profile.at[1] - grid_.origin(1)) / grid_.spacing(1))),
-                                         0, ny - 1)
-                            : 0;
-    std::string text = "# " + profile.name + " at t = " + formatSeconds(time) +
-                       " s (cell column through x = " + formatSeconds(grid_.cellCentre(0, i)) +
-                       ")\nz,h,theta,saturation,conductivity\n";
-    for (int v = 0; v < nv; ++v) {
-      const std::size_t c = index(i, y, v);
-      std::snprintf(line, sizeof line, "%.10g,%.10g,%.10g,%.10g,%.10g\n",
-                    grid_.cellCentre(vertical_, v), h[c], theta[c], sat[c], k[c]);
-      text += line;
-    }
-    std::snprintf(name, sizeof name, "_t%.6f.csv", time);
-    writeFileAtomically(folder / "profiles" / (profile.name + name), text);
-  }
-  if (!richards_.phreatic_surface) return true;
-  // The h = 0 surface: in each column, the highest crossing from h >= 0 below to h < 0 above,
-  // linear between cell centres (hydrostatic extrapolation above a saturated top cell).
-  std::string text = "# phreatic surface (h = 0) at t = " + formatSeconds(time) + " s\n" +
-                     std::string(dim_ == 3 ? "x,y,z\n" : "x,z\n");
-  const double top = grid_.origin(vertical_) + grid_.cells(vertical_) * grid_.spacing(vertical_);
-  for (int y = 0; y < ny; ++y)
-    for (int i = 0; i < n0; ++i) {
-      double z = kNaN;
-      for (int v = nv - 1; v >= 0; --v) {
-        const double hv = h[index(i, y, v)];
-        if (hv < 0.0) continue;
-        const double zc = grid_.cellCentre(vertical_, v);
-        if (v == nv - 1) {
-          z = std::min(zc + hv, top);
-        } else {
-          const double above = h[index(i, y, v + 1)];
-          z = zc + hv / (hv - above) * grid_.spacing(vertical_);
-        }
-        break;
-      }
-      if (std::isnan(z)) continue;
-      if (dim_ == 3)
-        std::snprintf(line, sizeof line, "%.10g,%.10g,%.10g\n", grid_.cellCentre(0, i),
-                      grid_.cellCentre(1, y), z);
-      else
-        std::snprintf(line, sizeof line, "%.10g,%.10g\n", grid_.cellCentre(0, i), z);
-      text += line;
-    }
-  std::snprintf(name, sizeof name, "phreatic_t%.6f.csv", time);
-  writeFileAtomically(folder / "profiles" / name, text);
-  return true;
-}
-
-double firstCrossing(const std::vector<std::pair<double, double>>& profile, double level) {
-  for (std::size_t i = 1; i < profile.size(); ++i) {
-    const auto [d0, v0] = profile[i - 1];
-    const auto [d1, v1] = profile[i];
-    if (v1 < level && level <= v0) return d0 + (level - v0) / (v1 - v0) * (d1 - d0);
-  }
-  return kNaN;
 }
 
 }  // namespace granflow

@@ -33,6 +33,8 @@
 #include <filesystem>
 
 #include <array>
+#include <span>
+#include <string_view>
 #include <utility>
 #include <vector>
 
@@ -60,6 +62,8 @@ class RichardsSolver : public Solver {
     return {"h", "total_head", "theta", "saturation", "conductivity", "darcy_flux"};
   }
   std::optional<double> monitor(const std::string& name) const override;
+  // The names monitor() answers (richards_output.cpp), in the order of its table.
+  static std::vector<std::string> monitorNames();
   bool setInitialState(double time) override;
   bool writeProfile(double time, const std::filesystem::path& folder) override;
 
@@ -91,6 +95,12 @@ class RichardsSolver : public Solver {
   double exitPoint() const;
 
  private:
+  struct MonitorEntry {
+    std::string_view name;
+    double (*value)(const RichardsSolver&);
+  };
+  static std::span<const MonitorEntry> monitorTable();
+
   struct FaceFlux {
     double q = 0.0;         // inflow into the cell, m³/s
     double dq_cell = 0.0;   // dq / dh_cell (full derivative)

@@ -16,6 +16,13 @@ inline std::string joinedNames(const std::vector<std::string>& names,
   return text;
 }
 
+// A number as %.6g: times and sizes in messages and file headers ("17000", "0.0001").
+inline std::string formatShort(double value) {
+  char text[32];
+  std::snprintf(text, sizeof text, "%.6g", value);
+  return text;
+}
+
 // A 64-bit value as 16 hex digits (checksums, digests, run ids).
 inline std::string hexDigits(std::uint64_t value) {
   char text[24];

@@ -44,6 +44,20 @@ void massConsistentTerms(TwoPhaseState& state, FaceFields& mass, FaceFields* dil
   }
 }
 
+// For every axis, the owned faces' u (to update), ∇·(ρ u u), ∇·(ρ u) and ρ_fⁿ, handed to
+// update(axis, u, momentum, mass, rho).
+template <class Update>
+void updateEachAxis(TwoPhaseState& state, FaceFields& mass_divergence, Update&& update) {
+  for (int a = 0; a < state.grid.dimension(); ++a) {
+    const auto slot = static_cast<std::size_t>(a);
+    auto u = state.velocity(a).writeOwned();
+    auto momentum = state.scratch[slot]->readOwned();
+    auto mass = mass_divergence[slot]->readOwned();
+    auto rho = state.old_face_density[slot]->readOwned();
+    update(a, u, momentum, mass, rho);
+  }
+}
+
 class VelocityForm final : public MomentumAdvectionForm {
  public:
   explicit VelocityForm(TwoPhaseState& state) : state_(state) {}
@@ -114,22 +128,17 @@ class MassConsistentForm final : public MassCarryingForm {
  public:
   using MassCarryingForm::MassCarryingForm;
   void advance(const StepContext& context) override {
-    const Grid& grid = state_.grid;
-    const int dim = grid.dimension();
     massConsistentTerms(state_, mass_divergence_, nullptr);
-    for (int a = 0; a < dim; ++a) {
-      const auto slot = static_cast<std::size_t>(a);
-      auto u = state_.velocity(a).writeOwned();
-      auto momentum = state_.scratch[slot]->readOwned();
-      auto mass = mass_divergence_[slot]->readOwned();
-      auto rho = state_.old_face_density[slot]->readOwned();
-      auto kept = transported_density_[slot]->writeOwned();
-      forEach(state_.velocity(a).owned(), [&](int i, int j, int k) {
-        const double rho_new = transported(rho(i, j, k), context.dt, mass(i, j, k));
-        u(i, j, k) = (rho(i, j, k) * u(i, j, k) - context.dt * momentum(i, j, k)) / rho_new;
-        kept(i, j, k) = rho_new;
-      });
-    }
+    updateEachAxis(state_, mass_divergence_,
+                   [&](int a, auto& u, const auto& momentum, const auto& mass, const auto& rho) {
+                     auto kept = transported_density_[static_cast<std::size_t>(a)]->writeOwned();
+                     forEach(state_.velocity(a).owned(), [&](int i, int j, int k) {
+                       const double rho_new = transported(rho(i, j, k), context.dt, mass(i, j, k));
+                       u(i, j, k) =
+                           (rho(i, j, k) * u(i, j, k) - context.dt * momentum(i, j, k)) / rho_new;
+                       kept(i, j, k) = rho_new;
+                     });
+                   });
     stored_ = true;
   }
 };
@@ -191,36 +200,35 @@ class FluxConsistentForm final : public MassCarryingForm {
                                         flux_views, mass.view(), momentum.view(), upwind.view());
       }
     }
-    for (int a = 0; a < dim; ++a) {
-      const auto slot = static_cast<std::size_t>(a);
-      auto u = state_.velocity(a).writeOwned();
-      auto momentum = state_.scratch[slot]->readOwned();
-      auto mass = mass_divergence_[slot]->readOwned();
-      auto rho = state_.old_face_density[slot]->readOwned();
-      // u* within the range of uⁿ around the face (numerics/momentum_advection.hpp).
-      const GhostedVelocity old_velocity(state_.fields);  // uⁿ: the update writes owned values
-      const ConstFieldView un = old_velocity[a];
-      auto upwind = upwind_advection_[slot]->readOwned();
-      auto kept = transported_density_[slot]->writeOwned();
-      long long fallbacks = 0;
-      forEach(state_.velocity(a).owned(), [&](int i, int j, int k) {
-        const double rho_new = transported(rho(i, j, k), context.dt, mass(i, j, k));
-        double lower = un(i, j, k), upper = lower;
-        for (int b = 0; b < dim; ++b)
-          for (const int side : {-1, 1}) {
-            const double value = un(i + side * (b == 0), j + side * (b == 1), k + side * (b == 2));
-            lower = std::min(lower, value);
-            upper = std::max(upper, value);
-          }
-        const AdvectedVelocity advected =
-            advectedVelocityWithinBounds(rho(i, j, k), rho_new, u(i, j, k), context.dt,
-                                         momentum(i, j, k), upwind(i, j, k), lower, upper);
-        u(i, j, k) = advected.value;
-        fallbacks += advected.fell_back ? 1 : 0;
-        kept(i, j, k) = rho_new;
-      });
-      fallbacks_ += grid.sum(fallbacks);
-    }
+    updateEachAxis(
+        state_, mass_divergence_,
+        [&](int a, auto& u, const auto& momentum, const auto& mass, const auto& rho) {
+          const auto slot = static_cast<std::size_t>(a);
+          // u* within the range of uⁿ around the face (numerics/momentum_advection.hpp).
+          const GhostedVelocity old_velocity(state_.fields);  // uⁿ: the update writes owned values
+          const ConstFieldView un = old_velocity[a];
+          auto upwind = upwind_advection_[slot]->readOwned();
+          auto kept = transported_density_[slot]->writeOwned();
+          long long fallbacks = 0;
+          forEach(state_.velocity(a).owned(), [&](int i, int j, int k) {
+            const double rho_new = transported(rho(i, j, k), context.dt, mass(i, j, k));
+            double lower = un(i, j, k), upper = lower;
+            for (int b = 0; b < dim; ++b)
+              for (const int side : {-1, 1}) {
+                const double value =
+                    un(i + side * (b == 0), j + side * (b == 1), k + side * (b == 2));
+                lower = std::min(lower, value);
+                upper = std::max(upper, value);
+              }
+            const AdvectedVelocity advected =
+                advectedVelocityWithinBounds(rho(i, j, k), rho_new, u(i, j, k), context.dt,
+                                             momentum(i, j, k), upwind(i, j, k), lower, upper);
+            u(i, j, k) = advected.value;
+            fallbacks += advected.fell_back ? 1 : 0;
+            kept(i, j, k) = rho_new;
+          });
+          fallbacks_ += grid.sum(fallbacks);
+        });
     stored_ = true;
   }
 
@@ -248,24 +256,19 @@ class PorousConvectiveForm final : public MomentumAdvectionForm {
         rho_high_(std::max(state.phases.rho_heavy, state.phases.rho_light)) {}
 
   void advance(const StepContext& context) override {
-    const Grid& grid = state_.grid;
-    const int dim = grid.dimension();
     massConsistentTerms(state_, mass_divergence_, &transport_divergence_);
-    for (int a = 0; a < dim; ++a) {
-      const auto slot = static_cast<std::size_t>(a);
-      auto u = state_.velocity(a).writeOwned();
-      auto momentum = state_.scratch[slot]->readOwned();
-      auto mass = mass_divergence_[slot]->readOwned();
-      auto rho = state_.old_face_density[slot]->readOwned();
-      auto dilatation = transport_divergence_[slot]->readOwned();
-      forEach(state_.velocity(a).owned(), [&](int i, int j, int k) {
-        const double r = rho(i, j, k), d = dilatation(i, j, k);
-        const double rho_new =
-            std::clamp(r - context.dt * (mass(i, j, k) - r * d), rho_low_, rho_high_);
-        u(i, j, k) =
-            (r * u(i, j, k) - context.dt * (momentum(i, j, k) - r * u(i, j, k) * d)) / rho_new;
-      });
-    }
+    updateEachAxis(
+        state_, mass_divergence_,
+        [&](int a, auto& u, const auto& momentum, const auto& mass, const auto& rho) {
+          auto dilatation = transport_divergence_[static_cast<std::size_t>(a)]->readOwned();
+          forEach(state_.velocity(a).owned(), [&](int i, int j, int k) {
+            const double r = rho(i, j, k), d = dilatation(i, j, k);
+            const double rho_new =
+                std::clamp(r - context.dt * (mass(i, j, k) - r * d), rho_low_, rho_high_);
+            u(i, j, k) =
+                (r * u(i, j, k) - context.dt * (momentum(i, j, k) - r * u(i, j, k) * d)) / rho_new;
+          });
+        });
   }
 
  private:

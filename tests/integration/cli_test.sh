@@ -183,7 +183,7 @@ granular_column)
   # monitor over t +- 0.1 (about 20 steps), evaluated at t, so that one sample does not decide:
   # until session 7 the monitor jumped by half a cell (1 % of the front at t* = 1.52) each time a
   # bed cell filled past 0.5, and single samples of the CFL 0.25 and 0.5 runs at t* = 1.52 sat
-  # 0.75 points apart (their fits 0.37 points); the monitor is continuous now (sim/diagnostics.hpp)
+  # 0.75 points apart (their fits 0.37 points); the monitor is continuous now (core/diagnostics.hpp)
   # and the fit stays as a guard. Asserted: the front within 5 % at t* = 0.66, 0.95, 1.24 and
   # within 10 % at t* = 2.28; the volume to 1e-10; and that the fronts are converged in the time
   # step: at CFL 0.25 every front within 0.5 points of the CFL 0.5 one (measured: -3.28, -1.28,

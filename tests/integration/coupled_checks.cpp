@@ -373,7 +373,7 @@ void trends() {
   // consistent eq 6.7 (rheology.hpp) c is a yield stress worth c/(μ (ρs − ρw) φs g) ≈ 0.3 mm of
   // buoyant grains, so the effect is a tenth of a cell (about 1 mm, 0.02 deg), below what this
   // grid resolves: its sign was asserted until the edge viscosity took the edge's own shear rate
-  // (numerics/viscous_diffusion.hpp), which turned it to +0.96 mm and −0.030 deg. It is printed,
+  // (linear/viscous_diffusion.hpp), which turned it to +0.96 mm and −0.030 deg. It is printed,
   // a known miss, not asserted. At c = 5 Pa (a suction stress of 7 Pa, eq 6.8, within the range
   // §6.1.3 gives for sands) the same trend is above the resolution: shorter by more than a cell.
   const bool sub_cell_trend = b.runout < a.runout && b.slope_deg > a.slope_deg;

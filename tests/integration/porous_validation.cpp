@@ -7,7 +7,7 @@
 //     exact q = K (h1² − h2²) / (2 L); the phreatic surface is printed against the Dupuit parabola
 //     h(x)² = h1² − (h1² − h2²) x / L (reported, not asserted: it is not exact there).
 //   porous_validation lin SOURCE_DIR
-//     cases/lin1998_crushed_rock.yaml: the free surface (γ = ½, sim/porous_surfaces.hpp) at
+//     cases/lin1998_crushed_rock.yaml: the free surface (γ = ½, io/porous_surfaces.hpp) at
 //     t = 0.35, 0.75, 1.15, 1.55, 1.95 s against Lin's (1998) measured profiles
 //     (tests/data/reference/porous/, from ../shared/reference/porous/): the mean |Δz| over the
 //     measured points of each time must be <= 0.02 m.

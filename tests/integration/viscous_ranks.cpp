@@ -1,4 +1,4 @@
-// MPI test of the implicit viscous step's structured multigrid (numerics/viscous_diffusion.hpp)
+// MPI test of the implicit viscous step's structured multigrid (linear/viscous_diffusion.hpp)
 // on 1-4 ranks: a granular block (η varying smoothly from 1e2 to 1e5 Pa s, with 20 % noise from
 // cell to cell; ρ 1500) in air (1.8e-5 Pa s, 1.2), Δt 0.05 s (diffusion numbers ~1e5),
 // a gate of blocked faces, no-slip walls and an open top, 2-D, 3-D and periodic; for every

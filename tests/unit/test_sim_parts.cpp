@@ -3,7 +3,10 @@
 #include <gtest/gtest.h>
 #include <petscsys.h>
 
+#include <algorithm>
+
 #include "granflow/core/diagnostics.hpp"
+#include "granflow/core/field_set.hpp"
 #include "granflow/core/stage_pipeline.hpp"
 #include "granflow/physics/phase_properties.hpp"
 #include "granflow/sim/time_schedule.hpp"
@@ -44,6 +47,39 @@ TEST(StagePipeline, RunsActionsInStageOrderThenInsertionOrder) {
   EXPECT_EQ(trace, "abP");
   EXPECT_THROW(pipeline.add("teleport", "x", [](const StepContext&) {}), std::invalid_argument);
   EXPECT_EQ(pipeline.describe().front(), "properties: a, b");
+}
+
+TEST(StagePipeline, OrdersActionsWithinAStageByTheirPosition) {
+  StagePipeline pipeline;
+  std::string trace;
+  pipeline.add(
+      "momentum", "late", [&](const StepContext&) { trace += "L"; }, 70);
+  pipeline.add(
+      "momentum", "early", [&](const StepContext&) { trace += "E"; }, 10);
+  pipeline.add(
+      "momentum", "middle", [&](const StepContext&) { trace += "M"; }, 40);
+  pipeline.add(
+      "momentum", "middle_too", [&](const StepContext&) { trace += "m"; }, 40);
+  pipeline.run({0.0, 0.1, 1});
+  EXPECT_EQ(trace, "EMmL");  // by position, ties in the order added
+}
+
+TEST(StagePipeline, RunsANestedPipelineAndListsItsActions) {
+  StagePipeline inner({"first", "second"}, "unittest_inner_");
+  std::string trace;
+  inner.add("second", "b", [&](const StepContext&) { trace += "b"; });
+  inner.add("first", "a", [&](const StepContext&) { trace += "a"; });
+  EXPECT_THROW(inner.add("properties", "x", [](const StepContext&) {}), std::invalid_argument);
+  StagePipeline outer;
+  outer.add("properties", "p", [&](const StepContext&) { trace += "p"; });
+  outer.addNested("post_step", "inner", inner);
+  outer.run({0.0, 0.1, 1});
+  EXPECT_EQ(trace, "pab");
+  const std::vector<std::string> lines = outer.describe();
+  EXPECT_NE(std::find(lines.begin(), lines.end(), "  inner > first: a"), lines.end());
+  const std::vector<std::string> timings = outer.timings();
+  ASSERT_EQ(timings.size(), 4u);  // p, inner and inner's two actions
+  EXPECT_EQ(timings[2].rfind("post_step/inner > first/a: ", 0), 0u) << timings[2];
 }
 
 TEST(PhaseProperties, MixtureAndHarmonicMeans) {
@@ -141,4 +177,18 @@ TEST(TimeSchedule, AStepNeverExceedsItsBoundByMoreThanRoundOff) {
   EXPECT_LE(last, max_dt * (1 + 1e-12));
   // But never more than that: 1e-9 beyond the bound is a step of the bound.
   EXPECT_EQ(stepTowards(0.0, max_dt * (1 + 1e-9), max_dt), max_dt);
+}
+
+TEST(FieldSet, ANamespaceStoresItsFieldsInTheParentSet) {
+  Grid grid(PETSC_COMM_WORLD, tankOf20By10Cells());
+  FieldSet fields(grid);
+  FieldSet water(fields, "water_", {{"gamma", "water_gamma"}, {"pressure", "pore_pressure"}});
+  Field& gamma = water.add("gamma", Location::cell());
+  water.add("density", Location::cell());
+  EXPECT_EQ(&fields.get("water_gamma"), &gamma);  // one field, two names: no copies
+  EXPECT_TRUE(fields.has("water_density"));
+  EXPECT_FALSE(fields.has("gamma"));
+  EXPECT_EQ(water.storedName("pressure"), "pore_pressure");
+  EXPECT_THROW(fields.add("water_gamma", Location::cell()), std::logic_error);
+  EXPECT_THROW(water.get("pressure"), std::out_of_range);
 }

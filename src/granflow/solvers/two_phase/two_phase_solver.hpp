@@ -71,7 +71,7 @@ class TwoPhaseSolver : public Solver {
   static std::vector<std::string> outputFieldsFor(const CaseConfig& config);
   std::optional<double> monitor(const std::string& name) const override;
   // viscous_multigrid_fallbacks: implicit viscous solves the structured V-cycle failed and
-  // BoomerAMG redid (numerics/viscous_diffusion.hpp); momentum_upwind_fallbacks (vof_flux):
+  // BoomerAMG redid (linear/viscous_diffusion.hpp); momentum_upwind_fallbacks (vof_flux):
   // face updates that left the range of uⁿ around them and took first-order upwind.
   std::map<std::string, long long> runCounters() const override;
   void prepareOutput() override;

@@ -1,7 +1,7 @@
 #pragma once
 // The viscous part of the momentum step, ∇·τ with τ of eq 4.6 split as in eq 4.14:
 //   ρ_f (u** − u*)/Δt = ∇·(ηⁿ ∇u**) + ∇·(ηⁿ (∇u*)ᵀ)
-// implicit (numerics/viscous_diffusion.hpp: a granular η as the edges' mean stress over mean
+// implicit (linear/viscous_diffusion.hpp: a granular η as the edges' mean stress over mean
 // ‖D‖), or all explicit when the diffusion number Δt η/(ρ h²) is far below forward Euler's
 // bound (≤ kExplicitLimit: water and air, no linear solve) and no wall model needs the implicit
 // operator. The transposed stress is explicit and needs a solenoidal u*: a splitting whose

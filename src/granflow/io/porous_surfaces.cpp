@@ -7,7 +7,7 @@
 #include <cstdio>
 #include <string>
 
-#include "granflow/io/atomic_file.hpp"
+#include "granflow/io/profile_writer.hpp"
 
 namespace granflow {
 
@@ -32,16 +32,17 @@ std::vector<double> gatherColumns(const Field& field) {
   return total;
 }
 
-std::string polylineCsv(const Polyline& line, const std::string& what, double time) {
-  std::string text = "# " + what + " at t = ";
-  char buffer[64];
-  std::snprintf(buffer, sizeof buffer, "%.9g s\nx,z\n", time);
-  text += buffer;
-  for (const auto& [x, z] : line) {
-    std::snprintf(buffer, sizeof buffer, "%.10g,%.10g\n", x, z);
-    text += buffer;
+// `line` as profiles/<stem>_t<at_time>.csv (columns x, z) through io/profile_writer.
+void writePolyline(const std::filesystem::path& folder, const std::string& stem, double at_time,
+                   const Polyline& line, const std::string& what, double time) {
+  ProfileColumn x{"x", {}}, z{"z", {}};
+  for (const auto& [px, pz] : line) {
+    x.values.push_back(px);
+    z.values.push_back(pz);
   }
-  return text;
+  char stamp[64];
+  std::snprintf(stamp, sizeof stamp, "%.9g", time);
+  writeProfileCsv(profilePath(folder, stem, at_time), what + " at t = " + stamp + " s", {x, z});
 }
 
 }  // namespace
@@ -112,12 +113,9 @@ void writeSurfaceProfiles(const FieldSet& fields, const CaseConfig& config,
   const Polyline free = freeSurface(fields);
   const Polyline phreatic = phreaticSurface(fields, rho_light, gravity);
   if (fields.grid().rank() != 0) return;
-  char name[64];
-  std::snprintf(name, sizeof name, "free_surface_t%.6f.csv", at_time);
-  writeFileAtomically(folder / "profiles" / name, polylineCsv(free, "free surface", time));
-  std::snprintf(name, sizeof name, "phreatic_t%.6f.csv", at_time);
-  writeFileAtomically(folder / "profiles" / name,
-                      polylineCsv(phreatic, "phreatic surface (p_w = 0 in the medium)", time));
+  writePolyline(folder, "free_surface", at_time, free, "free surface", time);
+  writePolyline(folder, "phreatic", at_time, phreatic, "phreatic surface (p_w = 0 in the medium)",
+                time);
 }
 
 }  // namespace granflow

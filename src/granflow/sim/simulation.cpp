@@ -16,6 +16,7 @@
 #include "granflow/io/checkpoint.hpp"
 #include "granflow/io/collective_write.hpp"
 #include "granflow/io/porous_surfaces.hpp"
+#include "granflow/io/profile_writer.hpp"
 #include "granflow/io/run_folder.hpp"
 #include "granflow/io/vtk_writer.hpp"
 #include "granflow/sim/case_check.hpp"
@@ -432,17 +433,11 @@ void Simulation::writeProfile(double at_time) {
 
 void Simulation::writeHeightProfileOnRankZero(double at_time, const std::vector<double>& h) const {
   if (grid_->rank() != 0) return;
-  std::string text =
-      "# interface height h(x) = z0 + sum(gamma dz) at t = " + formatTime(time_) + " s\nx,h\n";
-  char line[64];
-  for (int i = 0; i < grid_->cells(0); ++i) {
-    std::snprintf(line, sizeof line, "%.10g,%.10g\n", grid_->cellCentre(0, i),
-                  h[static_cast<std::size_t>(i)]);
-    text += line;
-  }
-  char name[64];
-  std::snprintf(name, sizeof name, "profile_t%.6f.csv", at_time);
-  writeFileAtomically(folder_ / "profiles" / name, text);
+  ProfileColumn x{"x", {}};
+  for (int i = 0; i < grid_->cells(0); ++i) x.values.push_back(grid_->cellCentre(0, i));
+  writeProfileCsv(profilePath(folder_, "profile", at_time),
+                  "interface height h(x) = z0 + sum(gamma dz) at t = " + formatTime(time_) + " s",
+                  {x, {"h", h}});
 }
 
 void Simulation::writeFrameNow() {

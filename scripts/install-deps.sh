@@ -4,7 +4,7 @@
 set -euo pipefail
 packages=(build-essential cmake pkg-config git clang-format libpetsc-real-dev libyaml-cpp-dev libgtest-dev
           libgmock-dev libhdf5-mpi-dev openmpi-bin python3 python3-matplotlib python3-numpy python3-yaml
-          procps time)
+          procps time python3-dev pybind11-dev python3-pybind11 python3-pandas python3-pytest)
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")

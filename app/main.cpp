@@ -1,8 +1,8 @@
 // granflow command-line front end: a thin layer over the library (src/granflow/).
 //
-//   granflow run CASE.yaml [--output DIR] [--force] [--restart CHECKPOINT]
+//   granflow run CASE.yaml [--set KEY=VALUE ...] [--output DIR] [--force] [--restart CHECKPOINT]
 //                [--accept-changed-settings] [--progress-interval S] [PETSc options]
-//   granflow check CASE.yaml
+//   granflow check CASE.yaml [--set KEY=VALUE ...]
 //   granflow --help | --version
 //
 // Exit codes: 0 success, 1 run-time failure, 2 bad input (case file or command line),
@@ -18,6 +18,7 @@
 #include <string>
 #include <vector>
 
+#include "granflow/case/case_overrides.hpp"
 #include "granflow/case/case_parser.hpp"
 #include "granflow/sim/case_check.hpp"
 #include "granflow/sim/simulation.hpp"
@@ -33,8 +34,9 @@ constexpr int kExitFailure = 1, kExitBadInput = 2, kExitDiverged = 3;
 const char* kUsage = R"(granflow - granular dam-break flow simulator
 
 usage:
-  granflow run CASE.yaml [--output DIR] [--force] [--restart CHECKPOINT] [PETSc options]
-  granflow check CASE.yaml
+  granflow run CASE.yaml [--set KEY=VALUE ...] [--output DIR] [--force] [--restart CHECKPOINT]
+               [PETSc options]
+  granflow check CASE.yaml [--set KEY=VALUE ...]
   granflow --help
   granflow --version
 
@@ -43,6 +45,10 @@ commands:
   check    validate a case file without running it (nothing is written)
 
 options:
+  --set KEY=VALUE        change one key of the case, e.g. --set materials.grains.mu_s=0.4
+                         --set time.end=2 (repeatable, applied in order; a missing key is
+                         added). Checked like the file; the run's case.yaml holds the edited
+                         case and its manifest.yaml lists the overrides
   --output DIR           run folder (default runs/<case name>)
   --force                empty an existing run folder first (only a granflow run folder)
   --restart CHECKPOINT   continue from a checkpoint (.h5 in a run's checkpoints/ folder), in
@@ -61,6 +67,7 @@ case file format: docs/case-format.md
 struct Arguments {
   std::string command;
   std::string case_file;
+  std::vector<granflow::CaseOverride> overrides;
   granflow::RunOptions options;
   std::vector<char*> petsc_argv;  // what PETSc sees: argv[0] and the PETSc options
 };
@@ -81,6 +88,9 @@ Arguments parseArguments(int argc, char** argv) {
     if (a == "--help" || a == "-h" || a == "--version") {
       args.command = a == "--version" ? "version" : "help";
       return args;
+    } else if (a == "--set") {
+      args.overrides.push_back(granflow::parseOverride(value(a)));
+      args.options.overrides.push_back(args.overrides.back().text());
     } else if (a == "--output") {
       args.options.output_folder = value(a);
     } else if (a == "--force") {
@@ -135,7 +145,16 @@ int rankZero() {
 }
 
 int runCommand(const Arguments& args) {
-  const granflow::CaseConfig config = granflow::loadCase(args.case_file);
+  granflow::RunOptions options = args.options;
+  granflow::CaseConfig config;
+  if (args.overrides.empty()) {
+    config = granflow::loadCase(args.case_file);
+  } else {
+    const std::string text = granflow::applyOverrides(granflow::readCaseText(args.case_file),
+                                                      args.overrides, args.case_file);
+    config = granflow::parseCase(text, args.case_file);
+    options.case_text = text;
+  }
   if (args.command == "check") {
     // Everything but the grid: check allocates nothing, so a case too large is refused at once.
     const granflow::CaseEstimate estimate = granflow::checkCase(PETSC_COMM_WORLD, config);
@@ -148,7 +167,7 @@ int runCommand(const Arguments& args) {
                   estimate.cells, memory.c_str());
     return 0;
   }
-  granflow::Simulation simulation(PETSC_COMM_WORLD, config, args.options);
+  granflow::Simulation simulation(PETSC_COMM_WORLD, config, options);
   switch (simulation.run()) {
     case granflow::RunStatus::Completed:
       return 0;

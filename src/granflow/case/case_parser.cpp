@@ -208,18 +208,20 @@ CaseConfig parseCase(const std::string& yaml_text, const std::string& source_nam
   return withCaseErrors(source_name, [&] { return parseText(yaml_text, source_name); });
 }
 
+std::string readCaseText(const std::string& path) {
+  std::error_code error;
+  if (std::filesystem::is_directory(path, error))
+    throw CaseError(path, 0, "", "cannot open the case file: it is a directory");
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw CaseError(path, 0, "", "cannot open the case file (missing or unreadable)");
+  std::ostringstream text;
+  text << in.rdbuf();
+  if (in.bad()) throw CaseError(path, 0, "", "cannot read the case file");
+  return text.str();
+}
+
 CaseConfig loadCase(const std::string& path) {
-  return withCaseErrors(path, [&] {
-    std::error_code error;
-    if (std::filesystem::is_directory(path, error))
-      throw CaseError(path, 0, "", "cannot open the case file: it is a directory");
-    std::ifstream in(path, std::ios::binary);
-    if (!in) throw CaseError(path, 0, "", "cannot open the case file (missing or unreadable)");
-    std::ostringstream text;
-    text << in.rdbuf();
-    if (in.bad()) throw CaseError(path, 0, "", "cannot read the case file");
-    return parseText(text.str(), path);
-  });
+  return withCaseErrors(path, [&] { return parseText(readCaseText(path), path); });
 }
 
 }  // namespace granflow

@@ -30,6 +30,8 @@ class CaseError : public std::runtime_error {
 // Parses and validates a case file. Throws CaseError on any problem (including a missing or
 // unreadable file, and YAML syntax errors); never returns a partially valid case.
 CaseConfig loadCase(const std::string& path);
+// The text of a case file, as loadCase reads it. Throws CaseError for a missing or unreadable file.
+std::string readCaseText(const std::string& path);
 
 // The option prefixes of the solvers' PETSc objects, the keys solver_options accepts ("ns" is
 // -ns_ksp_type ...).

@@ -11,6 +11,12 @@ std::string FieldSet::storedName(const std::string& name) const {
   return it != renamed_.end() ? it->second : prefix_ + name;
 }
 
+std::vector<std::string> FieldSet::storedNames() const {
+  std::vector<std::string> names;
+  for (const auto& entry : *fields_) names.push_back(entry.first);
+  return names;
+}
+
 Field& FieldSet::add(const std::string& name, Location where) {
   if (has(name)) throw std::logic_error("field '" + storedName(name) + "' defined twice");
   auto& slot = (*fields_)[storedName(name)];

@@ -34,6 +34,8 @@ class FieldSet {
   // The name `name` of this set has in the set that stores it.
   std::string storedName(const std::string& name) const;
   const Grid& grid() const { return grid_; }
+  // The stored names of every field of the whole set (this namespace's and its parent's), sorted.
+  std::vector<std::string> storedNames() const;
 
  private:
   const Grid& grid_;

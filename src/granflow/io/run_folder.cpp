@@ -319,6 +319,11 @@ void Manifest::set(const std::string& key, double value) {
 void Manifest::set(const std::string& key, long long value) {
   setRaw(key, std::to_string(value));
 }
+void Manifest::set(const std::string& key, const std::vector<std::string>& values) {
+  std::string list = "[";
+  for (const std::string& value : values) list += (list.size() > 1 ? ", " : "") + quoted(value);
+  setRaw(key, list + "]");
+}
 
 void Manifest::write() const {
   collectively(comm_, [&] { writeOnRankZero(); });

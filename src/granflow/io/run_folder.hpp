@@ -103,6 +103,7 @@ class Manifest {
   void set(const std::string& key, const std::string& value);
   void set(const std::string& key, double value);
   void set(const std::string& key, long long value);
+  void set(const std::string& key, const std::vector<std::string>& values);  // a flow list
   void write() const;  // collective: rank 0 writes atomically, every rank throws if that fails
   // Rank 0 alone, for a failure path where the other ranks may not come.
   void writeOnRankZero() const;

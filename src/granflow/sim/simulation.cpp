@@ -192,7 +192,10 @@ void Simulation::initialise() {
   const fs::path case_file =
       !options_.case_file.empty() ? options_.case_file : fs::path(config_.source_path);
   std::error_code ec;
-  if (fs::is_regular_file(case_file, ec)) case_text_ = readFile(case_file);
+  if (options_.case_text)
+    case_text_ = *options_.case_text;
+  else if (fs::is_regular_file(case_file, ec))
+    case_text_ = readFile(case_file);
   for (const std::string& name : solver_->stateFields())
     rollback_.push_back(std::make_unique<Field>(*grid_, fields_->get(name).location(), name));
 
@@ -204,7 +207,9 @@ void Simulation::initialise() {
   prepareRunFolder(comm_, folder_, options_.force && !restart);  // a restart never empties it
 
   collectively(comm_, [&] {
-    if (grid_->rank() == 0 && !options_.case_file.empty())
+    if (grid_->rank() == 0 && options_.case_text)
+      writeFileAtomically(folder_ / "case.yaml", *options_.case_text);
+    else if (grid_->rank() == 0 && !options_.case_file.empty())
       writeFileAtomically(folder_ / "case.yaml", readFile(options_.case_file));
   });
   outputs_ =
@@ -218,6 +223,7 @@ void Simulation::initialise() {
   manifest.set("case_file", options_.case_file.empty() ? config_.source_path
                                                        : fs::absolute(options_.case_file).string());
   manifest.set("command_line", options_.command_line);
+  if (!options_.overrides.empty()) manifest.set("overrides", options_.overrides);
   manifest.set("ranks", static_cast<long long>(grid_->ranks()));
   manifest.set("solver", toString(config_.solver.type));
   manifest.set("run_id", run_id_);
@@ -315,6 +321,7 @@ double Simulation::chooseDt() const {
     targets.push_back(nextEventAfter(time_, config_.output.checkpoint_interval));
   if (next_profile_ < config_.output.profile_times.size())
     targets.push_back(config_.output.profile_times[next_profile_]);
+  if (pause_time_ && *pause_time_ > time_ + eps()) targets.push_back(*pause_time_);
   const double target = *std::min_element(targets.begin(), targets.end());
   return stepTowards(time_, target, dt);
 }
@@ -371,6 +378,21 @@ void Simulation::step() {
   last_dt_ = dt;
   writeDueOutputs();
   outputs_->progress_line.update(time_, dt, step_);
+}
+
+void Simulation::advanceTo(double until, const std::function<void()>& after_step) {
+  if (!initialised_) throw std::logic_error("Simulation::advanceTo before initialise");
+  pause_time_ = until;
+  try {
+    while (!finished() && time_ < until - eps()) {
+      step();
+      if (after_step) after_step();
+    }
+  } catch (...) {
+    pause_time_.reset();
+    throw;
+  }
+  pause_time_.reset();
 }
 
 void Simulation::writeDueOutputs() {

@@ -20,6 +20,7 @@
 // Δt is shortened to land exactly on frame, profile, checkpoint and end times.
 
 #include <filesystem>
+#include <functional>
 #include <map>
 #include <memory>
 #include <optional>
@@ -43,10 +44,14 @@ struct RunOptions {
   std::optional<std::filesystem::path> restart_from;  // checkpoint to continue from
   bool accept_changed_settings = false;  // restart with other physics than the checkpoint's
   std::filesystem::path case_file;       // copied into the run folder as case.yaml, if set
-  bool echo_log = true;                  // log lines also on standard output (rank 0)
-  bool progress = true;                  // progress line when standard output is a terminal
-  double progress_log_interval = 10;     // else a progress record in run.log this often (s)
-  std::string command_line;              // recorded in the manifest
+  // The case's text as it was parsed, when it is not the file's (overrides applied, or a case
+  // from Python): written as case.yaml instead of case_file's text.
+  std::optional<std::string> case_text;
+  std::vector<std::string> overrides;  // "KEY=VALUE" as given (--set), recorded in the manifest
+  bool echo_log = true;                // log lines also on standard output (rank 0)
+  bool progress = true;                // progress line when standard output is a terminal
+  double progress_log_interval = 10;   // else a progress record in run.log this often (s)
+  std::string command_line;            // recorded in the manifest
 };
 
 enum class RunStatus { Completed, Interrupted, Diverged };
@@ -65,6 +70,10 @@ class Simulation {
   void step();
   // Steps to the end time; handles stop signals and divergence (writing checkpoints).
   RunStatus run();
+  // Steps until `until` (at most the end time), Δt shortened to land on it exactly, calling
+  // `after_step` (if set) after each step. Throws DivergenceError as step() does, and whatever
+  // after_step throws; writes no final outputs.
+  void advanceTo(double until, const std::function<void()>& after_step = {});
   void finish();
 
   double time() const { return time_; }
@@ -135,6 +144,7 @@ class Simulation {
   long long inject_nan_step_ = -1;  // fault injection for tests: -granflow_inject_nan_step N
   std::filesystem::path last_checkpoint_;
   long long last_checkpoint_step_ = -1;
+  std::optional<double> pause_time_;  // advanceTo's target: a step lands on it
 };
 
 }  // namespace granflow

@@ -269,9 +269,11 @@ def sweep(case, parameters, ranks=1, jobs=2, folder=None, progress=True, extra_a
     base_path, name, _ = _prepare_base(case)
     folder = os.path.abspath(folder if folder is not None
                              else os.path.join("runs", _safe_name(name) + "_sweep"))
+    new_folder = not os.path.exists(folder)
     os.makedirs(folder, exist_ok=True)
+    saved_base = None
     if base_path is None:
-        base_path = _save_case(case, folder)
+        base_path = saved_base = _save_case(case, folder)
     launcher = []
     if ranks > 1:
         mpirun = shutil.which("mpirun")
@@ -283,7 +285,14 @@ def sweep(case, parameters, ranks=1, jobs=2, folder=None, progress=True, extra_a
     names = _variant_names(keys, combinations)
     overrides = [[f"{k}={format_value(v)}" for k, v in zip(keys, values)]
                  for values in combinations]
-    _check_variants(executable, base_path, list(zip(names, overrides)), extra_args, jobs)
+    try:
+        _check_variants(executable, base_path, list(zip(names, overrides)), extra_args, jobs)
+    except ValueError:
+        if new_folder:  # leave no trace of a sweep that never started
+            if saved_base:
+                os.remove(saved_base)
+            os.rmdir(folder)
+        raise
 
     log = _SweepLog(os.path.join(folder, "sweep.log"))
     log.write(f"sweep of {base_path}: {len(names)} variants, ranks {ranks}, jobs {jobs}, "

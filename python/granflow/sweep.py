@@ -64,11 +64,16 @@ def _safe_name(text):
 
 
 def _variant_names(keys, combinations):
-    """Readable, unique folder names, e.g. "mu_s=0.4,I0=0.3", in the order of `combinations`."""
-    labels = _labels(keys)
+    """Readable, unique folder names, e.g. "mu_s=0.4,I0=0.3", in the order of `combinations`.
+    A key with one value (the same in every variant) is left out of the names unless no key
+    has several."""
+    varying = [a for a in range(len(keys)) if len({format_value(c[a]) for c in combinations}) > 1]
+    shown = varying or list(range(len(keys)))
+    labels = _labels([keys[a] for a in shown])
     names, used = [], set()
     for values in combinations:
-        base = _safe_name(",".join(f"{l}={format_value(v)}" for l, v in zip(labels, values)))
+        base = _safe_name(",".join(f"{l}={format_value(values[a])}"
+                                   for l, a in zip(labels, shown)))
         name, n = base, 2
         while name in used:  # two values that sanitise alike, e.g. "a/b" and "a:b"
             name, n = f"{base}_{n}", n + 1
@@ -139,6 +144,12 @@ def _environment(ranks):
         env.setdefault("OMPI_ALLOW_RUN_AS_ROOT", "1")
         env.setdefault("OMPI_ALLOW_RUN_AS_ROOT_CONFIRM", "1")
     return env
+
+
+def _extra_overrides(extra_args):
+    """The KEY=VALUE of every `--set KEY=VALUE` in extra_args, in order."""
+    args = list(extra_args)
+    return [args[i + 1] for i in range(len(args) - 1) if args[i] == "--set"]
 
 
 def _reusable(run_folder, overrides, base_path):
@@ -227,9 +238,11 @@ def sweep(case, parameters, ranks=1, jobs=2, folder=None, progress=True, extra_a
         jobs: how many runs at once.
         folder: the sweep folder (default runs/<case name>_sweep); each variant runs in
             <folder>/<name>, name like "mu_s=0.38" (the key's last component; the full key
-            where two keys share it), joined by "," for several keys.
+            where two keys share it), joined by "," for several keys; keys with a single
+            value are left out of the name (unless every key has one).
         progress: print "sweep: 2/3 done, 1 running, 0 failed" on stderr.
-        extra_args: more arguments for every `granflow run` (and check), e.g. PETSc options.
+        extra_args: more arguments for every `granflow run` (and check), e.g. PETSc options
+            or a `--set KEY=VALUE` common to all variants.
 
     Every variant is first validated with `granflow check BASE --set KEY=VALUE ...`; a refused
     one raises ValueError with granflow's message, and nothing runs.
@@ -305,7 +318,8 @@ def sweep(case, parameters, ranks=1, jobs=2, folder=None, progress=True, extra_a
         run_folder = os.path.join(folder, names[index])
         row = {"variant": names[index], "folder": run_folder, "returncode": None,
                "elapsed_s": 0.0, "error": ""}
-        if _reusable(run_folder, overrides[index], base_path):
+        # granflow records the overrides in command-line order: the variant's, then extra_args'.
+        if _reusable(run_folder, overrides[index] + _extra_overrides(extra_args), base_path):
             log.write(f"{names[index]}: reused ({run_folder})")
             bar.update(finished=1)
             row["status"] = "reused"

@@ -42,7 +42,8 @@ def small_water_column(folder):
     text = (REPO / "cases" / "water_dam_break.yaml").read_text()
     text = _edit(text, r"cells: \[320, 100\]", f"cells: [{CELLS[0]}, {CELLS[1]}]")
     text = _edit(text, r"end: 0\.4", "end: 0.05")
-    text = _edit(text, r"field_interval: 0\.02", "field_interval: 0.01\n  profile_times: [0.02, 0.05]")
+    text = _edit(text, r"field_interval: 0\.02",
+                 "field_interval: 0.01\n  profile_times: [0.02, 0.05]")
     text = _edit(text, r"checkpoint_interval: 0\.2", "checkpoint_interval: 0")
     path = Path(folder) / "water_column_small.yaml"
     path.write_text(text)

@@ -160,9 +160,10 @@ class _Frame:
         if not self.pieces:
             raise ValueError(f"{path}: no pieces")
 
-    def assemble(self, names, dimension):
+    def assemble(self, names):
         """{name: whole-grid array} (layout as `Run.field`), and the node coordinates per grid
         axis. Raises ValueError when the pieces do not tile the grid exactly once."""
+        dimension = 3 if self.counts[2] > 0 else 2
         shape = tuple(max(c, 1) for c in self.counts)  # VTK's flat third axis of 2-D: 1 cell
         whole = {}
         covered = np.zeros(shape, dtype=int)
@@ -346,12 +347,8 @@ class Run:
 
     @property
     def dimension(self):
-        """2 or 3: the case's grid dimension (grid.cells of case.yaml)."""
-        case = yaml.safe_load(self.case_text) or {}
-        try:
-            return len(case["grid"]["cells"])
-        except (KeyError, TypeError) as error:
-            raise ValueError(f"{self._path('case.yaml')}: no grid.cells") from error
+        """2 or 3: the grid's dimension (the writer gives a 2-D grid a flat third axis)."""
+        return self.grid.dimension
 
     def field_names(self, time=None):
         """The fields stored in the frame at `time` (default the last)."""
@@ -377,7 +374,7 @@ class Run:
         unknown = [n for n in names if n not in frame.names]
         if unknown:
             raise KeyError(f"{path}: no field {unknown[0]!r}; fields: {frame.names}")
-        arrays, nodes = frame.assemble(names, self.dimension)
+        arrays, nodes = frame.assemble(names)
         if self._grid is None:
             self._grid = self._make_grid(nodes)
         return arrays
@@ -392,7 +389,7 @@ class Run:
         if self._grid is None:
             _, path = self._frame_at(None)
             frame = _Frame(path)
-            _, nodes = frame.assemble(frame.names[:1], self.dimension)
+            _, nodes = frame.assemble([])
             self._grid = self._make_grid(nodes)
         return self._grid
 

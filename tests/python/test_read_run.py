@@ -135,8 +135,8 @@ def test_two_ranks_assemble_to_the_one_rank_field(runs):
     assert one.frame_times == two.frame_times
     assert np.array_equal(one.grid.nodes[0], two.grid.nodes[0])
     for name in ("gamma", "velocity", "pressure"):
-        # The initial frame (the initial state; here hydrostatic, with no solve yet): bit for
-        # bit on any number of ranks.
+        # The initial frame is the initial state, set cell by cell (the pressure is 0 before
+        # the first solve): bit for bit on any number of ranks.
         assert np.array_equal(one.field(name, time=0.0), two.field(name, time=0.0)), name
         # Later frames: the pressure solves' sums run in another order on 2 ranks, so the
         # fields agree to round-off only (about 1e-15 relative over these 10 steps).

@@ -35,14 +35,18 @@ _RESUMABLE = "completed"
 
 def format_value(value):
     """`value` as the YAML text of a `--set KEY=VALUE`: ints as str(int), floats as repr(float)
-    (round-trips the double), bools true/false, strings as they are, lists and tuples as
-    [a, b, ...] of their elements. NumPy scalars count as the Python ones."""
+    (round-trips the double; .inf, -.inf, .nan), bools true/false, strings as they are (quote
+    them yourself where YAML needs it), lists and tuples as [a, b, ...] of their elements.
+    NumPy scalars count as the Python ones."""
     if isinstance(value, (bool, np.bool_)):
         return "true" if value else "false"
     if isinstance(value, (int, np.integer)):
         return str(int(value))
     if isinstance(value, (float, np.floating)):
-        return repr(float(value))
+        value = float(value)
+        if value != value or value in (float("inf"), float("-inf")):
+            return {"nan": ".nan", "inf": ".inf", "-inf": "-.inf"}[repr(value)]  # YAML's names
+        return repr(value)
     if isinstance(value, str):
         return value
     if isinstance(value, (list, tuple, np.ndarray)):

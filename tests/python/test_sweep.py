@@ -60,7 +60,7 @@ def test_format_value_round_trips():
     rng = np.random.default_rng(20)
     for x in np.concatenate([rng.normal(size=50), 10.0 ** rng.uniform(-300, 300, size=50)]):
         assert float(format_value(x)) == x  # repr: the shortest text of the same double
-    assert math.isinf(float(format_value(float("inf"))))
+    assert [format_value(x) for x in (math.inf, -math.inf, math.nan)] == [".inf", "-.inf", ".nan"]
 
 
 def test_sweep_runs_and_resumes(tiny_case, tmp_path):

@@ -20,12 +20,12 @@ def test_reads_keys_as_written():
 
 def test_set_edits_the_text_and_records_the_override():
     case = granflow.Case.load(CASE)
-    end = case["time.end"]
-    case["time.end"] = end / 2
-    assert case["time.end"] == end / 2
+    cfl = case["time.cfl"]
+    case["time.cfl"] = cfl / 3
+    assert case["time.cfl"] == cfl / 3
     case["time.max_dt"] = 1e-3  # absent or present: set either way
     assert case["time.max_dt"] == 1e-3
-    assert case.overrides == [f"time.end={end / 2!r}", "time.max_dt=0.001"]
+    assert case.overrides == [f"time.cfl={cfl / 3!r}", "time.max_dt=0.001"]
     assert case.text.splitlines()[0] == CASE.read_text().splitlines()[0]  # comments kept
 
 
@@ -60,9 +60,9 @@ def test_save_never_overwrites_unasked(tmp_path):
     case.save(target)
     with pytest.raises(FileExistsError):
         case.save(target)
-    case["time.end"] = 0.5
+    case["time.cfl"] = 0.125
     case.save(target, overwrite=True)
-    assert granflow.Case.load(target)["time.end"] == 0.5
+    assert granflow.Case.load(target)["time.cfl"] == 0.125
 
 
 def test_values_become_yaml():

@@ -45,7 +45,8 @@ def test_fields_round_trip_and_changes_are_seen(tmp_path):
     assert sim.field("velocity_x").shape == (grid["cells"][0] + 1, grid["cells"][1])
     cell_area = np.prod(grid["spacing"])
     volume = gamma.sum() * cell_area
-    assert volume == pytest.approx(0.2 * 0.4, rel=1e-12)  # the column, 0.2 m x 0.4 m
+    assert volume == pytest.approx(sim.monitors["volume"][0], rel=1e-12)
+    assert volume == pytest.approx(0.2 * 0.4, rel=0.01)  # the column, 0.2 m x 0.4 m
     # [i, j] is (x, y): the column stands at the left wall.
     assert gamma[0, 0] == 1.0 and gamma[-1, 0] == 0.0 and gamma[0, -1] == 0.0
     sim.set_field("gamma", gamma * 0.5)

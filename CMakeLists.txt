@@ -41,8 +41,11 @@ endif()
 
 file(GLOB_RECURSE GRANFLOW_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/src/granflow/*.cpp)
 add_library(granflow ${GRANFLOW_SOURCES})
-# Position-independent, so that the Python extension module can link the library in.
+# Position-independent, so that the Python extension module can link the library in; without
+# semantic interposition, so that -fPIC costs no inlining (the library's functions are never
+# interposed), and the command line's code stays that of a non-PIC build.
 set_target_properties(granflow PROPERTIES POSITION_INDEPENDENT_CODE ON)
+target_compile_options(granflow PRIVATE -fno-semantic-interposition)
 add_dependencies(granflow granflow_version)
 target_include_directories(granflow PUBLIC ${CMAKE_SOURCE_DIR}/src ${CMAKE_BINARY_DIR}/generated)
 target_link_libraries(granflow PUBLIC PkgConfig::PETSC PkgConfig::HDF5 MPI::MPI_CXX yaml-cpp PRIVATE granflow_warnings)

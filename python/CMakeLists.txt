@@ -7,8 +7,14 @@ if(NOT Python_EXECUTABLE AND EXISTS /usr/bin/python3)
 endif()
 set(PYBIND11_FINDPYTHON ON)
 find_package(pybind11 CONFIG REQUIRED)
-pybind11_add_module(_granflow bindings.cpp)
+# NO_EXTRAS: no LTO and no stripping, so that the module's code is the command line's and
+# profilers and debuggers see its symbols; the visibility is hidden by hand.
+pybind11_add_module(_granflow NO_EXTRAS bindings.cpp)
+set_target_properties(_granflow PROPERTIES CXX_VISIBILITY_PRESET hidden VISIBILITY_INLINES_HIDDEN ON)
 target_link_libraries(_granflow PRIVATE granflow granflow_warnings)
+# The library's symbols stay inside the module (hidden), so its calls bind directly, not through
+# the PLT: the loop runs the same code as in the command-line program.
+target_link_options(_granflow PRIVATE -Wl,--exclude-libs,ALL)
 target_compile_definitions(_granflow PRIVATE GRANFLOW_CLI_EXECUTABLE="$<TARGET_FILE:granflow_cli>")
 set_target_properties(_granflow PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/python)
 add_dependencies(_granflow granflow_cli)

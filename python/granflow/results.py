@@ -115,7 +115,7 @@ def _read_piece(path):
     marker = content.find(b"<AppendedData")
     if marker < 0:
         raise ValueError(f"{path}: no <AppendedData> (granflow writes raw appended data only)")
-    start = content.find(b"_", marker)
+    start = content.find(b"_", content.find(b">", marker))  # the data follow "_"
     header = content[:marker].decode("ascii", errors="replace")
     blob = memoryview(content)[start + 1:]
     if 'byte_order="LittleEndian"' not in header or 'header_type="UInt64"' not in header:
@@ -244,6 +244,16 @@ class Run:
         """run.log."""
         with open(_require_file(self._path("run.log"), "the run's log"), encoding="utf-8") as f:
             return f.read()
+
+    @property
+    def checkpoints(self):
+        """The HDF5 checkpoints' paths (checkpoints/step_N.h5), oldest first. They are not read
+        here (that needs h5py): fields come from the VTK frames."""
+        folder = self._path("checkpoints")
+        if not os.path.isdir(folder):
+            return []
+        return sorted(os.path.join(folder, n) for n in os.listdir(folder)
+                      if re.fullmatch(r"step_[0-9]+\.h5", n))
 
     # --- monitors ---
 

@@ -126,6 +126,8 @@ def _prepare_base(case):
 def _save_case(case, folder):
     path = os.path.join(folder, "base.yaml")
     fresh = os.path.join(folder, ".base.yaml.new")
+    if os.path.exists(fresh):
+        os.remove(fresh)  # our own temporary file, left by a sweep that was stopped here
     case.save(fresh)
     with open(fresh, encoding="utf-8") as f:
         text = f.read()

@@ -96,11 +96,13 @@ def _case_name(text, fallback):
 
 
 def _last_error_line(text):
-    """The last line of a log that reports an error, else its last non-empty line."""
+    """The last line of a log that reports an error, else its last warning (granflow's "stopped
+    by signal ..." of an interrupted run), else its last non-empty line."""
     lines = [line.strip() for line in text.splitlines() if line.strip()]
-    for line in reversed(lines):
-        if "error" in line.lower():
-            return line
+    for word in ("error", "warning"):
+        for line in reversed(lines):
+            if word in line.lower():
+                return line
     return lines[-1] if lines else ""
 
 

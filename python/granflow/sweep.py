@@ -229,6 +229,21 @@ def _check_variants(executable, base, variants, extra_args, jobs):
                                  f"(exit {done.returncode}): {message}")
 
 
+def _status_of(returncode, run_folder):
+    """A finished run's status from granflow's exit code (README, "Exit codes"): the manifest
+    alone could be an older run's, where granflow refused to start (exit 2)."""
+    if returncode == 0:
+        manifest = os.path.join(run_folder, "manifest.yaml")
+        if os.path.isfile(manifest) and read_run(run_folder).status == "completed":
+            return "completed"
+        return "failed"
+    if returncode == 3:
+        return "diverged"
+    if returncode >= 128 or returncode < 0:  # 128 + signal; Popen gives -signal when killed
+        return "interrupted"
+    return "failed"
+
+
 def _set_args(overrides):
     return [a for override in overrides for a in ("--set", override)]
 
@@ -262,7 +277,8 @@ def sweep(case, parameters, ranks=1, jobs=2, folder=None, progress=True, extra_a
 
     Returns a pandas DataFrame, one row per variant in the variants' order: the parameter keys
     (the values given), "variant" (folder name), "folder" (absolute path), "status"
-    ("completed", "reused", or the failed run's status: "failed", "diverged", "interrupted"),
+    ("completed", "reused", or from granflow's exit code "failed" (1, 2), "diverged" (3),
+    "interrupted" (128 + signal)),
     "returncode" (of granflow; None when reused), "wall_time_s" (the manifest's, the time loop
     of granflow; NaN without one), "elapsed_s" (the subprocess's wall clock in this sweep, 0 when
     reused), "error" (the last error line of the variant's log, "" when it completed) and
@@ -346,6 +362,8 @@ def sweep(case, parameters, ranks=1, jobs=2, folder=None, progress=True, extra_a
                                        env=_environment(ranks))
             with running_lock:
                 running.add(process)
+                if stop.is_set():  # Ctrl-C came while this one was starting
+                    process.send_signal(signal.SIGUSR2)
             try:
                 returncode = process.wait()
             finally:
@@ -353,13 +371,8 @@ def sweep(case, parameters, ranks=1, jobs=2, folder=None, progress=True, extra_a
                     running.discard(process)
         row["elapsed_s"] = time.monotonic() - began
         row["returncode"] = returncode
-        status = None
-        if os.path.isfile(os.path.join(run_folder, "manifest.yaml")):
-            status = read_run(run_folder).status
-        if returncode == 0 and status == "completed":
-            row["status"] = "completed"
-        else:
-            row["status"] = status if status not in (None, "completed", "running") else "failed"
+        row["status"] = _status_of(returncode, run_folder)
+        if row["status"] != "completed":
             with open(run_folder + ".log", encoding="utf-8", errors="replace") as f:
                 row["error"] = _last_error_line(f.read()) or f"exit code {returncode}"
         log.write(f"{names[index]}: {row['status']} (exit {returncode}, "
@@ -374,8 +387,8 @@ def sweep(case, parameters, ranks=1, jobs=2, folder=None, progress=True, extra_a
     except KeyboardInterrupt:
         # Stop the runs as granflow expects (SIGUSR2: a checkpoint, then exit; mpirun forwards
         # it to every rank), wait for them and start no others.
-        stop.set()
         with running_lock:
+            stop.set()
             for process in running:
                 process.send_signal(signal.SIGUSR2)
         pool.shutdown(wait=True, cancel_futures=True)

@@ -127,3 +127,16 @@ def test_bad_key_is_refused_before_anything_runs(tiny_case, tmp_path):
     with pytest.raises(ValueError, match=r"viscosity"):
         granflow.sweep(tiny_case, {KEY: [1e-3, -1.0]}, folder=folder, progress=False)
     assert not folder.exists()
+
+
+def test_sweep_on_two_ranks(tiny_case, tmp_path):
+    parameters = {KEY: VALUES[:1]}
+    one = granflow.sweep(tiny_case, parameters, ranks=1, folder=tmp_path / "one", progress=False)
+    two = granflow.sweep(tiny_case, parameters, ranks=2, folder=tmp_path / "two", progress=False)
+    assert list(two["status"]) == ["completed"]
+    assert int(granflow.read_run(two["folder"][0]).manifest["ranks"]) == 2
+    assert int(two["final_step"][0]) == int(one["final_step"][0])
+    # The same run split in two: the monitors agree to round-off (sums in another order).
+    for column in ("final_volume", "final_kinetic_energy", "final_front"):
+        a, b = one[column][0], two[column][0]
+        assert abs(a - b) <= 1e-12 * abs(a), column

@@ -11,8 +11,9 @@ I0 kept, and a plot of each variant's front against time and its last profile h(
 The runs go to runs/mangeney_mu_s_sweep[_endT][_NXxNZ]/<variant> (--folder); a second call
 reuses the finished ones. Prints the sweep's table and writes the figure to FOLDER/fronts.png
 (--out).
-Expected (docs/validation.md, Mangeney sweeps): less friction runs further, so the front at the
-end moves forward as μs goes down.
+Expected (docs/validation.md, Mangeney sweeps; Fig 4.13a): less friction runs further, so the
+front at the end moves forward as μs goes down, by 47.4 mm from μs = 0.48 to 0.38, and the column
+at the back wall ends lower. The script prints the run-out difference it got.
 """
 
 import argparse
@@ -112,6 +113,12 @@ def main():
     columns = [MU_S_KEY, "status", "wall_time_s", "final_time", "final_front"]
     print(table[columns].to_string(index=False))
     print(f"sweep: {len(table)} variants in {elapsed:.1f} s")
+    done = table[table["status"].isin(["completed", "reused"])].sort_values(MU_S_KEY)
+    if len(done) > 1:
+        low, high = done.iloc[0], done.iloc[-1]
+        print(f"front at t = {low['final_time']:g} s: μs = {low[MU_S_KEY]:g} runs "
+              f"{1e3 * (low['final_front'] - high['final_front']):.1f} mm further than "
+              f"μs = {high[MU_S_KEY]:g}")
     out = args.out or os.path.join(folder, "fronts.png")
     plot(table, out)
     print(f"figure: {out}")

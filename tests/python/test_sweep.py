@@ -82,20 +82,26 @@ def test_sweep_runs_and_resumes(tiny_case, tmp_path):
     on_disk = pd.read_csv(folder / "sweep.csv", float_precision="round_trip")
     assert np.array_equal(_finals(on_disk).to_numpy(), _finals(first).to_numpy())
 
-    # Delete one run, mark another as interrupted: those two run again, the third is reused.
+    # Delete one run: exactly that one runs again, the other two are reused.
     shutil.rmtree(first["folder"][1])
-    manifest = Path(first["folder"][2]) / "manifest.yaml"
-    manifest.write_text(manifest.read_text().replace("status: \"completed\"",
-                                                     "status: \"interrupted\"")
-                        .replace("status: completed", "status: interrupted"))
-    assert granflow.read_run(first["folder"][2]).status == "interrupted"
     second = granflow.sweep(tiny_case, {KEY: VALUES}, jobs=2, folder=folder, progress=False)
-    assert list(second["status"]) == ["reused", "completed", "completed"]
-    assert list(second["returncode"][1:]) == [0, 0]
+    assert list(second["status"]) == ["reused", "completed", "reused"]
+    assert second["returncode"][1] == 0 and second["elapsed_s"][1] > 0
+    assert second["elapsed_s"][0] == 0 and second["elapsed_s"][2] == 0
     # A rerun is the same run: its final monitors equal the first ones bit for bit.
     assert np.array_equal(_finals(second).to_numpy(), _finals(first).to_numpy())
+
+    # A run that did not complete (here marked interrupted) runs again, over its folder.
+    manifest = Path(first["folder"][2]) / "manifest.yaml"
+    manifest.write_text(manifest.read_text().replace('status: "completed"',
+                                                     'status: "interrupted"'))
+    assert granflow.read_run(first["folder"][2]).status == "interrupted"
+    third = granflow.sweep(tiny_case, {KEY: VALUES}, jobs=2, folder=folder, progress=False)
+    assert list(third["status"]) == ["reused", "reused", "completed"]
+    assert np.array_equal(_finals(third).to_numpy(), _finals(first).to_numpy())
     log = (folder / "sweep.log").read_text()
-    assert log.count("viscosity=0.001: reused") == 1
+    assert log.count("viscosity=0.001: reused") == 2
+    assert log.count("viscosity=0.1: start") == 2
 
 
 def test_sweep_of_a_case_object(tiny_case, tmp_path):

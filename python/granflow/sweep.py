@@ -253,7 +253,9 @@ def sweep(case, parameters, ranks=1, jobs=2, folder=None, progress=True, extra_a
 
     Args:
         case: a case file's path, or a `granflow.Case` (saved as <folder>/base.yaml, which the
-            runs then use: relative paths inside the case resolve from the sweep folder).
+            runs then use: relative paths inside the case resolve from the sweep folder, so a
+            Case reading data files by relative path is better saved beside them and passed
+            as a path).
         parameters: {dotted key: [values]}, e.g. {"materials.beads.mu_s": [0.38, 0.48]}. The
             variants are the Cartesian product in the dict's order, the last key varying
             fastest. Values are written as YAML by `format_value`.

@@ -269,8 +269,8 @@ def sweep(case, parameters, ranks=1, jobs=2, folder=None, progress=True, extra_a
         extra_args: more arguments for every `granflow run` (and check), e.g. PETSc options
             or a `--set KEY=VALUE` common to all variants.
 
-    Every variant is first validated with `granflow check BASE --set KEY=VALUE ...`; a refused
-    one raises ValueError with granflow's message, and nothing runs.
+    Every variant to run is first validated with `granflow check BASE --set KEY=VALUE ...`; a
+    refused one raises ValueError with granflow's message, and nothing runs.
 
     Resuming: a variant whose folder holds a completed run (manifest status "completed") of the
     same base case file and the same overrides (the manifest's `overrides`) is not run again
@@ -324,8 +324,12 @@ def sweep(case, parameters, ranks=1, jobs=2, folder=None, progress=True, extra_a
     names = _variant_names(keys, combinations)
     overrides = [[f"{k}={format_value(v)}" for k, v in zip(keys, values)]
                  for values in combinations]
+    recorded = [o + _extra_overrides(extra_args) for o in overrides]  # as granflow records them
+    # Runs that will be reused passed the check when they ran; check the others.
+    to_check = [(names[i], overrides[i]) for i in range(len(names))
+                if not _reusable(os.path.join(folder, names[i]), recorded[i], base_path)]
     try:
-        _check_variants(executable, base_path, list(zip(names, overrides)), extra_args, jobs)
+        _check_variants(executable, base_path, to_check, extra_args, jobs)
     except ValueError:
         if new_folder:  # leave no trace of a sweep that never started
             if saved_base:
@@ -345,7 +349,7 @@ def sweep(case, parameters, ranks=1, jobs=2, folder=None, progress=True, extra_a
         row = {"variant": names[index], "folder": run_folder, "returncode": None,
                "elapsed_s": 0.0, "error": ""}
         # granflow records the overrides in command-line order: the variant's, then extra_args'.
-        if _reusable(run_folder, overrides[index] + _extra_overrides(extra_args), base_path):
+        if _reusable(run_folder, recorded[index], base_path):
             log.write(f"{names[index]}: reused ({run_folder})")
             bar.update(finished=1)
             row["status"] = "reused"

@@ -96,11 +96,13 @@ def _case_name(text, fallback):
 
 
 def _last_error_line(text):
-    """The last line of a log that reports an error, else its last non-empty line."""
+    """The last line of a log that reports an error, else its last warning (granflow's "stopped
+    by signal ..." of an interrupted run), else its last non-empty line."""
     lines = [line.strip() for line in text.splitlines() if line.strip()]
-    for line in reversed(lines):
-        if "error" in line.lower():
-            return line
+    for word in ("error", "warning"):
+        for line in reversed(lines):
+            if word in line.lower():
+                return line
     return lines[-1] if lines else ""
 
 
@@ -126,6 +128,8 @@ def _prepare_base(case):
 def _save_case(case, folder):
     path = os.path.join(folder, "base.yaml")
     fresh = os.path.join(folder, ".base.yaml.new")
+    if os.path.exists(fresh):
+        os.remove(fresh)  # our own temporary file, left by a sweep that was stopped here
     case.save(fresh)
     with open(fresh, encoding="utf-8") as f:
         text = f.read()
@@ -225,6 +229,21 @@ def _check_variants(executable, base, variants, extra_args, jobs):
                                  f"(exit {done.returncode}): {message}")
 
 
+def _status_of(returncode, run_folder):
+    """A finished run's status from granflow's exit code (README, "Exit codes"): the manifest
+    alone could be an older run's, where granflow refused to start (exit 2)."""
+    if returncode == 0:
+        manifest = os.path.join(run_folder, "manifest.yaml")
+        if os.path.isfile(manifest) and read_run(run_folder).status == "completed":
+            return "completed"
+        return "failed"
+    if returncode == 3:
+        return "diverged"
+    if returncode >= 128 or returncode < 0:  # 128 + signal; Popen gives -signal when killed
+        return "interrupted"
+    return "failed"
+
+
 def _set_args(overrides):
     return [a for override in overrides for a in ("--set", override)]
 
@@ -234,7 +253,9 @@ def sweep(case, parameters, ranks=1, jobs=2, folder=None, progress=True, extra_a
 
     Args:
         case: a case file's path, or a `granflow.Case` (saved as <folder>/base.yaml, which the
-            runs then use: relative paths inside the case resolve from the sweep folder).
+            runs then use: relative paths inside the case resolve from the sweep folder, so a
+            Case reading data files by relative path is better saved beside them and passed
+            as a path).
         parameters: {dotted key: [values]}, e.g. {"materials.beads.mu_s": [0.38, 0.48]}. The
             variants are the Cartesian product in the dict's order, the last key varying
             fastest. Values are written as YAML by `format_value`.
@@ -248,8 +269,8 @@ def sweep(case, parameters, ranks=1, jobs=2, folder=None, progress=True, extra_a
         extra_args: more arguments for every `granflow run` (and check), e.g. PETSc options
             or a `--set KEY=VALUE` common to all variants.
 
-    Every variant is first validated with `granflow check BASE --set KEY=VALUE ...`; a refused
-    one raises ValueError with granflow's message, and nothing runs.
+    Every variant to run is first validated with `granflow check BASE --set KEY=VALUE ...`; a
+    refused one raises ValueError with granflow's message, and nothing runs.
 
     Resuming: a variant whose folder holds a completed run (manifest status "completed") of the
     same base case file and the same overrides (the manifest's `overrides`) is not run again
@@ -258,7 +279,8 @@ def sweep(case, parameters, ranks=1, jobs=2, folder=None, progress=True, extra_a
 
     Returns a pandas DataFrame, one row per variant in the variants' order: the parameter keys
     (the values given), "variant" (folder name), "folder" (absolute path), "status"
-    ("completed", "reused", or the failed run's status: "failed", "diverged", "interrupted"),
+    ("completed", "reused", or from granflow's exit code "failed" (1, 2), "diverged" (3),
+    "interrupted" (128 + signal)),
     "returncode" (of granflow; None when reused), "wall_time_s" (the manifest's, the time loop
     of granflow; NaN without one), "elapsed_s" (the subprocess's wall clock in this sweep, 0 when
     reused), "error" (the last error line of the variant's log, "" when it completed) and
@@ -302,8 +324,12 @@ def sweep(case, parameters, ranks=1, jobs=2, folder=None, progress=True, extra_a
     names = _variant_names(keys, combinations)
     overrides = [[f"{k}={format_value(v)}" for k, v in zip(keys, values)]
                  for values in combinations]
+    recorded = [o + _extra_overrides(extra_args) for o in overrides]  # as granflow records them
+    # Runs that will be reused passed the check when they ran; check the others.
+    to_check = [(names[i], overrides[i]) for i in range(len(names))
+                if not _reusable(os.path.join(folder, names[i]), recorded[i], base_path)]
     try:
-        _check_variants(executable, base_path, list(zip(names, overrides)), extra_args, jobs)
+        _check_variants(executable, base_path, to_check, extra_args, jobs)
     except ValueError:
         if new_folder:  # leave no trace of a sweep that never started
             if saved_base:
@@ -323,7 +349,7 @@ def sweep(case, parameters, ranks=1, jobs=2, folder=None, progress=True, extra_a
         row = {"variant": names[index], "folder": run_folder, "returncode": None,
                "elapsed_s": 0.0, "error": ""}
         # granflow records the overrides in command-line order: the variant's, then extra_args'.
-        if _reusable(run_folder, overrides[index] + _extra_overrides(extra_args), base_path):
+        if _reusable(run_folder, recorded[index], base_path):
             log.write(f"{names[index]}: reused ({run_folder})")
             bar.update(finished=1)
             row["status"] = "reused"
@@ -342,6 +368,8 @@ def sweep(case, parameters, ranks=1, jobs=2, folder=None, progress=True, extra_a
                                        env=_environment(ranks))
             with running_lock:
                 running.add(process)
+                if stop.is_set():  # Ctrl-C came while this one was starting
+                    process.send_signal(signal.SIGUSR2)
             try:
                 returncode = process.wait()
             finally:
@@ -349,13 +377,8 @@ def sweep(case, parameters, ranks=1, jobs=2, folder=None, progress=True, extra_a
                     running.discard(process)
         row["elapsed_s"] = time.monotonic() - began
         row["returncode"] = returncode
-        status = None
-        if os.path.isfile(os.path.join(run_folder, "manifest.yaml")):
-            status = read_run(run_folder).status
-        if returncode == 0 and status == "completed":
-            row["status"] = "completed"
-        else:
-            row["status"] = status if status not in (None, "completed", "running") else "failed"
+        row["status"] = _status_of(returncode, run_folder)
+        if row["status"] != "completed":
             with open(run_folder + ".log", encoding="utf-8", errors="replace") as f:
                 row["error"] = _last_error_line(f.read()) or f"exit code {returncode}"
         log.write(f"{names[index]}: {row['status']} (exit {returncode}, "
@@ -370,8 +393,8 @@ def sweep(case, parameters, ranks=1, jobs=2, folder=None, progress=True, extra_a
     except KeyboardInterrupt:
         # Stop the runs as granflow expects (SIGUSR2: a checkpoint, then exit; mpirun forwards
         # it to every rank), wait for them and start no others.
-        stop.set()
         with running_lock:
+            stop.set()
             for process in running:
                 process.send_signal(signal.SIGUSR2)
         pool.shutdown(wait=True, cancel_futures=True)

@@ -82,20 +82,26 @@ def test_sweep_runs_and_resumes(tiny_case, tmp_path):
     on_disk = pd.read_csv(folder / "sweep.csv", float_precision="round_trip")
     assert np.array_equal(_finals(on_disk).to_numpy(), _finals(first).to_numpy())
 
-    # Delete one run, mark another as interrupted: those two run again, the third is reused.
+    # Delete one run: exactly that one runs again, the other two are reused.
     shutil.rmtree(first["folder"][1])
-    manifest = Path(first["folder"][2]) / "manifest.yaml"
-    manifest.write_text(manifest.read_text().replace("status: \"completed\"",
-                                                     "status: \"interrupted\"")
-                        .replace("status: completed", "status: interrupted"))
-    assert granflow.read_run(first["folder"][2]).status == "interrupted"
     second = granflow.sweep(tiny_case, {KEY: VALUES}, jobs=2, folder=folder, progress=False)
-    assert list(second["status"]) == ["reused", "completed", "completed"]
-    assert list(second["returncode"][1:]) == [0, 0]
+    assert list(second["status"]) == ["reused", "completed", "reused"]
+    assert second["returncode"][1] == 0 and second["elapsed_s"][1] > 0
+    assert second["elapsed_s"][0] == 0 and second["elapsed_s"][2] == 0
     # A rerun is the same run: its final monitors equal the first ones bit for bit.
     assert np.array_equal(_finals(second).to_numpy(), _finals(first).to_numpy())
+
+    # A run that did not complete (here marked interrupted) runs again, over its folder.
+    manifest = Path(first["folder"][2]) / "manifest.yaml"
+    manifest.write_text(manifest.read_text().replace('status: "completed"',
+                                                     'status: "interrupted"'))
+    assert granflow.read_run(first["folder"][2]).status == "interrupted"
+    third = granflow.sweep(tiny_case, {KEY: VALUES}, jobs=2, folder=folder, progress=False)
+    assert list(third["status"]) == ["reused", "reused", "completed"]
+    assert np.array_equal(_finals(third).to_numpy(), _finals(first).to_numpy())
     log = (folder / "sweep.log").read_text()
-    assert log.count("viscosity=0.001: reused") == 1
+    assert log.count("viscosity=0.001: reused") == 2
+    assert log.count("viscosity=0.1: start") == 2
 
 
 def test_sweep_of_a_case_object(tiny_case, tmp_path):
@@ -127,3 +133,16 @@ def test_bad_key_is_refused_before_anything_runs(tiny_case, tmp_path):
     with pytest.raises(ValueError, match=r"viscosity"):
         granflow.sweep(tiny_case, {KEY: [1e-3, -1.0]}, folder=folder, progress=False)
     assert not folder.exists()
+
+
+def test_sweep_on_two_ranks(tiny_case, tmp_path):
+    parameters = {KEY: VALUES[:1]}
+    one = granflow.sweep(tiny_case, parameters, ranks=1, folder=tmp_path / "one", progress=False)
+    two = granflow.sweep(tiny_case, parameters, ranks=2, folder=tmp_path / "two", progress=False)
+    assert list(two["status"]) == ["completed"]
+    assert int(granflow.read_run(two["folder"][0]).manifest["ranks"]) == 2
+    assert int(two["final_step"][0]) == int(one["final_step"][0])
+    # The same run split in two: the monitors agree to round-off (sums in another order).
+    for column in ("final_volume", "final_kinetic_energy", "final_front"):
+        a, b = one[column][0], two[column][0]
+        assert abs(a - b) <= 1e-12 * abs(a), column

@@ -7,8 +7,6 @@ is checked at once by the same parser as the command line: a bad key or value ra
 with the command line's message, and the case is left as it was.
 """
 
-import json
-import math
 import os
 import re
 
@@ -16,8 +14,8 @@ import yaml
 
 import _granflow
 
-_PLAIN_WORD = re.compile(r"^[A-Za-z_][A-Za-z0-9_.\-/]*$")
-_YAML_WORDS = {"true", "false", "yes", "no", "on", "off", "null", "~"}
+from .yaml_values import to_yaml
+
 _STEP = re.compile(r"([^.\[\]]+)|\[(\d+)\]")
 
 
@@ -37,34 +35,6 @@ class CaseError(ValueError):
 def _raise_if_error(parts):
     if parts is not None:
         raise CaseError._from_parts(parts)
-
-
-def to_yaml(value):
-    """One-line YAML text for a Python value: numbers exactly (repr of a float reads back as the
-    same double), bools as true/false, strings plain where YAML keeps them strings, lists and
-    dicts in flow style."""
-    if isinstance(value, bool):
-        return "true" if value else "false"
-    if value is None:
-        return "null"
-    if isinstance(value, int):
-        return str(value)
-    if isinstance(value, float) or type(value).__name__.startswith(("float", "int")):
-        number = float(value)
-        if not math.isfinite(number):
-            raise ValueError(f"{value!r}: case values must be finite numbers")
-        return str(int(value)) if type(value).__name__.startswith("int") else repr(number)
-    if isinstance(value, str):
-        if _PLAIN_WORD.match(value) and value.lower() not in _YAML_WORDS:
-            return value
-        return json.dumps(value)
-    if isinstance(value, dict):
-        return "{" + ", ".join(f"{k}: {to_yaml(v)}" for k, v in value.items()) + "}"
-    if hasattr(value, "tolist"):  # NumPy arrays
-        return to_yaml(value.tolist())
-    if isinstance(value, (list, tuple)):
-        return "[" + ", ".join(to_yaml(v) for v in value) + "]"
-    raise TypeError(f"{value!r}: cannot be written as a case value")
 
 
 def _split_key(key):

@@ -27,31 +27,11 @@ import yaml
 
 from ._executable import granflow_executable
 from .results import read_run
+from .yaml_values import to_yaml as format_value  # the --set text of a value
 
 __all__ = ["sweep", "format_value"]
 
 _RESUMABLE = "completed"
-
-
-def format_value(value):
-    """`value` as the YAML text of a `--set KEY=VALUE`: ints as str(int), floats as repr(float)
-    (round-trips the double; .inf, -.inf, .nan), bools true/false, strings as they are (quote
-    them yourself where YAML needs it), lists and tuples as [a, b, ...] of their elements.
-    NumPy scalars count as the Python ones."""
-    if isinstance(value, (bool, np.bool_)):
-        return "true" if value else "false"
-    if isinstance(value, (int, np.integer)):
-        return str(int(value))
-    if isinstance(value, (float, np.floating)):
-        value = float(value)
-        if value != value or value in (float("inf"), float("-inf")):
-            return {"nan": ".nan", "inf": ".inf", "-inf": "-.inf"}[repr(value)]  # YAML's names
-        return repr(value)
-    if isinstance(value, str):
-        return value
-    if isinstance(value, (list, tuple, np.ndarray)):
-        return "[" + ", ".join(format_value(v) for v in value) + "]"
-    raise TypeError(f"sweep: cannot write {value!r} ({type(value).__name__}) as a case value")
 
 
 def _labels(keys):
@@ -107,9 +87,10 @@ def _last_error_line(text):
 
 
 def _prepare_base(case):
-    """(absolute path of the base case file, its case name). A Case object is saved as
-    <folder>/base.yaml; an existing base.yaml of other content is refused, since the runs
-    beside it were made from it."""
+    """(absolute path of the base case file or None, its case name, its text, the overrides
+    every variant starts with). A Case loaded from a file runs that file with the Case's own
+    overrides first (so relative paths in the case still resolve from its folder); a Case made
+    from text has no file and is saved as <folder>/base.yaml by the caller."""
     if isinstance(case, (str, os.PathLike)):
         path = os.path.abspath(os.fspath(case))
         if not os.path.isfile(path):
@@ -117,12 +98,15 @@ def _prepare_base(case):
         with open(path, encoding="utf-8") as f:
             text = f.read()
         stem = os.path.splitext(os.path.basename(path))[0]
-        return path, _case_name(text, stem), text
+        return path, _case_name(text, stem), text, []
     if not (hasattr(case, "text") and hasattr(case, "save")):
         raise TypeError("sweep: case must be a path or a granflow.Case (with .text and .save)")
     source = getattr(case, "path", None)
     fallback = os.path.splitext(os.path.basename(source))[0] if source else "case"
-    return None, _case_name(case.text, fallback), case.text
+    if source and os.path.isfile(source):
+        return (os.path.abspath(source), _case_name(case.text, fallback), case.text,
+                list(getattr(case, "overrides", [])))
+    return None, _case_name(case.text, fallback), case.text, []
 
 
 def _save_case(case, folder):
@@ -305,7 +289,7 @@ def sweep(case, parameters, ranks=1, jobs=2, folder=None, progress=True, extra_a
     ranks, jobs = int(ranks), int(jobs)
 
     executable = granflow_executable()
-    base_path, name, _ = _prepare_base(case)
+    base_path, name, _, base_overrides = _prepare_base(case)
     folder = os.path.abspath(folder if folder is not None
                              else os.path.join("runs", _safe_name(name) + "_sweep"))
     new_folder = not os.path.exists(folder)
@@ -322,7 +306,7 @@ def sweep(case, parameters, ranks=1, jobs=2, folder=None, progress=True, extra_a
 
     combinations = list(itertools.product(*(list(parameters[k]) for k in keys)))
     names = _variant_names(keys, combinations)
-    overrides = [[f"{k}={format_value(v)}" for k, v in zip(keys, values)]
+    overrides = [base_overrides + [f"{k}={format_value(v)}" for k, v in zip(keys, values)]
                  for values in combinations]
     recorded = [o + _extra_overrides(extra_args) for o in overrides]  # as granflow records them
     # Runs that will be reused passed the check when they ran; check the others.

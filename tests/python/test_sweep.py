@@ -60,7 +60,10 @@ def test_format_value_round_trips():
     rng = np.random.default_rng(20)
     for x in np.concatenate([rng.normal(size=50), 10.0 ** rng.uniform(-300, 300, size=50)]):
         assert float(format_value(x)) == x  # repr: the shortest text of the same double
-    assert [format_value(x) for x in (math.inf, -math.inf, math.nan)] == [".inf", "-.inf", ".nan"]
+    for x in (math.inf, -math.inf, math.nan):  # no case value may be one
+        with pytest.raises(ValueError, match="finite"):
+            format_value(x)
+    assert format_value("no_slip") == "no_slip" and format_value("yes") == '"yes"'
 
 
 def test_sweep_runs_and_resumes(tiny_case, tmp_path):
@@ -105,22 +108,26 @@ def test_sweep_runs_and_resumes(tiny_case, tmp_path):
 
 
 def test_sweep_of_a_case_object(tiny_case, tmp_path):
-    class EditedCase:  # what sweep uses of granflow.Case: .path, .text, .save(path)
-        path = str(tiny_case)
-        text = tiny_case_text().replace("end: 0.05", "end: 0.02")
-
-        def save(self, path):
-            Path(path).write_text(self.text)
-
+    # A Case from a file runs that file with its own overrides first (relative paths in it
+    # keep resolving from its folder); the manifest records both, in that order.
+    case = granflow.Case.load(tiny_case)
+    case["time.end"] = 0.02
     folder = tmp_path / "object_sweep"
-    table = granflow.sweep(EditedCase(), {"time.cfl": [0.25]}, jobs=1, folder=folder,
-                           progress=False)
-    assert (folder / "base.yaml").read_text() == EditedCase.text
+    table = granflow.sweep(case, {"time.cfl": [0.25]}, jobs=1, folder=folder, progress=False)
+    assert not (folder / "base.yaml").exists()
     assert list(table["status"]) == ["completed"]
     assert abs(table["final_time"][0] - 0.02) <= 1e-12
     run = granflow.read_run(table["folder"][0])
-    assert os.path.samefile(run.manifest["case_file"], folder / "base.yaml")
+    assert os.path.samefile(run.manifest["case_file"], tiny_case)
+    assert run.manifest["overrides"] == ["time.end=0.02", "time.cfl=0.25"]
     assert int(table["final_step"][0]) == int(run.manifest["steps"])
+    # A Case made from text has no file: it is saved as the sweep's base.yaml.
+    text_case = granflow.Case(tiny_case.read_text().replace("end: 0.05", "end: 0.02"))
+    folder = tmp_path / "text_sweep"
+    table = granflow.sweep(text_case, {"time.cfl": [0.25]}, jobs=1, folder=folder,
+                           progress=False)
+    assert (folder / "base.yaml").read_text() == text_case.text
+    assert abs(table["final_time"][0] - 0.02) <= 1e-12
 
 
 def test_bad_key_is_refused_before_anything_runs(tiny_case, tmp_path):

@@ -19,7 +19,6 @@ import xml.etree.ElementTree as ElementTree
 from dataclasses import dataclass
 
 import numpy as np
-import pandas as pd
 import yaml
 
 __all__ = ["Grid", "Run", "read_run"]
@@ -90,6 +89,7 @@ def _require_file(path, what):
 def _read_csv_exact(path):
     """A CSV written with 17 significant digits, read so that every double round-trips exactly
     (pandas' default parser may be off by one unit in the last place)."""
+    import pandas as pd  # imported when used: it takes 0.15 s to load
     return pd.read_csv(path, comment="#", float_precision="round_trip")
 
 

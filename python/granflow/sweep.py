@@ -22,7 +22,6 @@ import threading
 import time
 
 import numpy as np
-import pandas as pd
 import yaml
 
 from ._executable import granflow_executable
@@ -388,6 +387,7 @@ def sweep(case, parameters, ranks=1, jobs=2, folder=None, progress=True, extra_a
     pool.shutdown()
     bar.close()
 
+    import pandas as pd  # imported when used: it takes 0.15 s to load
     table = pd.DataFrame([_table_row(keys, combinations[i], rows[i]) for i in range(len(rows))])
     table.to_csv(os.path.join(folder, "sweep.csv"), index=False)
     counts = table["status"].value_counts().to_dict()

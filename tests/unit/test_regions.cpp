@@ -78,3 +78,68 @@ TEST(Regions, SphereIn3D) {
   EXPECT_TRUE(regionContains(sphere, 3, {0.5, 0.5, 0.5}));
   EXPECT_FALSE(regionContains(sphere, 3, {0.6, 0.6, 0.6}));
 }
+
+namespace {
+// Every sample tested, as initialFraction did before it skipped the cells it can decide.
+double sampledFraction(const std::vector<RegionConfig>& regions, const std::string& heavy,
+                       int dimension, const Vec3& lo, const Vec3& hi, int samples) {
+  const int n2 = dimension == 3 ? samples : 1;
+  long count = 0;
+  Vec3 p{0, 0, 0};
+  for (int c = 0; c < n2; ++c) {
+    if (dimension == 3) p[2] = lo[2] + (c + 0.5) * (hi[2] - lo[2]) / samples;
+    for (int b = 0; b < samples; ++b) {
+      p[1] = lo[1] + (b + 0.5) * (hi[1] - lo[1]) / samples;
+      for (int a = 0; a < samples; ++a) {
+        p[0] = lo[0] + (a + 0.5) * (hi[0] - lo[0]) / samples;
+        for (auto r = regions.rbegin(); r != regions.rend(); ++r)
+          if (regionContains(*r, dimension, p)) {
+            count += r->material == heavy;
+            break;
+          }
+      }
+    }
+  }
+  return static_cast<double>(count) / (static_cast<double>(samples) * samples * n2);
+}
+}  // namespace
+
+// The cells regionCover lets initialFraction decide without sampling get exactly the sampled
+// value, for every kind of region, stacked, over cells that straddle, touch and miss them.
+TEST(Regions, DecidedCellsEqualTheirSampledFraction) {
+  RegionConfig height = region(RegionConfig::Kind::Height, "sand");
+  height.points = {{0.0, 0.3}, {0.4, 0.55}, {0.7, 0.2}, {1.0, 0.25}};
+  RegionConfig polygon = region(RegionConfig::Kind::Polygon, "air");
+  polygon.points = {{0.2, 0.1}, {0.6, 0.15}, {0.45, 0.4}};
+  const std::vector<RegionConfig> regions2d{box("sand", {0.1, 0.0, 0}, {0.5, 0.4, 0}), height,
+                                            disk("air", {0.6, 0.3, 0}, 0.12), polygon,
+                                            box("sand", {0.25, 0.25, 0}, {0.375, 0.3125, 0})};
+  const std::vector<RegionConfig> regions3d{box("sand", {0.1, 0.0, 0.0}, {0.5, 0.4, 0.3}),
+                                            disk("air", {0.3, 0.2, 0.2}, 0.15)};
+  long decided = 0, cells = 0;
+  for (int dimension : {2, 3}) {
+    const auto& regions = dimension == 2 ? regions2d : regions3d;
+    const int n = dimension == 2 ? 64 : 16;
+    const int nk = dimension == 2 ? 1 : n;
+    const double h = 1.0 / n;
+    for (int k = 0; k < nk; ++k)
+      for (int j = 0; j < n; ++j)
+        for (int i = 0; i < n; ++i) {
+          const Vec3 lo{i * h, j * h, dimension == 3 ? k * h : 0.0};
+          const Vec3 hi{(i + 1) * h, (j + 1) * h, dimension == 3 ? (k + 1) * h : 0.0};
+          const int samples = dimension == 2 ? 16 : 8;
+          const double fast = initialFraction(regions, "sand", dimension, lo, hi, samples);
+          const double slow = sampledFraction(regions, "sand", dimension, lo, hi, samples);
+          ASSERT_EQ(fast, slow) << dimension << "-D cell " << i << " " << j << " " << k;
+          Vec3 first{}, last{};
+          for (int a = 0; a < dimension; ++a) {
+            first[a] = lo[a] + 0.5 * (hi[a] - lo[a]) / samples;
+            last[a] = lo[a] + (samples - 1 + 0.5) * (hi[a] - lo[a]) / samples;
+          }
+          decided += regionCover(regions.back(), dimension, first, last) != RegionCover::Unknown;
+          ++cells;
+        }
+  }
+  // Most cells are decided by the last region alone; the rest are sampled.
+  EXPECT_GT(decided, cells / 2);
+}

@@ -34,7 +34,73 @@ double heightAt(const std::vector<std::array<double, 2>>& profile, double x) {
   return p0[1] + (x - p0[0]) * (p1[1] - p0[1]) / (p1[0] - p0[0]);
 }
 
+// The least and greatest h of the profile over [x0, x1] (it is linear between its points).
+std::array<double, 2> heightRange(const std::vector<std::array<double, 2>>& profile, double x0,
+                                  double x1) {
+  double low = std::min(heightAt(profile, x0), heightAt(profile, x1));
+  double high = std::max(heightAt(profile, x0), heightAt(profile, x1));
+  for (const auto& point : profile)
+    if (point[0] > x0 && point[0] < x1) {
+      low = std::min(low, point[1]);
+      high = std::max(high, point[1]);
+    }
+  return {low, high};
+}
+
+// A margin for the profile and polygon tests, far above the round-off of their arithmetic.
+double margin(double a, double b) {
+  return 1e-9 * (std::abs(a) + std::abs(b) + 1e-300);
+}
+
 }  // namespace
+
+RegionCover regionCover(const RegionConfig& region, int dimension, const Vec3& lo, const Vec3& hi) {
+  const int vertical = dimension - 1;
+  switch (region.kind) {
+    case RegionConfig::Kind::Box: {
+      bool inside = true;
+      for (int a = 0; a < dimension; ++a) {
+        if (hi[a] < region.min[a] || lo[a] > region.max[a]) return RegionCover::Outside;
+        inside = inside && lo[a] >= region.min[a] && hi[a] <= region.max[a];
+      }
+      return inside ? RegionCover::Inside : RegionCover::Unknown;
+    }
+    case RegionConfig::Kind::Disk: {
+      // regionContains' r² at the box's nearest and farthest points from the centre.
+      Vec3 nearest{0, 0, 0}, farthest{0, 0, 0};
+      for (int a = 0; a < dimension; ++a) {
+        const double c = region.centre[a];
+        nearest[a] = std::clamp(c, lo[a], hi[a]);
+        farthest[a] = c - lo[a] > hi[a] - c ? lo[a] : hi[a];
+      }
+      if (!regionContains(region, dimension, nearest)) return RegionCover::Outside;
+      return regionContains(region, dimension, farthest) ? RegionCover::Inside
+                                                         : RegionCover::Unknown;
+    }
+    case RegionConfig::Kind::Height: {
+      const auto [low, high] = heightRange(region.points, lo[0], hi[0]);
+      const double slack = margin(low, high) + margin(lo[vertical], hi[vertical]);
+      if (hi[vertical] < low - slack) return RegionCover::Inside;
+      if (lo[vertical] > high + slack) return RegionCover::Outside;
+      return RegionCover::Unknown;
+    }
+    case RegionConfig::Kind::Polygon: {
+      double x0 = region.points.front()[0], x1 = x0;
+      double z0 = region.points.front()[1], z1 = z0;
+      for (const auto& point : region.points) {
+        x0 = std::min(x0, point[0]);
+        x1 = std::max(x1, point[0]);
+        z0 = std::min(z0, point[1]);
+        z1 = std::max(z1, point[1]);
+      }
+      if (hi[0] < x0 - margin(x0, x1) || lo[0] > x1 + margin(x0, x1) ||
+          hi[vertical] < z0 - margin(z0, z1) || lo[vertical] > z1 + margin(z0, z1))
+        return RegionCover::Outside;
+      return RegionCover::Unknown;
+    }
+  }
+  throw std::logic_error("unknown region kind");
+}
 
 bool regionContains(const RegionConfig& region, int dimension, const Vec3& p) {
   const int vertical = dimension - 1;
@@ -59,6 +125,22 @@ bool regionContains(const RegionConfig& region, int dimension, const Vec3& p) {
 
 double initialFraction(const std::vector<RegionConfig>& regions, const std::string& heavy_material,
                        int dimension, const Vec3& lo, const Vec3& hi, int samples) {
+  // The box of the sample points, by the sampling loop's own arithmetic. The last region that
+  // holds a sample decides it: where, going back from the last region, every region holds
+  // none or all of the samples, the first that holds all decides them all.
+  Vec3 first{0, 0, 0}, last{0, 0, 0};
+  for (int a = 0; a < dimension; ++a) {
+    first[a] = lo[a] + 0.5 * (hi[a] - lo[a]) / samples;
+    last[a] = lo[a] + (samples - 1 + 0.5) * (hi[a] - lo[a]) / samples;
+  }
+  bool sample = false;
+  for (auto region = regions.rbegin(); region != regions.rend() && !sample; ++region) {
+    const RegionCover cover = regionCover(*region, dimension, first, last);
+    if (cover == RegionCover::Inside) return region->material == heavy_material ? 1.0 : 0.0;
+    sample = cover == RegionCover::Unknown;
+  }
+  if (!sample) return 0.0;
+
   const int n2 = dimension == 3 ? samples : 1;
   long heavy = 0;
   Vec3 p{0, 0, 0};

@@ -89,12 +89,16 @@ std::vector<std::string> StagePipeline::describe() const {
   return lines;
 }
 
-std::vector<std::string> StagePipeline::timings() const {
+double StagePipeline::totalSeconds() const {
   double total = 0.0;
   for (const auto& stage : stages_)
     for (const Entry& entry : stage) total += entry.seconds;
+  return total;
+}
+
+std::vector<std::string> StagePipeline::timings() const {
   std::vector<std::string> lines;
-  appendTimings("", total, lines);
+  appendTimings("", totalSeconds(), lines);
   return lines;
 }
 

@@ -44,6 +44,7 @@ class StagePipeline {
   // "stage/module: seconds (share %)" lines: the wall time spent in each action so far (this
   // rank's clock), for the log at the end of a run.
   std::vector<std::string> timings() const;
+  double totalSeconds() const;  // the wall time of all the actions so far
 
  private:
   struct Entry {

@@ -152,6 +152,7 @@ std::string newRunId(MPI_Comm comm) {
 
 Simulation::Simulation(MPI_Comm comm, CaseConfig config, RunOptions options)
     : config_(std::move(config)), options_(std::move(options)), comm_(comm) {
+  const double start = MPI_Wtime();
   folder_ =
       options_.output_folder.empty() ? fs::path("runs") / config_.name : options_.output_folder;
   const CaseEstimate estimate = checkCase(comm_, config_);  // before anything is allocated
@@ -174,6 +175,7 @@ Simulation::Simulation(MPI_Comm comm, CaseConfig config, RunOptions options)
   PetscBool set = PETSC_FALSE;
   GF_PETSC(readRunOptions(grid_->comm(), inject, set));
   if (set) inject_nan_step_ = inject;
+  construction_seconds_ = MPI_Wtime() - start;
 }
 
 Simulation::~Simulation() = default;
@@ -245,13 +247,15 @@ void Simulation::initialise() {
   if (restart) {
     resumeOutputs(*restart);
   } else {
-    setInitialState();
-    solver_->prepare(time_);
+    driver_times_.time("initial_state", [&] { setInitialState(); });
+    driver_times_.time("initial_solver_prepare", [&] { solver_->prepare(time_); });
     next_monitor_time_ = 0.0;
     next_profile_ = 0;
     outputs_->monitors.start();
     writeDueOutputs();
   }
+  // The run folder, the initial state and its checks (the first outputs are timed as outputs).
+  driver_times_.add("initialise", MPI_Wtime() - wall_start_ - driver_times_.total());
   initialised_ = true;
 }
 
@@ -344,13 +348,13 @@ std::string Simulation::findNonFiniteField() const {
 void Simulation::step() {
   if (!initialised_) throw std::logic_error("Simulation::step before initialise");
   if (finished()) return;
-  const double dt = chooseDt();
+  const double dt = driver_times_.time("time_step_choice", [&] { return chooseDt(); });
   if (!(time_ + dt > time_))
     throw std::runtime_error("the time step " + formatTime(dt) +
                              " s no longer advances t = " + formatTime(time_) +
                              " s in double precision: time.end = " + formatTime(config_.time.end) +
                              " s is too long for steps this short");
-  saveRollbackState();
+  driver_times_.time("rollback_copy", [&] { saveRollbackState(); });
   const StepContext context{time_, dt, step_ + 1};
   try {
     pipeline_.run(context);
@@ -366,7 +370,7 @@ void Simulation::step() {
     auto values = poisoned.writeOwned();
     values.view().data()[0] = std::numeric_limits<double>::quiet_NaN();
   }
-  const std::string bad = findNonFiniteField();
+  const std::string bad = driver_times_.time("finite_check", [&] { return findNonFiniteField(); });
   if (!bad.empty()) {
     rollback();
     throw DivergenceError("field '" + bad + "' became NaN or infinite in step " +
@@ -399,17 +403,19 @@ void Simulation::writeDueOutputs() {
   const bool at_end = finished();
   const double monitor_interval = config_.output.monitor_interval;
   if (monitor_interval <= 0 || time_ >= next_monitor_time_ - eps() || at_end) {
-    recordMonitors();
+    driver_times_.time("monitors", [&] { recordMonitors(); });
     if (monitor_interval > 0) next_monitor_time_ = nextEventAfter(time_, monitor_interval);
   }
   while (next_profile_ < config_.output.profile_times.size() &&
          config_.output.profile_times[next_profile_] <= time_ + eps()) {
-    writeProfile(config_.output.profile_times[next_profile_]);
+    driver_times_.time("profiles",
+                       [&] { writeProfile(config_.output.profile_times[next_profile_]); });
     ++next_profile_;
   }
-  if (step_ == 0 || isEventTime(time_, config_.output.field_interval) || at_end) writeFrameNow();
+  if (step_ == 0 || isEventTime(time_, config_.output.field_interval) || at_end)
+    driver_times_.time("frames", [&] { writeFrameNow(); });
   if (isEventTime(time_, config_.output.checkpoint_interval) && step_ > 0 && !at_end)
-    writeCheckpointNow();
+    driver_times_.time("checkpoints", [&] { writeCheckpointNow(); });
 }
 
 void Simulation::recordMonitors() {
@@ -575,7 +581,7 @@ RunStatus Simulation::run() {
 void Simulation::finish() {
   if (!initialised_) throw std::logic_error("Simulation::finish before initialise");
   outputs_->progress_line.finish();
-  writeCheckpointNow();
+  driver_times_.time("checkpoints", [&] { writeCheckpointNow(); });
   const double wall = MPI_Wtime() - wall_start_;
   Manifest& manifest = outputs_->manifest;
   manifest.set("status", std::string(finished() ? "completed" : "stopped"));
@@ -596,6 +602,13 @@ void Simulation::finish() {
                : 0.0);
   outputs_->log.info(summary);
   for (const std::string& line : pipeline_.timings()) outputs_->log.info("  time in " + line);
+  for (const std::string& line : driver_times_.lines(wall)) outputs_->log.info("  time in " + line);
+  const double stages = pipeline_.totalSeconds(), driver = driver_times_.total();
+  std::snprintf(summary, sizeof summary,
+                "  time in the stages %.3f s, the driver %.3f s, neither %.3f s (of %.3f s wall; "
+                "the grid and solver set-up before it took %.3f s)",
+                stages, driver, wall - stages - driver, wall, construction_seconds_);
+  outputs_->log.info(summary);
 }
 
 }  // namespace granflow

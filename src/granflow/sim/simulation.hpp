@@ -30,6 +30,7 @@
 #include "granflow/case/case_config.hpp"
 #include "granflow/grid/grid.hpp"
 #include "granflow/io/checkpoint.hpp"
+#include "granflow/sim/driver_timers.hpp"
 #include "granflow/solvers/solver.hpp"
 #include "granflow/solvers/solver_factory.hpp"
 #include "granflow/util/divergence_error.hpp"
@@ -144,7 +145,9 @@ class Simulation {
   long long inject_nan_step_ = -1;  // fault injection for tests: -granflow_inject_nan_step N
   std::filesystem::path last_checkpoint_;
   long long last_checkpoint_step_ = -1;
-  std::optional<double> pause_time_;  // advanceTo's target: a step lands on it
+  std::optional<double> pause_time_;   // advanceTo's target: a step lands on it
+  DriverTimers driver_times_;          // the wall time outside the stages, by name
+  double construction_seconds_ = 0.0;  // the grid, fields and solver, before initialise()
 };
 
 }  // namespace granflow

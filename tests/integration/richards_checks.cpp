@@ -22,6 +22,9 @@
 //                  search to start: the seepage faces of the saturated block)
 //   urea_steady    the steady urea case to 2 h: inflow = outflow, discharge within 2 % of
 //                  Dupuit-Charny with the capillary fringe, a seepage face above the bed
+//   balance_terms  the water balance by term through the monitors (storage change, each
+//                  side's inflow and outflow volumes, the fixed cells' volume) closes to 1 ±
+//                  1e-10 on urea_steady_richards to 600 s and on a box fed by a fixed cell
 
 #include <petscsys.h>
 
@@ -370,6 +373,18 @@ std::pair<double, double> hydrostaticMiss(const CaseConfig& config, const std::s
   return {worst, ratio};
 }
 
+// The column's sand in a closed 1 m box at h = -1 m, one cell held at h + z = 0.5 m.
+CaseConfig fixedPointBox(double end, double max_dt) {
+  CaseConfig box = columnCase("extent: [1.0, 1.0], cells: [10, 10]", "no_flow", "no_flow");
+  box.time.end = end;
+  box.time.max_dt = max_dt;
+  box.time.initial_dt = 1.0;
+  box.richards.initial_value = -1.0;
+  box.richards.numerics = RichardsNumericsConfig{};
+  box.richards.fixed_points.push_back(FixedPointConfig{{0.55, 0.25, 0.0}, 0.5, true});
+  return box;
+}
+
 // A dry column (h = -10 m) fed through the top by a specified flux, closed at the bottom: the
 // water stored after t equals q A t. And a closed box fed by one fixed-total-head cell reaches
 // the hydrostatic state h + z = that head everywhere, the cell's source closing the balance.
@@ -392,14 +407,7 @@ void fluxAndFixedPoint() {
     expect(std::fabs(stored - injected) < 1e-6 * injected, "stored water equals q A t within 1e-6");
     sim.finish();
   }
-  // The column's sand in a closed 1 m box at h = -1 m, one cell held at h + z = 0.5 m.
-  CaseConfig box = columnCase("extent: [1.0, 1.0], cells: [10, 10]", "no_flow", "no_flow");
-  box.time.end = 2e6;
-  box.time.max_dt = 1e5;
-  box.time.initial_dt = 1.0;
-  box.richards.initial_value = -1.0;
-  box.richards.numerics = RichardsNumericsConfig{};
-  box.richards.fixed_points.push_back(FixedPointConfig{{0.55, 0.25, 0.0}, 0.5, true});
+  CaseConfig box = fixedPointBox(2e6, 1e5);
   const auto [worst, ratio] = hydrostaticMiss(box, "fixed_point", 0.5);
   report("fixed point: max |h + z - 0.5 m| = %.3g m at 2e6 s, mass balance ratio %.12f", worst,
          ratio);
@@ -459,13 +467,22 @@ void restart() {
                            std::fabs(whole.total.storage_change);
   const double d_inflow = std::fabs(whole.total.net_inflow - resumed.total.net_inflow) /
                           std::fabs(whole.total.net_inflow);
-  report("restart at 20 ks: max |dh| = %.3g m, storage %.3g, inflow %.3g (relative differences)",
-         dh, d_storage, d_inflow);
+  // The balance by term: each boundary's volumes, which the checkpoint carries too.
+  double d_terms = 0.0;
+  for (std::size_t b = 0; b < whole.total.inflow_volume.size(); ++b)
+    d_terms =
+        std::max({d_terms, std::fabs(whole.total.inflow_volume[b] - resumed.total.inflow_volume[b]),
+                  std::fabs(whole.total.outflow_volume[b] - resumed.total.outflow_volume[b])});
+  d_terms /= std::fabs(whole.total.net_inflow);
+  report(
+      "restart at 20 ks: max |dh| = %.3g m, storage %.3g, inflow %.3g, boundary volumes %.3g "
+      "(relative differences)",
+      dh, d_storage, d_inflow, d_terms);
   report("restart: substeps %.0f vs %.0f, iterations %.0f vs %.0f",
          static_cast<double>(whole.substeps), static_cast<double>(resumed.substeps),
          static_cast<double>(whole.iterations), static_cast<double>(resumed.iterations));
   expect(dh <= 1e-12, "restarted h equals the uninterrupted run within 1e-12 m");
-  expect(d_storage <= 1e-12 && d_inflow <= 1e-12,
+  expect(d_storage <= 1e-12 && d_inflow <= 1e-12 && d_terms <= 1e-12,
          "restarted mass-balance totals equal the uninterrupted run within 1e-12");
   expect(whole.substeps == resumed.substeps && whole.iterations == resumed.iterations,
          "restart takes the same substeps and iterations");
@@ -579,6 +596,90 @@ void ureaSteady() {
   expect(exit > 0.02, "urea steady: a seepage face above the bed (exit point > 2 cm)");
 }
 
+// The water balance by term, read through monitor() as the CSV writes it: the cumulative
+// storage change against Σ (side inflow volume − outflow volume) + the fixed cells' volume.
+struct BalanceTerms {
+  double storage = 0.0, boundaries = 0.0, sources = 0.0, gross = 0.0;
+  double ratio() const { return storage / (boundaries + sources); }
+};
+
+BalanceTerms balanceTerms(const Solver& solver, int dimension) {
+  const auto get = [&](const std::string& name) {
+    const std::optional<double> value = solver.monitor(name);
+    if (!value) throw std::runtime_error("no monitor '" + name + "'");
+    return *value;
+  };
+  BalanceTerms terms;
+  terms.storage = get("storage_change");
+  terms.sources = get("source_volume");
+  terms.gross = std::fabs(terms.sources);
+  for (const char* side : {"x_min", "x_max", "y_min", "y_max", "z_min", "z_max"}) {
+    if (dimension == 2 && side[0] == 'y') continue;
+    const double in = get(std::string(side) + "_inflow_volume"),
+                 out = get(std::string(side) + "_outflow_volume");
+    const double rate_in = get(std::string(side) + "_inflow"),
+                 rate_out = get(std::string(side) + "_outflow");
+    if (worldRank() == 0)
+      std::printf("  %s: inflow volume %.9e, outflow volume %.9e (rates now %.6e in, %.6e out)\n",
+                  side, in, out, rate_in, rate_out);
+    terms.boundaries += in - out;
+    terms.gross += in + out;
+  }
+  report("  storage change %.12e, boundaries %.12e, sources %.12e, balance_residual %.3e",
+         terms.storage, terms.boundaries, terms.sources, get("balance_residual"));
+  return terms;
+}
+
+void balanceTermsCheck() {
+  // The steady urea case from rest: the reservoir side takes water through its faces below the
+  // level (held at h = level − z), the downstream seepage face lets it out.
+  CaseConfig config = shippedCase("urea_steady_richards");
+  config.time.end = 600.0;
+  config.output.profile_times = {};
+  config.output.field_interval = 0;
+  {
+    Simulation sim(PETSC_COMM_WORLD, config, scratchRun("balance_urea"));
+    sim.initialise();
+    while (!sim.finished()) sim.step();
+    const Solver& solver = sim.solver();
+    report("urea steady to 600 s, balance by term:");
+    const BalanceTerms terms = balanceTerms(solver, 2);
+    const double seepage = *solver.monitor("seepage_outflow");
+    const double x_max_out = *solver.monitor("x_max_outflow");
+    report("urea: ratio storage / terms - 1 = %.3e; x_max outflow %.9e vs seepage_outflow %.9e",
+           terms.ratio() - 1.0, x_max_out, seepage);
+    expect(std::fabs(terms.ratio() - 1.0) < 1e-10, "urea: balance by term closes to 1 ± 1e-10");
+    expect(std::fabs(*solver.monitor("net_inflow") - terms.boundaries - terms.sources) <
+               1e-12 * terms.gross,
+           "urea: the terms add up to net_inflow (1e-12 of the exchange)");
+    expect(*solver.monitor("x_min_inflow_volume") > 0.01 * terms.gross,
+           "urea: the reservoir side's fixed-head faces take water in");
+    expect(*solver.monitor("x_max_outflow_volume") > 0.01 * terms.gross,
+           "urea: the seepage face lets water out");
+    expect(std::fabs(x_max_out - seepage) <= 1e-12 * seepage,
+           "urea: x_max outflow equals seepage_outflow (no tail water on that side)");
+    expect(*solver.monitor("z_min_inflow_volume") == 0.0 &&
+               *solver.monitor("z_min_outflow_volume") == 0.0 &&
+               *solver.monitor("z_max_inflow_volume") == 0.0 &&
+               *solver.monitor("z_max_outflow_volume") == 0.0,
+           "urea: nothing through the no-flow sides");
+    expect(std::fabs(*solver.monitor("balance_residual")) < 1e-10 * terms.gross,
+           "urea: balance_residual within 1e-10 of the exchange");
+    sim.finish();
+  }
+  // A closed box fed by one fixed-total-head cell: the sources term carries it all.
+  Simulation sim(PETSC_COMM_WORLD, fixedPointBox(1e5, 1e4), scratchRun("balance_fixed_point"));
+  sim.initialise();
+  while (!sim.finished()) sim.step();
+  report("box fed by a fixed cell to 1e5 s, balance by term:");
+  const BalanceTerms terms = balanceTerms(sim.solver(), 2);
+  report("fixed cell: ratio storage / terms - 1 = %.3e", terms.ratio() - 1.0);
+  expect(terms.sources > 0.01, "fixed cell: the sources term carries the water in");
+  expect(terms.boundaries == 0.0, "fixed cell: nothing through the closed sides");
+  expect(std::fabs(terms.ratio() - 1.0) < 1e-10, "fixed cell: balance by term closes to 1 ± 1e-10");
+  sim.finish();
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -596,5 +697,6 @@ int main(int argc, char** argv) {
                                   {"flux_fixed", fluxAndFixedPoint},
                                   {"urea_picard", [] { urea(false, "picard"); }},
                                   {"urea_steady", ureaSteady},
-                                  {"urea_full", [] { urea(true); }}});
+                                  {"urea_full", [] { urea(true); }},
+                                  {"balance_terms", balanceTermsCheck}});
 }

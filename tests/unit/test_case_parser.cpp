@@ -620,5 +620,26 @@ TEST(CaseParser, GravityMagnitudeGoesWithSlope) {
   }
 }
 
+// The monitors of the water through one boundary: "<boundary>_<in|out>flow[_volume]"; the longer
+// suffix wins, so a boundary name may itself end in "_inflow".
+TEST(CaseParser, BoundaryFlowMonitorNames) {
+  const auto toe = boundaryFlowMonitor("toe_drain_outflow_volume");
+  ASSERT_TRUE(toe.has_value());
+  EXPECT_EQ(toe->boundary, "toe_drain");
+  EXPECT_TRUE(toe->outflow);
+  EXPECT_TRUE(toe->cumulative);
+  const auto side = boundaryFlowMonitor("x_min_inflow");
+  ASSERT_TRUE(side.has_value());
+  EXPECT_EQ(side->boundary, "x_min");
+  EXPECT_FALSE(side->outflow);
+  EXPECT_FALSE(side->cumulative);
+  const auto nested = boundaryFlowMonitor("a_inflow_inflow");
+  ASSERT_TRUE(nested.has_value());
+  EXPECT_EQ(nested->boundary, "a_inflow");
+  EXPECT_FALSE(boundaryFlowMonitor("_inflow").has_value());
+  EXPECT_FALSE(boundaryFlowMonitor("inflow").has_value());
+  EXPECT_FALSE(boundaryFlowMonitor("water_volume").has_value());
+}
+
 }  // namespace
 }  // namespace granflow

@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "granflow/case/richards_config.hpp"
 #include "granflow/case/section_parsers.hpp"
 
 namespace granflow::case_detail {
@@ -39,12 +40,16 @@ constexpr std::string_view kMonitorNames[] = {
     // solver richards (richards_parser.cpp checks which solver may list which)
     "mass_balance", "mass_balance_step", "mass_balance_error", "water_volume", "net_inflow",
     "seepage_outflow", "exit_point", "nonlinear_iterations", "substeps", "rejected_steps",
-    "mixed_form_cells"};
+    "mixed_form_cells", "storage_change", "source_volume", "balance_residual"};
 
-std::vector<std::string> toNameList(const Value& v, Names allowed) {
+// Names from `allowed`, or any accepted by `pattern` (checked later by the section that knows
+// its parts).
+std::vector<std::string> toNameList(const Value& v, Names allowed,
+                                    bool (*pattern)(std::string_view) = nullptr) {
   std::vector<std::string> names;
   for (const Value& item : toList(v)) {
-    std::string name = toChoice(item, allowed);
+    std::string name =
+        pattern && pattern(toString(item)) ? toString(item) : toChoice(item, allowed);
     if (std::find(names.begin(), names.end(), name) != names.end())
       item.fail("'" + name + "' is listed twice");
     names.push_back(std::move(name));
@@ -67,12 +72,21 @@ std::vector<double> toProfileTimes(const Value& v, double end_time) {
 
 }  // namespace
 
+Names namedMonitors() {
+  return kMonitorNames;
+}
+
 OutputConfig parseOutput(const Value& v, double end_time) {
   const Map map(v);
   map.allowOnly(kOutputKeys);
   OutputConfig output;
   if (auto fields = map.find("fields")) output.fields = toNameList(*fields, kFieldNames);
-  if (auto monitors = map.find("monitors")) output.monitors = toNameList(*monitors, kMonitorNames);
+  // The Richards solver's flows through each boundary: richards_parser.cpp checks the boundary.
+  const auto boundary_flow = [](std::string_view name) {
+    return boundaryFlowMonitor(name).has_value();
+  };
+  if (auto monitors = map.find("monitors"))
+    output.monitors = toNameList(*monitors, kMonitorNames, boundary_flow);
   output.field_interval = optionalNumber(map, "field_interval", 0.0, kNonNegative);
   output.monitor_interval = optionalNumber(map, "monitor_interval", 0.0, kNonNegative);
   output.checkpoint_interval = optionalNumber(map, "checkpoint_interval", 0.0, kNonNegative);

@@ -5,7 +5,9 @@
 #include <array>
 #include <limits>
 #include <map>
+#include <optional>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "granflow/case/settings.hpp"
@@ -34,6 +36,21 @@ struct RichardsBoundaryConfig {
   double level = -std::numeric_limits<double>::infinity();
   double valueAt(double t) const { return series.empty() ? value : series.at(t); }
 };
+
+// The sides by index (as CaseConfig::boundaries), as the case and the monitors name them.
+inline constexpr std::string_view kRichardsSideNames[6] = {"x_min", "x_max", "y_min",
+                                                           "y_max", "z_min", "z_max"};
+
+// A monitor of the water through one boundary (a side or a patch), named
+// "<boundary>_inflow" / "<boundary>_outflow" (rates, m³/s; m²/s per unit width in 2-D) or
+// "<boundary>_inflow_volume" / "<boundary>_outflow_volume" (cumulative, m³; m² in 2-D).
+struct BoundaryFlowMonitor {
+  std::string boundary;
+  bool outflow = false;     // else inflow
+  bool cumulative = false;  // volume since the start, else the current rate
+};
+// The monitor a name asks for; nullopt if it is not of that form (the boundary is not checked).
+std::optional<BoundaryFlowMonitor> boundaryFlowMonitor(std::string_view name);
 
 struct SoilRegionConfig {
   std::string soil;

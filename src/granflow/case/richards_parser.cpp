@@ -10,6 +10,7 @@
 #include <optional>
 #include <sstream>
 
+#include "granflow/case/section_parsers.hpp"
 #include "granflow/case/solver_registry.hpp"
 
 namespace granflow {
@@ -21,6 +22,23 @@ double TimeSeriesConfig::at(double t) const {
   const auto i = static_cast<std::size_t>(upper - times.begin());
   const double w = (t - times[i - 1]) / (times[i] - times[i - 1]);
   return (1.0 - w) * values[i - 1] + w * values[i];
+}
+
+std::optional<BoundaryFlowMonitor> boundaryFlowMonitor(std::string_view name) {
+  // The longer suffixes first: "a_inflow_volume" is a volume of "a", never a rate.
+  struct Suffix {
+    std::string_view text;
+    bool outflow, cumulative;
+  };
+  constexpr Suffix kSuffixes[] = {{"_inflow_volume", false, true},
+                                  {"_outflow_volume", true, true},
+                                  {"_inflow", false, false},
+                                  {"_outflow", true, false}};
+  for (const Suffix& suffix : kSuffixes)
+    if (name.size() > suffix.text.size() && name.ends_with(suffix.text))
+      return BoundaryFlowMonitor{std::string(name.substr(0, name.size() - suffix.text.size())),
+                                 suffix.outflow, suffix.cumulative};
+  return std::nullopt;
 }
 
 namespace case_detail {
@@ -35,7 +53,8 @@ constexpr std::string_view kRichardsFields[] = {"h",          "total_head",   "t
 constexpr std::string_view kRichardsMonitors[] = {
     "mass_balance",      "mass_balance_step", "mass_balance_error", "water_volume",
     "net_inflow",        "seepage_outflow",   "exit_point",         "nonlinear_iterations",
-    "linear_iterations", "substeps",          "rejected_steps",     "mixed_form_cells"};
+    "linear_iterations", "substeps",          "rejected_steps",     "mixed_form_cells",
+    "storage_change",    "source_volume",     "balance_residual"};
 // Flow-solver sections that the richards section replaces, and where their content goes.
 constexpr std::pair<std::string_view, std::string_view> kReplacedSections[] = {
     {"materials", "richards.soils"},
@@ -413,8 +432,15 @@ RichardsConfig parseRichards(const Value& v, const CaseConfig& config) {
   return richards;
 }
 
+// The boundaries whose flows the monitors may name: this dimension's sides (and the patches).
+std::vector<std::string_view> boundaryNames(const CaseConfig& config) {
+  const Names sides = config.grid.dimension == 2 ? Names(kSides2d) : Names(kSides3d);
+  return {sides.begin(), sides.end()};
+}
+
 // output.fields / output.monitors: Richards names only with the Richards solver, and the
-// Richards defaults where the case lists none.
+// Richards defaults where the case lists none. Called after the richards section is read (the
+// monitors may name its patches).
 void checkOutputNames(const Map& top, CaseConfig& config, bool richards) {
   std::optional<Map> output;
   if (auto value = top.find("output")) output.emplace(*value);
@@ -426,6 +452,16 @@ void checkOutputNames(const Map& top, CaseConfig& config, bool richards) {
   const auto check = [&](const std::optional<Value>& list, const std::vector<std::string>& names,
                          Names richards_names, const char* what) {
     for (std::size_t i = 0; i < names.size(); ++i) {
+      const auto flow = boundaryFlowMonitor(names[i]);
+      if (flow && what == std::string("monitor") && !contains(namedMonitors(), names[i])) {
+        if (!richards)
+          list->element(i).fail("monitor '" + names[i] + "' needs solver type 'richards'");
+        const std::vector<std::string_view> boundaries = boundaryNames(config);
+        if (!contains(boundaries, flow->boundary))
+          list->element(i).fail("monitor '" + names[i] + "': '" + flow->boundary +
+                                "' is no boundary of this case" + allowedSuffix(boundaries));
+        continue;
+      }
       const bool richards_name = contains(richards_names, names[i]);
       // linear_iterations is shared with the flow solvers.
       if (richards_name == richards || names[i] == "linear_iterations") continue;
@@ -443,8 +479,8 @@ void checkOutputNames(const Map& top, CaseConfig& config, bool richards) {
 
 void parseRichardsSection(const Map& top, CaseConfig& config) {
   const bool richards = acceptsSection(config.solver.type, "richards");
-  checkOutputNames(top, config, richards);
   if (!richards) {
+    checkOutputNames(top, config, richards);
     if (auto section = top.find("richards"))
       section->fail("the richards section needs solver type 'richards' (solver.type is '" +
                     toString(config.solver.type) + "')");
@@ -454,6 +490,7 @@ void parseRichardsSection(const Map& top, CaseConfig& config) {
     if (auto section = top.find(key))
       section->fail("not used by solver 'richards': use " + std::string(replacement));
   config.richards = parseRichards(top.require("richards"), config);
+  checkOutputNames(top, config, richards);
 }
 
 std::vector<std::string_view> richardsKeys() {

@@ -79,5 +79,9 @@ std::vector<RegionConfig> parseInitial(const Value& v, const GridConfig& grid,
 
 // output (output_parser.cpp)
 OutputConfig parseOutput(const Value& v, double end_time);
+// The monitors output.monitors may name with their own names (not a boundary's flow).
+Names namedMonitors();
+// The monitors output.monitors may name with their own names (not a boundary's flow).
+Names namedMonitors();
 
 }  // namespace granflow::case_detail

@@ -13,6 +13,7 @@
 #include <stdexcept>
 
 #include "granflow/util/divergence_error.hpp"
+#include "granflow/util/input_error.hpp"
 #include "granflow/util/petsc_error.hpp"
 #include "granflow/util/stop_signals.hpp"
 #include "granflow/util/text.hpp"
@@ -82,6 +83,10 @@ RichardsSolver::RichardsSolver(const CaseConfig& config, FieldSet& fields)
   fixed_value_.assign(owned.count(), kNaN);
   mixed_.assign(owned.count(), form_ == RichardsForm::Mixed ? 1 : 0);
   theta_old_.assign(owned.count(), 0.0);
+  const std::size_t boundaries = boundaryNames().size();
+  inflow_rate_.assign(boundaries, 0.0);
+  outflow_rate_.assign(boundaries, 0.0);
+  total_ = last_step_ = emptyBalance();
   for (const FixedPointConfig& point : richards_.fixed_points) {
     GridIndex p{0, 0, 0};
     for (int a = 0; a < dim_; ++a)
@@ -211,22 +216,44 @@ void RichardsSolver::prepare(double time) {
 // The adaptive Δt, the predictor's last Δt (h_previous is a state field) and the cumulative
 // totals: a restart then takes the same substeps as the uninterrupted run.
 std::map<std::string, double> RichardsSolver::checkpointScalars() const {
-  return {{"richards_dt_next", dt_next_},
-          {"richards_dt_previous", dt_previous_},
-          {"richards_storage_change", total_.storage_change},
-          {"richards_net_inflow", total_.net_inflow},
-          {"richards_gross_exchange", total_.gross_exchange},
-          {"richards_nonlinear_total", static_cast<double>(nonlinear_total_)},
-          {"richards_substeps_total", static_cast<double>(substeps_total_)},
-          {"richards_rejected_total", static_cast<double>(rejected_total_)}};
+  std::map<std::string, double> scalars{
+      {"richards_dt_next", dt_next_},
+      {"richards_dt_previous", dt_previous_},
+      {"richards_storage_change", total_.storage_change},
+      {"richards_net_inflow", total_.net_inflow},
+      {"richards_gross_exchange", total_.gross_exchange},
+      {"richards_source_volume", total_.source_volume},
+      {"richards_nonlinear_total", static_cast<double>(nonlinear_total_)},
+      {"richards_substeps_total", static_cast<double>(substeps_total_)},
+      {"richards_rejected_total", static_cast<double>(rejected_total_)}};
+  const std::vector<std::string> names = boundaryNames();
+  for (std::size_t b = 0; b < names.size(); ++b) {
+    scalars["richards_inflow_volume_" + names[b]] = total_.inflow_volume[b];
+    scalars["richards_outflow_volume_" + names[b]] = total_.outflow_volume[b];
+  }
+  return scalars;
 }
 
 void RichardsSolver::restoreCheckpointScalars(const std::map<std::string, double>& scalars) {
-  const auto get = [&](const char* name) { return scalars.at(name); };
+  const auto get = [&](const std::string& name) {
+    const auto found = scalars.find(name);
+    if (found == scalars.end())
+      throw InputError("the checkpoint has no '" + name +
+                       "' (written by an older granflow or for other boundaries): restart "
+                       "from a checkpoint of this case written by this version");
+    return found->second;
+  };
   dt_next_ = get("richards_dt_next");
   dt_previous_ = get("richards_dt_previous");
-  total_ = {get("richards_storage_change"), get("richards_net_inflow"),
-            get("richards_gross_exchange")};
+  total_.storage_change = get("richards_storage_change");
+  total_.net_inflow = get("richards_net_inflow");
+  total_.gross_exchange = get("richards_gross_exchange");
+  total_.source_volume = get("richards_source_volume");
+  const std::vector<std::string> names = boundaryNames();
+  for (std::size_t b = 0; b < names.size(); ++b) {
+    total_.inflow_volume[b] = get("richards_inflow_volume_" + names[b]);
+    total_.outflow_volume[b] = get("richards_outflow_volume_" + names[b]);
+  }
   nonlinear_total_ = static_cast<long long>(get("richards_nonlinear_total"));
   substeps_total_ = static_cast<long long>(get("richards_substeps_total"));
   rejected_total_ = static_cast<long long>(get("richards_rejected_total"));
@@ -418,7 +445,7 @@ void RichardsSolver::advance(const StepContext& context) {
   double t = context.time;
   double dt_try = std::min(dt_next_, context.dt);
   step_nonlinear_ = step_linear_ = step_substeps_ = 0;
-  last_step_ = Balance{};
+  last_step_ = emptyBalance();
   // A step may take thousands of substeps (minutes): a stop signal is looked at before each,
   // and the counters of a step abandoned for it are put back (the driver restores the state).
   const long long substeps_before = substeps_total_, rejected_before = rejected_total_,
@@ -462,21 +489,44 @@ void RichardsSolver::advance(const StepContext& context) {
                             formatShort(numerics.min_dt) + " s (substeps converge only in " +
                             std::to_string(iterations) + " iterations at this dt)");
   }
-  total_.storage_change += last_step_.storage_change;
-  total_.net_inflow += last_step_.net_inflow;
-  total_.gross_exchange += last_step_.gross_exchange;
+  addBalance(last_step_, total_);
   dt_next_ = dt_try;
 }
 
+RichardsSolver::Balance RichardsSolver::emptyBalance() const {
+  Balance balance;
+  balance.inflow_volume.assign(inflow_rate_.size(), 0.0);
+  balance.outflow_volume.assign(inflow_rate_.size(), 0.0);
+  return balance;
+}
+
+void RichardsSolver::addBalance(const Balance& step, Balance& total) {
+  total.storage_change += step.storage_change;
+  total.net_inflow += step.net_inflow;
+  total.gross_exchange += step.gross_exchange;
+  total.source_volume += step.source_volume;
+  for (std::size_t b = 0; b < step.inflow_volume.size(); ++b) {
+    total.inflow_volume[b] += step.inflow_volume[b];
+    total.outflow_volume[b] += step.outflow_volume[b];
+  }
+}
+
 // Storage change of the substep with the true θ (so the pressure-head form shows its error) and
-// the inflow through the same face fluxes the residual uses; fixed cells count as sources.
+// the inflow through the same face fluxes the residual uses; fixed cells count as sources. The
+// same inflow is also split by term: into and out of each boundary (faces where water enters
+// count as inflow, those where it leaves as outflow) and the fixed cells.
 void RichardsSolver::accumulateBalance(double dt, Balance& step) const {
   const_cast<RichardsSolver*>(this)->loadIterate(h_->global());
   const auto h = iterate_->readGhosted();
   const auto h_old = h_old_->readOwned();
   const double volume = grid_.cellVolume();
-  double storage = 0.0, inflow = 0.0, gross = 0.0, seepage = 0.0;
+  double storage = 0.0, inflow = 0.0, gross = 0.0, seepage = 0.0, sources = 0.0;
   std::array<double, 6> side_q{};
+  const std::size_t boundaries = inflow_rate_.size();
+  std::vector<double> rates(2 * boundaries, 0.0);  // inflow rates, then outflow rates
+  const auto addRate = [&](std::size_t b, double q) {
+    rates[q >= 0.0 ? b : boundaries + b] += std::fabs(q);
+  };
   long long mixed_cells = 0;
   forEach(grid_.ownedCells(), [&](int i, int j, int k) {
     const GridIndex c{i, j, k};
@@ -497,6 +547,7 @@ void RichardsSolver::accumulateBalance(double dt, Balance& step) const {
         if (!f.boundary) continue;
         inflow += f.q * dt;
         side_q[static_cast<std::size_t>(sideOf(a, high, dim_))] += f.q;
+        addRate(static_cast<std::size_t>(f.side), f.q);
         gross += std::fabs(f.q) * dt;
         if (f.seepage_active) seepage -= f.q;
       }
@@ -504,6 +555,7 @@ void RichardsSolver::accumulateBalance(double dt, Balance& step) const {
       const double source = change / dt - faces;
       inflow += source * dt;
       gross += std::fabs(source) * dt;
+      sources += source * dt;
     }
   });
   step.storage_change += grid_.sum(storage);
@@ -513,6 +565,16 @@ void RichardsSolver::accumulateBalance(double dt, Balance& step) const {
   self->seepage_outflow_ = grid_.sum(seepage);
   for (std::size_t side = 0; side < 6; ++side) self->side_inflow_[side] = grid_.sum(side_q[side]);
   self->mixed_cells_ = grid_.sum(mixed_cells);
+  step.source_volume += grid_.sum(sources);
+  std::vector<double> all(rates.size(), 0.0);
+  MPI_Allreduce(rates.data(), all.data(), static_cast<int>(rates.size()), MPI_DOUBLE, MPI_SUM,
+                grid_.comm());
+  for (std::size_t b = 0; b < boundaries; ++b) {
+    self->inflow_rate_[b] = all[b];
+    self->outflow_rate_[b] = all[boundaries + b];
+    step.inflow_volume[b] += all[b] * dt;
+    step.outflow_volume[b] += all[boundaries + b] * dt;
+  }
 }
 
 }  // namespace granflow

@@ -61,6 +61,7 @@ class RichardsSolver : public Solver {
   static std::vector<std::string> outputFieldsFor(const CaseConfig&) {
     return {"h", "total_head", "theta", "saturation", "conductivity", "darcy_flux"};
   }
+  // The table's monitors and those of the flow through each boundary (boundaryFlowMonitor).
   std::optional<double> monitor(const std::string& name) const override;
   // The names monitor() answers (richards_output.cpp), in the order of its table.
   static std::vector<std::string> monitorNames();
@@ -76,6 +77,10 @@ class RichardsSolver : public Solver {
     double storage_change = 0.0;  // m³ (m² per unit width in 2-D)
     double net_inflow = 0.0;      // through boundary faces and fixed cells
     double gross_exchange = 0.0;  // Σ |face flux| Δt, the scale of mass-balance errors
+    // The same water by term: the volume that entered and left through each boundary (the
+    // sides, then the patches: boundaryNames()) and the net volume the fixed cells added.
+    std::vector<double> inflow_volume, outflow_volume;
+    double source_volume = 0.0;
   };
   const Balance& cumulativeBalance() const { return total_; }
   double massBalanceRatio() const;
@@ -89,6 +94,16 @@ class RichardsSolver : public Solver {
   // Inflow rate through the faces of one side (index as CaseConfig::boundaries) at the end of
   // the last substep, m³/s (m²/s per unit width in 2-D).
   double sideInflow(int side) const { return side_inflow_[static_cast<std::size_t>(side)]; }
+  // The boundaries of the water balance, by index: the six sides (x_min, x_max, y_min, y_max,
+  // z_min, z_max; a 2-D case's y sides carry nothing), then the named patches. A side's flows
+  // include those of its patches.
+  std::vector<std::string> boundaryNames() const;
+  // Rates through one boundary at the end of the last substep, m³/s (m²/s per unit width in
+  // 2-D), both >= 0: the sum of the faces where water enters and of those where it leaves.
+  double boundaryInflowRate(std::size_t b) const { return inflow_rate_[b]; }
+  double boundaryOutflowRate(std::size_t b) const { return outflow_rate_[b]; }
+  // Cumulative storage change minus every term of the balance (m³): zero up to round-off.
+  double balanceResidual() const;
   // Every cell's h on every rank, x fastest (small grids: one value per cell per rank).
   std::vector<double> allHeads() const { return gatherCells(*h_); }
   // Top of the highest seepage face that currently discharges (collective); NaN if none.
@@ -109,6 +124,7 @@ class RichardsSolver : public Solver {
     double k_other = 0.0;
     bool boundary = false;
     bool seepage_active = false;
+    int side = -1;  // of a boundary face
   };
 
   void buildSolver();
@@ -120,6 +136,8 @@ class RichardsSolver : public Solver {
   void residual(Vec x, Vec f);
   void jacobian(Vec x, Mat j);
   void accumulateBalance(double dt, Balance& step) const;
+  Balance emptyBalance() const;
+  static void addBalance(const Balance& step, Balance& total);
   std::vector<double> gatherCells(const Field& field) const;
   std::size_t ghostedIndex(const GridIndex& p) const;
   std::size_t ownedIndex(const GridIndex& p) const;
@@ -164,6 +182,7 @@ class RichardsSolver : public Solver {
   long long step_nonlinear_ = 0, step_linear_ = 0, step_substeps_ = 0;
   double seepage_outflow_ = 0.0;
   std::array<double, 6> side_inflow_{};
+  std::vector<double> inflow_rate_, outflow_rate_;  // by boundary, last substep
   long long mixed_cells_ = 0;
   std::string last_failure_;  // failureDiagnosis of the last failed substep
 };

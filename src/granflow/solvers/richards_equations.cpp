@@ -82,8 +82,8 @@ RichardsSolver::FaceFlux RichardsSolver::faceFlux(const ConstFieldView& h, const
     return f;
   }
   f.boundary = true;
-  const RichardsBoundaryConfig& bc =
-      richards_.boundaries[static_cast<std::size_t>(sideOf(axis, high, dim_))];
+  f.side = sideOf(axis, high, dim_);
+  const RichardsBoundaryConfig& bc = richards_.boundaries[static_cast<std::size_t>(f.side)];
   const double zf = axis == vertical_ ? grid_.faceCoordinate(axis, c[axis] + (high ? 1 : 0)) : zc;
   const double t_over_d = 2.0 * area / grid_.spacing(axis);  // half a cell to the face
   // A face held at head hb: the same flux law with the boundary value in place of a neighbour.
@@ -120,6 +120,7 @@ RichardsSolver::FaceFlux RichardsSolver::faceFlux(const ConstFieldView& h, const
       } else {
         f = FaceFlux{};
         f.boundary = true;
+        f.side = sideOf(axis, high, dim_);
       }
       break;
     }

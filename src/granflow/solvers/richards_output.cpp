@@ -60,6 +60,18 @@ double RichardsSolver::massBalanceRatio() const {
   return total_.storage_change / total_.net_inflow;
 }
 
+std::vector<std::string> RichardsSolver::boundaryNames() const {
+  std::vector<std::string> names(std::begin(kRichardsSideNames), std::end(kRichardsSideNames));
+  return names;
+}
+
+double RichardsSolver::balanceResidual() const {
+  double terms = total_.source_volume;
+  for (std::size_t side = 0; side < 6; ++side)
+    terms += total_.inflow_volume[side] - total_.outflow_volume[side];
+  return total_.storage_change - terms;
+}
+
 double RichardsSolver::waterVolume() const {
   const auto theta = fields_.get("theta").readOwned();
   double sum = 0.0;
@@ -104,6 +116,9 @@ std::span<const RichardsSolver::MonitorEntry> RichardsSolver::monitorTable() {
        }},
       {"water_volume", [](const RichardsSolver& s) { return s.waterVolume(); }},
       {"net_inflow", [](const RichardsSolver& s) { return s.total_.net_inflow; }},
+      {"storage_change", [](const RichardsSolver& s) { return s.total_.storage_change; }},
+      {"source_volume", [](const RichardsSolver& s) { return s.total_.source_volume; }},
+      {"balance_residual", [](const RichardsSolver& s) { return s.balanceResidual(); }},
       {"seepage_outflow", [](const RichardsSolver& s) { return s.seepage_outflow_; }},
       {"exit_point", [](const RichardsSolver& s) { return s.exitPoint(); }},
       {"nonlinear_iterations",
@@ -128,7 +143,14 @@ std::vector<std::string> RichardsSolver::monitorNames() {
 std::optional<double> RichardsSolver::monitor(const std::string& name) const {
   for (const MonitorEntry& entry : monitorTable())
     if (entry.name == name) return entry.value(*this);
-  return std::nullopt;
+  const std::optional<BoundaryFlowMonitor> flow = boundaryFlowMonitor(name);
+  if (!flow) return std::nullopt;
+  const std::vector<std::string> names = boundaryNames();
+  const auto found = std::find(names.begin(), names.end(), flow->boundary);
+  if (found == names.end()) return std::nullopt;
+  const auto b = static_cast<std::size_t>(found - names.begin());
+  if (flow->cumulative) return flow->outflow ? total_.outflow_volume[b] : total_.inflow_volume[b];
+  return flow->outflow ? outflow_rate_[b] : inflow_rate_[b];
 }
 
 // Every cell's value on rank 0, in natural order (x fastest); small problems only.

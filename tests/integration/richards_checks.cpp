@@ -22,6 +22,11 @@
 //                  search to start: the seepage faces of the saturated block)
 //   urea_steady    the steady urea case to 2 h: inflow = outflow, discharge within 2 % of
 //                  Dupuit-Charny with the capillary fringe, a seepage face above the bed
+//   patches        the seepage block with its sides written as patches: one patch over a whole
+//                  side, or two that tile it, give the side's result bit for bit; a total-head
+//                  patch over the upstream side below the water level (no flow above) gives
+//                  the Dupuit-Charny discharge within 2 %, all the side's inflow, and the h of
+//                  the seepage side with that level (the same condition below the level)
 //   balance_terms  the water balance by term through the monitors (storage change, each
 //                  side's inflow and outflow volumes, the fixed cells' volume) closes to 1 ±
 //                  1e-10 on urea_steady_richards to 600 s and on a box fed by a fixed cell
@@ -32,6 +37,8 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <map>
+#include <optional>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -51,9 +58,11 @@ using test_support::expect;
 using test_support::scratchRun;
 using test_support::worldRank;
 
-void report(const char* format, double a = 0, double b = 0, double c = 0, double d = 0) {
+// printf of numbers (doubles) on rank 0, one line.
+template <typename... Numbers>
+void report(const char* format, Numbers... numbers) {
   if (worldRank() == 0) {
-    std::printf(format, a, b, c, d);
+    std::printf(format, static_cast<double>(numbers)...);
     std::printf("\n");
   }
 }
@@ -596,6 +605,89 @@ void ureaSteady() {
   expect(exit > 0.02, "urea steady: a seepage face above the bed (exit point > 2 cm)");
 }
 
+// The seepage block with other x_min and x_max conditions, run to its end: every cell's h and
+// the listed monitors.
+struct BlockRun {
+  std::vector<double> h;
+  std::map<std::string, double> monitors;
+};
+
+BlockRun runSeepageBlock(const std::string& x_min, const std::string& x_max,
+                         const std::vector<std::string>& monitors, const std::string& name) {
+  std::string text = kSeepageBlock;
+  const std::string sides =
+      "    x_min: {type: seepage, level: 5.0}\n    x_max: {type: seepage, level: 1.0}\n";
+  text.replace(text.find(sides), sides.size(),
+               "    x_min: " + x_min + "\n    x_max: " + x_max + "\n");
+  Simulation sim(PETSC_COMM_WORLD, parseCase(text, name), scratchRun(name));
+  sim.initialise();
+  while (!sim.finished()) sim.step();
+  BlockRun run{richardsOf(sim).allHeads(), {}};
+  for (const std::string& monitor : monitors) {
+    const std::optional<double> value = sim.solver().monitor(monitor);
+    if (!value) throw std::runtime_error("no monitor '" + monitor + "'");
+    run.monitors[monitor] = *value;
+  }
+  sim.finish();
+  return run;
+}
+
+void patches() {
+  const std::vector<std::string> sides{"x_min_inflow", "x_min_outflow", "x_max_inflow",
+                                       "x_max_outflow"};
+  const BlockRun reference = runSeepageBlock("{type: seepage, level: 5.0}",
+                                             "{type: seepage, level: 1.0}", sides, "patch_sides");
+  // One patch over the whole upstream side; two that tile the downstream side at z = 1.2 m
+  // (below: the tail water's fixed-head faces and the foot of the seepage face; above: the rest).
+  std::vector<std::string> names = sides;
+  for (const char* patch : {"upstream_inflow", "lower_outflow", "upper_outflow"})
+    names.push_back(patch);
+  const BlockRun tiled = runSeepageBlock(
+      "{patches: [{name: upstream, type: seepage, level: 5.0}]}",
+      "{type: no_flow, patches: [{name: lower, z: [0, 1.2], type: seepage, level: 1.0},"
+      " {name: upper, z: [1.2, 6], type: seepage, level: 1.0}]}",
+      names, "patch_tiled");
+  const double dh = maxDifference(reference.h, tiled.h);
+  const auto& m = tiled.monitors;
+  report(
+      "patches over whole sides: max |dh| = %.3g m; outflow %.9e (side form %.9e) = lower %.9e "
+      "+ upper %.9e",
+      dh, m.at("x_max_outflow"), reference.monitors.at("x_max_outflow"), m.at("lower_outflow"),
+      m.at("upper_outflow"));
+  expect(dh == 0.0, "a patch over a whole side, and two tiling it, equal the side bit for bit");
+  expect(m.at("x_max_outflow") == reference.monitors.at("x_max_outflow") &&
+             m.at("x_min_inflow") == reference.monitors.at("x_min_inflow") &&
+             m.at("upstream_inflow") == m.at("x_min_inflow"),
+         "the sides' flows equal the side form's bit for bit, the whole-side patch's its side's");
+  expect(std::fabs(m.at("lower_outflow") + m.at("upper_outflow") - m.at("x_max_outflow")) <=
+             1e-12 * m.at("x_max_outflow"),
+         "the tiling patches' outflows add up to the side's (1e-12)");
+
+  // The reservoir as a total-head patch below its level, no flow above it.
+  names = sides;
+  names.push_back("reservoir_inflow");
+  const BlockRun partial =
+      runSeepageBlock("{patches: [{name: reservoir, z: [0, 5], type: total_head, value: 5.0}]}",
+                      "{type: seepage, level: 1.0}", names, "patch_partial");
+  const double k = 1e-3, h1 = 5.0, h2 = 1.0, length = 10.0;
+  const double exact = k * (h1 * h1 - h2 * h2) / (2.0 * length);
+  const auto& p = partial.monitors;
+  const double discharge = p.at("x_max_outflow");
+  report(
+      "head patch z in [0, 5] m: inflow %.9e, discharge %.9e m2/s, Dupuit-Charny %.6e (%+.3f %%); "
+      "max |dh| against the seepage side with level 5 m: %.3g m",
+      p.at("reservoir_inflow"), discharge, exact, 100.0 * (discharge - exact) / exact,
+      maxDifference(partial.h, reference.h));
+  expect(std::fabs(discharge - exact) <= 0.02 * exact,
+         "head patch: discharge within 2 % of Dupuit-Charny");
+  expect(std::fabs(p.at("reservoir_inflow") - discharge) <= 1e-4 * discharge,
+         "head patch: steady, inflow through the patch equals the outflow (1e-4)");
+  expect(maxDifference(partial.h, reference.h) < 1e-6,
+         "head patch: h equals the seepage side's below its level (the same condition), 1e-6 m");
+  expect(p.at("reservoir_inflow") == p.at("x_min_inflow") && p.at("x_min_outflow") == 0.0,
+         "head patch: all the side's flow goes through the patch (no flow above it)");
+}
+
 // The water balance by term, read through monitor() as the CSV writes it: the cumulative
 // storage change against Σ (side inflow volume − outflow volume) + the fixed cells' volume.
 struct BalanceTerms {
@@ -698,5 +790,6 @@ int main(int argc, char** argv) {
                                   {"urea_picard", [] { urea(false, "picard"); }},
                                   {"urea_steady", ureaSteady},
                                   {"urea_full", [] { urea(true); }},
-                                  {"balance_terms", balanceTermsCheck}});
+                                  {"balance_terms", balanceTermsCheck},
+                                  {"patches", patches}});
 }

@@ -620,6 +620,43 @@ TEST(CaseParser, GravityMagnitudeGoesWithSlope) {
   }
 }
 
+// Patches of a 3-D side: a box along its two tangential axes, left-out axes spanning the side,
+// faces chosen by their centres (low <= centre < high).
+TEST(CaseParser, RichardsPatchesOfA3dSide) {
+  const CaseConfig config = parseCase(R"(name: slab
+grid: {dimension: 3, extent: [4.0, 2.0, 1.0], cells: [8, 4, 2]}
+time: {end: 10.0}
+solver: {type: richards}
+richards:
+  soils: {sand: {model: brooks_corey, theta_r: 0.1, theta_s: 0.4, air_entry: 0.3, lambda: 2.0,
+                 saturated_conductivity: 1.0e-5}}
+  initial: {head: -1.0}
+  boundaries:
+    z_max:
+      type: flux
+      value: 0.0
+      patches:
+        - {name: strip, x: [1.0, 2.0], type: flux, value: 1.0e-6}
+        - {name: corner, x: [2.0, 4.0], y: [0.0, 0.5], type: total_head, value: 0.8}
+output: {monitors: [strip_inflow, corner_outflow_volume, z_max_inflow]}
+)");
+  const std::vector<BoundaryPatchConfig>& patches = config.richards.patches;
+  ASSERT_EQ(patches.size(), 2u);
+  EXPECT_EQ(patches[0].name, "strip");
+  EXPECT_EQ(patches[0].side, kSideZMax);
+  EXPECT_EQ(patches[0].condition.kind, RichardsBoundaryConfig::Kind::Flux);
+  EXPECT_DOUBLE_EQ(patches[0].condition.value, 1.0e-6);
+  EXPECT_DOUBLE_EQ(patches[0].lo[1], 0.0);  // y left out: the whole side
+  EXPECT_DOUBLE_EQ(patches[0].hi[1], 2.0);
+  EXPECT_EQ(patches[1].condition.kind, RichardsBoundaryConfig::Kind::TotalHead);
+  EXPECT_EQ(config.richards.boundaries[kSideZMax].kind, RichardsBoundaryConfig::Kind::Flux);
+  // Face centres on z_max: x = 0.25, 0.75, ...; y = 0.25, 0.75, ...
+  EXPECT_TRUE(patches[0].covers({1.25, 1.75, 1.0}, 2, 3));
+  EXPECT_FALSE(patches[0].covers({2.25, 1.75, 1.0}, 2, 3));
+  EXPECT_TRUE(patches[1].covers({2.25, 0.25, 1.0}, 2, 3));
+  EXPECT_FALSE(patches[1].covers({2.25, 0.75, 1.0}, 2, 3));
+}
+
 // The monitors of the water through one boundary: "<boundary>_<in|out>flow[_volume]"; the longer
 // suffix wins, so a boundary name may itself end in "_inflow".
 TEST(CaseParser, BoundaryFlowMonitorNames) {

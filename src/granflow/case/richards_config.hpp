@@ -52,6 +52,28 @@ struct BoundaryFlowMonitor {
 // The monitor a name asks for; nullopt if it is not of that form (the boundary is not checked).
 std::optional<BoundaryFlowMonitor> boundaryFlowMonitor(std::string_view name);
 
+// A part of one side with its own condition (richards.boundaries.<side>.patches): the faces of
+// the side whose centres lie in [lo, hi) along each grid axis tangential to it (the normal axis
+// is not bounded). Patches of a side do not overlap; the faces outside every patch keep the
+// side's condition.
+struct BoundaryPatchConfig {
+  std::string name;
+  int side = 0;  // index as CaseConfig::boundaries
+  std::array<double, 3> lo{-std::numeric_limits<double>::infinity(),
+                           -std::numeric_limits<double>::infinity(),
+                           -std::numeric_limits<double>::infinity()};
+  std::array<double, 3> hi{std::numeric_limits<double>::infinity(),
+                           std::numeric_limits<double>::infinity(),
+                           std::numeric_limits<double>::infinity()};
+  RichardsBoundaryConfig condition;
+  // Whether a face centre (grid coordinates) lies on the patch; `normal` is the side's axis.
+  bool covers(const std::array<double, 3>& centre, int normal, int dimension) const {
+    for (int a = 0; a < dimension; ++a)
+      if (a != normal && !(centre[a] >= lo[a] && centre[a] < hi[a])) return false;
+    return true;
+  }
+};
+
 struct SoilRegionConfig {
   std::string soil;
   std::array<double, 3> min{0, 0, 0}, max{0, 0, 0};
@@ -94,6 +116,7 @@ struct RichardsConfig {
   bool initial_total_head = false;             // initial: head or total_head
   double initial_value = 0.0;
   std::array<RichardsBoundaryConfig, 6> boundaries;  // indexed like CaseConfig::boundaries
+  std::vector<BoundaryPatchConfig> patches;          // of every side, in file order
   std::vector<FixedPointConfig> fixed_points;
   std::vector<ProfileLineConfig> profiles;
   bool phreatic_surface = true;  // write the h = 0 polyline at output.profile_times

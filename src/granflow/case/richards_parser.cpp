@@ -199,6 +199,13 @@ TimeSeriesConfig readSeries(const Value& v, const std::string& case_file) {
   return series;
 }
 
+void checkFileName(const Value& v, const std::string& name) {
+  const bool ok = !name.empty() && std::all_of(name.begin(), name.end(), [](char c) {
+    return std::isalnum(static_cast<unsigned char>(c)) || c == '_' || c == '-' || c == '.';
+  });
+  if (!ok) v.fail("name '" + name + "' must be non-empty and use only [A-Za-z0-9_.-]");
+}
+
 // ---- boundaries ------------------------------------------------------------------------------
 
 struct BoundaryType {
@@ -216,23 +223,29 @@ constexpr BoundaryType kBoundaryTypes[] = {{"no_flow", Kind::NoFlow, kTypeKeys},
                                            {"flux", Kind::Flux, kFluxKeys},
                                            {"seepage", Kind::Seepage, kSeepageKeys}};
 
-RichardsBoundaryConfig parseBoundary(const Value& v, const std::string& case_file) {
+// `type_keys` and `extra` in one list, for Map::allowOnly.
+std::vector<std::string_view> keysWith(Names type_keys, Names extra) {
+  std::vector<std::string_view> keys(type_keys.begin(), type_keys.end());
+  keys.insert(keys.end(), extra.begin(), extra.end());
+  return keys;
+}
+
+// The condition of a map with `type` (and the keys of that type) besides the keys `extra`;
+// without `type`, no flow where `type_optional` (a side that has patches), else an error.
+RichardsBoundaryConfig readCondition(const Map& map, Names extra, const std::string& case_file,
+                                     bool type_optional) {
   RichardsBoundaryConfig boundary;
-  if (v.node.IsScalar()) {  // shorthand: "no_flow", "seepage"
-    const BoundaryType& type = toEntry(v, kBoundaryTypes);
-    if (type.kind != Kind::NoFlow && type.kind != Kind::Seepage)
-      v.fail("boundary type '" + std::string(type.name) + "' needs a map with its value");
-    boundary.kind = type.kind;
+  if (type_optional && !map.has("type")) {
+    map.allowOnly(keysWith(kTypeKeys, extra));
     return boundary;
   }
-  const Map map(v);
   const BoundaryType& type = toEntry(map.require("type"), kBoundaryTypes);
-  map.allowOnly(type.keys);
+  map.allowOnly(keysWith(type.keys, extra));
   boundary.kind = type.kind;
   if (type.kind == Kind::Head || type.kind == Kind::TotalHead) {
     const auto value = map.find("value"), file = map.find("file");
     if (value && file) file->fail("give either value or file, not both");
-    if (!value && !file) v.fail("missing required key: value (or file)");
+    if (!value && !file) map.value().fail("missing required key: value (or file)");
     if (value) boundary.value = toNumber(*value);
     if (file) boundary.series = readSeries(*file, case_file);
   } else if (type.kind == Kind::Flux) {
@@ -248,30 +261,152 @@ RichardsBoundaryConfig parseBoundary(const Value& v, const std::string& case_fil
 
 constexpr std::string_view kSides2d[] = {"x_min", "x_max", "z_min", "z_max"};
 constexpr std::string_view kSides3d[] = {"x_min", "x_max", "y_min", "y_max", "z_min", "z_max"};
+constexpr std::string_view kSideExtraKeys[] = {"patches"};
+constexpr std::string_view kAxisNames[] = {"x", "y", "z"};
+constexpr std::string_view kPatchKeys[] = {"name", "x", "y", "z"};  // for the document
 
-std::array<RichardsBoundaryConfig, 6> parseBoundaries(const Value& v, const CaseConfig& config) {
+std::string_view axisName(int axis, int dimension) {
+  return kAxisNames[axis == dimension - 1 ? 2 : axis];
+}
+
+// The faces of side `normal` have centres (i + 1/2) dx along a tangential axis: is one in
+// [lo, hi)?
+bool coversAFaceCentre(const GridConfig& grid, int axis, double lo, double hi) {
+  const double dx = grid.extent[axis] / grid.cells[axis];
+  for (int i = 0; i < grid.cells[axis]; ++i) {
+    const double centre = grid.origin[axis] + (i + 0.5) * dx;
+    if (centre >= lo && centre < hi) return true;
+  }
+  return false;
+}
+
+void checkPatchName(const Value& v, const std::string& name, const RichardsConfig& richards) {
+  checkFileName(v, name);
+  if (contains(kSides3d, name)) v.fail("patch name '" + name + "' is the name of a side");
+  for (const BoundaryPatchConfig& other : richards.patches)
+    if (other.name == name) v.fail("patch name '" + name + "' is used twice");
+  // Its monitors must not be the solver's own (a patch 'net' and monitor net_inflow).
+  for (const char* suffix : {"_inflow", "_outflow", "_inflow_volume", "_outflow_volume"})
+    if (contains(namedMonitors(), name + suffix))
+      v.fail("patch name '" + name + "' would make its monitor '" + name + suffix +
+             "' the monitor of that name: choose another");
+}
+
+// One patch of side `side` (grid axis `normal`): name, extent along the side's tangential axes
+// (each left out: the whole side along it) and its condition.
+BoundaryPatchConfig parsePatch(const Value& v, int side, int normal, const CaseConfig& config,
+                               const RichardsConfig& richards) {
+  const Map map(v);
+  const GridConfig& grid = config.grid;
+  const int dim = grid.dimension;
+  const std::string side_name(kRichardsSideNames[side]);
+  std::vector<std::string_view> extra{"name"};
+  std::string tangential;
+  for (int a = 0; a < dim; ++a)
+    if (a != normal) {
+      extra.push_back(axisName(a, dim));
+      tangential += (tangential.empty() ? "" : " and ") + std::string(axisName(a, dim));
+    }
+  if (auto along_normal = map.find(axisName(normal, dim)))
+    along_normal->fail("a patch of side " + side_name + " lies on it (" +
+                       std::string(axisName(normal, dim)) +
+                       " is the side's normal): give its extent along " + tangential + " only");
+  BoundaryPatchConfig patch;
+  patch.side = side;
+  patch.condition = readCondition(map, extra, config.source_path, false);
+  const Value name = map.require("name");
+  patch.name = toString(name);
+  checkPatchName(name, patch.name, richards);
+  for (int a = 0; a < dim; ++a) {
+    if (a == normal) continue;
+    const double lo = grid.origin[a], hi = lo + grid.extent[a];
+    patch.lo[a] = lo;
+    patch.hi[a] = hi;
+    const auto interval = map.find(axisName(a, dim));
+    if (!interval) continue;
+    const std::vector<double> bounds = toNumbers(*interval, 2);
+    const std::string label(axisName(a, dim));
+    if (bounds[1] <= bounds[0])
+      interval->fail("expected [low, high] with high > low, got [" + formatNumber(bounds[0]) +
+                     ", " + formatNumber(bounds[1]) + "]");
+    const double slack = 1e-12 * grid.extent[a];
+    if (bounds[0] < lo - slack || bounds[1] > hi + slack)
+      interval->fail("[" + formatNumber(bounds[0]) + ", " + formatNumber(bounds[1]) +
+                     "] lies outside side " + side_name + ", which spans " + label + " from " +
+                     formatNumber(lo) + " to " + formatNumber(hi));
+    if (!coversAFaceCentre(grid, a, bounds[0], bounds[1]))
+      interval->fail("[" + formatNumber(bounds[0]) + ", " + formatNumber(bounds[1]) +
+                     "] holds no face centre (the faces are " +
+                     formatNumber(grid.extent[a] / grid.cells[a]) + " m wide along " + label +
+                     "; a face belongs to the patch whose interval holds its centre)");
+    patch.lo[a] = bounds[0];
+    patch.hi[a] = bounds[1];
+  }
+  return patch;
+}
+
+// Patches of one side may touch but not overlap: the first pair that does is an error at the
+// later one, naming both.
+void checkOverlaps(const std::vector<Value>& items, const std::vector<BoundaryPatchConfig>& patches,
+                   int normal, int dim) {
+  for (std::size_t i = 1; i < patches.size(); ++i)
+    for (std::size_t j = 0; j < i; ++j) {
+      std::string where;
+      bool overlap = true;
+      for (int a = 0; a < dim && overlap; ++a) {
+        if (a == normal) continue;
+        const double lo = std::max(patches[i].lo[a], patches[j].lo[a]);
+        const double hi = std::min(patches[i].hi[a], patches[j].hi[a]);
+        overlap = lo < hi;
+        where += std::string(where.empty() ? "" : ", ") + std::string(axisName(a, dim)) + " in [" +
+                 formatNumber(lo) + ", " + formatNumber(hi) + "]";
+      }
+      if (overlap)
+        items[i].fail("patch '" + patches[i].name + "' overlaps " + items[j].path + " ('" +
+                      patches[j].name + "', line " + std::to_string(items[j].line) + ") over " +
+                      where + ": patches of a side must not overlap");
+    }
+}
+
+RichardsBoundaryConfig parseSide(const Value& v, int side, int normal, const CaseConfig& config,
+                                 RichardsConfig& richards) {
+  if (v.node.IsScalar()) {  // shorthand: "no_flow", "seepage"
+    const BoundaryType& type = toEntry(v, kBoundaryTypes);
+    if (type.kind != Kind::NoFlow && type.kind != Kind::Seepage)
+      v.fail("boundary type '" + std::string(type.name) + "' needs a map with its value");
+    RichardsBoundaryConfig boundary;
+    boundary.kind = type.kind;
+    return boundary;
+  }
+  const Map map(v);
+  const auto patches = map.find("patches");
+  RichardsBoundaryConfig boundary =
+      readCondition(map, kSideExtraKeys, config.source_path, patches.has_value());
+  if (!patches) return boundary;
+  std::vector<Value> items = toList(*patches);
+  std::vector<BoundaryPatchConfig> parsed;
+  for (const Value& item : items) {
+    parsed.push_back(parsePatch(item, side, normal, config, richards));
+    richards.patches.push_back(parsed.back());
+  }
+  checkOverlaps(items, parsed, normal, config.grid.dimension);
+  return boundary;
+}
+
+void parseBoundaries(const Value& v, const CaseConfig& config, RichardsConfig& richards) {
   const Map map(v);
   const int dim = config.grid.dimension;
   map.allowOnly(dim == 2 ? Names(kSides2d) : Names(kSides3d), "side");
-  std::array<RichardsBoundaryConfig, 6> boundaries;
   for (int axis = 0; axis < dim; ++axis)
     for (bool high : {false, true}) {
       const int side = sideOf(axis, high, dim);
-      const std::string name = axisLabel(axis, dim) + (high ? "_max" : "_min");
-      if (auto value = map.find(name))
-        boundaries[static_cast<std::size_t>(side)] = parseBoundary(*value, config.source_path);
+      if (auto value = map.find(kRichardsSideNames[side]))
+        richards.boundaries[static_cast<std::size_t>(side)] =
+            parseSide(*value, side, axis, config, richards);
     }
-  return boundaries;
 }
 
 // ---- the rest ------------------------------------------------------------------------------
-
-void checkFileName(const Value& v, const std::string& name) {
-  const bool ok = !name.empty() && std::all_of(name.begin(), name.end(), [](char c) {
-    return std::isalnum(static_cast<unsigned char>(c)) || c == '_' || c == '-' || c == '.';
-  });
-  if (!ok) v.fail("name '" + name + "' must be non-empty and use only [A-Za-z0-9_.-]");
-}
 
 std::string soilName(const Value& v, const RichardsConfig& richards) {
   std::string name = toString(v);
@@ -415,7 +550,7 @@ RichardsConfig parseRichards(const Value& v, const CaseConfig& config) {
     for (const Value& item : toList(*regions))
       richards.soil_regions.push_back(parseSoilRegion(item, config, richards));
   parseInitial(map.require("initial"), richards);
-  richards.boundaries = parseBoundaries(sectionOf(map, "boundaries"), config);
+  parseBoundaries(sectionOf(map, "boundaries"), config, richards);
   if (auto points = map.find("fixed_points"))
     for (const Value& item : toList(*points))
       richards.fixed_points.push_back(parseFixedPoint(item, config.grid));
@@ -435,7 +570,9 @@ RichardsConfig parseRichards(const Value& v, const CaseConfig& config) {
 // The boundaries whose flows the monitors may name: this dimension's sides (and the patches).
 std::vector<std::string_view> boundaryNames(const CaseConfig& config) {
   const Names sides = config.grid.dimension == 2 ? Names(kSides2d) : Names(kSides3d);
-  return {sides.begin(), sides.end()};
+  std::vector<std::string_view> names(sides.begin(), sides.end());
+  for (const BoundaryPatchConfig& patch : config.richards.patches) names.push_back(patch.name);
+  return names;
 }
 
 // output.fields / output.monitors: Richards names only with the Richards solver, and the
@@ -496,6 +633,8 @@ void parseRichardsSection(const Map& top, CaseConfig& config) {
 std::vector<std::string_view> richardsKeys() {
   std::vector<std::string_view> keys(std::begin(kRichardsKeys), std::end(kRichardsKeys));
   keys.insert(keys.end(), std::begin(kNumericsKeys), std::end(kNumericsKeys));
+  keys.insert(keys.end(), std::begin(kSideExtraKeys), std::end(kSideExtraKeys));
+  keys.insert(keys.end(), std::begin(kPatchKeys), std::end(kPatchKeys));
   return keys;
 }
 

@@ -83,6 +83,9 @@ RichardsSolver::RichardsSolver(const CaseConfig& config, FieldSet& fields)
   fixed_value_.assign(owned.count(), kNaN);
   mixed_.assign(owned.count(), form_ == RichardsForm::Mixed ? 1 : 0);
   theta_old_.assign(owned.count(), 0.0);
+  for (std::size_t p = 0; p < richards_.patches.size(); ++p)
+    side_patches_[static_cast<std::size_t>(richards_.patches[p].side)].push_back(
+        static_cast<int>(p));
   const std::size_t boundaries = boundaryNames().size();
   inflow_rate_.assign(boundaries, 0.0);
   outflow_rate_.assign(boundaries, 0.0);
@@ -120,6 +123,16 @@ std::size_t RichardsSolver::ownedIndex(const GridIndex& p) const {
           static_cast<std::size_t>(p[1] - box.lo[1])) *
              static_cast<std::size_t>(box.size[0]) +
          static_cast<std::size_t>(p[0] - box.lo[0]);
+}
+
+int RichardsSolver::patchAt(int side, int axis, const GridIndex& c) const {
+  const std::vector<int>& patches = side_patches_[static_cast<std::size_t>(side)];
+  if (patches.empty()) return -1;
+  std::array<double, 3> centre{0, 0, 0};
+  for (int a = 0; a < dim_; ++a) centre[a] = grid_.cellCentre(a, c[a]);
+  for (int p : patches)
+    if (richards_.patches[static_cast<std::size_t>(p)].covers(centre, axis, dim_)) return p;
+  return -1;
 }
 
 bool RichardsSolver::inside(const GridIndex& p) const {
@@ -548,6 +561,7 @@ void RichardsSolver::accumulateBalance(double dt, Balance& step) const {
         inflow += f.q * dt;
         side_q[static_cast<std::size_t>(sideOf(a, high, dim_))] += f.q;
         addRate(static_cast<std::size_t>(f.side), f.q);
+        if (f.patch >= 0) addRate(6 + static_cast<std::size_t>(f.patch), f.q);
         gross += std::fabs(f.q) * dt;
         if (f.seepage_active) seepage -= f.q;
       }

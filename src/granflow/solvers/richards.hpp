@@ -16,7 +16,8 @@
 // prefix "richards_". Convergence: max |δh| < head_tolerance and max |R| Δt / V <
 // residual_tolerance.
 //
-// Boundaries per side (case richards.boundaries): no flow, fixed h, fixed h + z, flux, h or h + z
+// Boundaries per side (case richards.boundaries), or per patch of a side (a box of its faces,
+// by their centres): no flow, fixed h, fixed h + z, flux, h or h + z
 // from a time series, and the dynamic seepage face (§5.2.3, Scudeler et al. 2017): a face below
 // the outside water level is held at h = level − z; above it a face is an outflow face at h = 0
 // when its cell is saturated (h_c >= 0) and water leaves, no-flow otherwise. The choice is made
@@ -124,7 +125,8 @@ class RichardsSolver : public Solver {
     double k_other = 0.0;
     bool boundary = false;
     bool seepage_active = false;
-    int side = -1;  // of a boundary face
+    int side = -1;   // of a boundary face
+    int patch = -1;  // its patch (index in RichardsConfig::patches), -1 if none
   };
 
   void buildSolver();
@@ -142,6 +144,8 @@ class RichardsSolver : public Solver {
   std::size_t ghostedIndex(const GridIndex& p) const;
   std::size_t ownedIndex(const GridIndex& p) const;
   bool inside(const GridIndex& p) const;
+  // The patch of side `side` that holds the face of cell c on it, -1 if none.
+  int patchAt(int side, int axis, const GridIndex& c) const;
   double zOf(const GridIndex& p) const { return grid_.cellCentre(vertical_, p[vertical_]); }
 
   static PetscErrorCode residualCallback(SNES, Vec x, Vec f, void* context);
@@ -162,8 +166,9 @@ class RichardsSolver : public Solver {
   std::vector<int> soil_of_;              // per ghosted cell (geometry, so ghosts too)
   std::vector<SoilPoint> point_;          // per ghosted cell, at the current iterate
   std::vector<double> fixed_value_;       // per owned cell: head to hold, NaN if free
-  std::vector<char> mixed_;               // per owned cell: mixed form this substep (switching)
-  std::vector<double> theta_old_;         // per owned cell: θ(h^n) of the substep
+  std::array<std::vector<int>, 6> side_patches_;  // per side, its patches' indices
+  std::vector<char> mixed_;        // per owned cell: mixed form this substep (switching)
+  std::vector<double> theta_old_;  // per owned cell: θ(h^n) of the substep
   Field* h_ = nullptr;
   Field* h_old_ = nullptr;
   Field* iterate_ = nullptr;

@@ -83,7 +83,10 @@ RichardsSolver::FaceFlux RichardsSolver::faceFlux(const ConstFieldView& h, const
   }
   f.boundary = true;
   f.side = sideOf(axis, high, dim_);
-  const RichardsBoundaryConfig& bc = richards_.boundaries[static_cast<std::size_t>(f.side)];
+  f.patch = patchAt(f.side, axis, c);
+  const RichardsBoundaryConfig& bc =
+      f.patch >= 0 ? richards_.patches[static_cast<std::size_t>(f.patch)].condition
+                   : richards_.boundaries[static_cast<std::size_t>(f.side)];
   const double zf = axis == vertical_ ? grid_.faceCoordinate(axis, c[axis] + (high ? 1 : 0)) : zc;
   const double t_over_d = 2.0 * area / grid_.spacing(axis);  // half a cell to the face
   // A face held at head hb: the same flux law with the boundary value in place of a neighbour.
@@ -118,9 +121,11 @@ RichardsSolver::FaceFlux RichardsSolver::faceFlux(const ConstFieldView& h, const
       if (hc >= 0.0 && f.q < 0.0) {
         f.seepage_active = true;
       } else {
+        const int side = f.side, patch = f.patch;
         f = FaceFlux{};
         f.boundary = true;
-        f.side = sideOf(axis, high, dim_);
+        f.side = side;
+        f.patch = patch;
       }
       break;
     }

@@ -62,6 +62,7 @@ double RichardsSolver::massBalanceRatio() const {
 
 std::vector<std::string> RichardsSolver::boundaryNames() const {
   std::vector<std::string> names(std::begin(kRichardsSideNames), std::end(kRichardsSideNames));
+  for (const BoundaryPatchConfig& patch : richards_.patches) names.push_back(patch.name);
   return names;
 }
 

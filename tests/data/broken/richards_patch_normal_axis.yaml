@@ -1,0 +1,19 @@
+# expect: richards.boundaries.x_max.patches[0].x: a patch of side x_max lies on it (x is the side's normal): give its extent along z only
+# expect-line: 19
+name: broken
+grid:
+  extent: [0.2, 0.5]
+  cells: [4, 10]
+time:
+  end: 10.0
+solver:
+  type: richards
+richards:
+  soils:
+    sand: {model: van_genuchten, theta_r: 0.1, theta_s: 0.4, alpha: 3.0, n: 2.0, saturated_conductivity: 1.0e-5}
+  initial: {head: -1.0}
+  boundaries:
+    x_max:
+      type: no_flow
+      patches:
+        - {name: pond, x: [0.1, 0.2], type: total_head, value: 0.4}

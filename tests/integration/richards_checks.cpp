@@ -27,6 +27,9 @@
 //                  patch over the upstream side below the water level (no flow above) gives
 //                  the Dupuit-Charny discharge within 2 %, all the side's inflow, and the h of
 //                  the seepage side with that level (the same condition below the level)
+//   series         a constant time series equals the constant, bit for bit, for head (column
+//                  top), flux (column top) and seepage level (block); a step and a linear flux
+//                  series let in exactly their integral (stored water within 1e-6)
 //   balance_terms  the water balance by term through the monitors (storage change, each
 //                  side's inflow and outflow volumes, the fixed cells' volume) closes to 1 ±
 //                  1e-10 on urea_steady_richards to 600 s and on a box fed by a fixed cell
@@ -688,6 +691,85 @@ void patches() {
          "head patch: all the side's flow goes through the patch (no flow above it)");
 }
 
+// Writes rows (t, v) to a CSV in a scratch folder and returns its path.
+std::string seriesFile(const std::string& name,
+                       const std::vector<std::pair<double, double>>& rows) {
+  const std::filesystem::path folder = scratchRun("series_files").output_folder;
+  std::filesystem::create_directories(folder);
+  const std::filesystem::path path = folder / (name + ".csv");
+  if (worldRank() == 0) {
+    std::ofstream out(path);
+    out << "time,value\n";
+    out.precision(17);
+    for (const auto& [t, v] : rows) out << t << "," << v << "\n";
+  }
+  MPI_Barrier(PETSC_COMM_WORLD);
+  return path.string();
+}
+
+// The water stored in the column over its run and the volume in through its top.
+std::pair<double, double> storedAndInflow(const CaseConfig& config, const std::string& name) {
+  Simulation sim(PETSC_COMM_WORLD, config, scratchRun(name));
+  sim.initialise();
+  const double before = richardsOf(sim).waterVolume();
+  while (!sim.finished()) sim.step();
+  const double stored = richardsOf(sim).waterVolume() - before;
+  const double inflow = *sim.solver().monitor("z_max_inflow_volume");
+  sim.finish();
+  return {stored, inflow};
+}
+
+void series() {
+  const std::string grid = "extent: [0.005, 0.6], cells: [1, 120]";
+  const double end = 17000.0, width = 0.005;
+  // Head: the column's top at h = -0.75 m, as a value and as a constant series of three rows.
+  const std::string head_file = seriesFile("head", {{0, -0.75}, {8500, -0.75}, {end, -0.75}});
+  const double d_head = maxDifference(
+      runColumn(columnCase(grid, "{type: head, value: -0.75}", "no_flow"), "series_head_value"),
+      runColumn(columnCase(grid, "{type: head, file: '" + head_file + "'}", "no_flow"),
+                "series_head_file"));
+  // Flux: 2e-6 m/s into the top.
+  const std::string flux_file = seriesFile("flux", {{0, 2e-6}, {end, 2e-6}});
+  const double d_flux = maxDifference(
+      runColumn(columnCase(grid, "{type: flux, value: 2.0e-6}", "no_flow"), "series_flux_value"),
+      runColumn(columnCase(grid, "{type: flux, file: '" + flux_file + "'}", "no_flow"),
+                "series_flux_file"));
+  // Seepage level: the block's reservoir at 5 m.
+  const std::string level_file = seriesFile("level", {{0, 5.0}, {200000, 5.0}});
+  const double d_level =
+      maxDifference(runSeepageBlock("{type: seepage, level: 5.0}", "{type: seepage, level: 1.0}",
+                                    {}, "series_level_value")
+                        .h,
+                    runSeepageBlock("{type: seepage, level_file: '" + level_file + "'}",
+                                    "{type: seepage, level: 1.0}", {}, "series_level_file")
+                        .h);
+  report("constant series vs constant: max |dh| head %.3g, flux %.3g, seepage level %.3g m", d_head,
+         d_flux, d_level);
+  expect(d_head == 0.0 && d_flux == 0.0 && d_level == 0.0,
+         "a constant series equals the constant condition bit for bit (head, flux, seepage)");
+
+  // Rain of 2e-6 m/s that stops at 8450 s (inside a 100 s substep), and a ramp from 0 to 4e-6.
+  const std::string rain = seriesFile("rain", {{0, 2e-6}, {8450, 0.0}, {end, 0.0}});
+  const auto [rain_stored, rain_in] = storedAndInflow(
+      columnCase(grid, "{type: flux, file: '" + rain + "', interpolation: step}", "no_flow"),
+      "series_rain");
+  const double rain_exact = 2e-6 * 8450 * width;
+  const std::string ramp = seriesFile("ramp", {{0, 0.0}, {end, 4e-6}});
+  const auto [ramp_stored, ramp_in] = storedAndInflow(
+      columnCase(grid, "{type: flux, file: '" + ramp + "'}", "no_flow"), "series_ramp");
+  const double ramp_exact = 0.5 * 4e-6 * end * width;
+  report(
+      "step rain: stored %.9e, in %.9e, exact %.9e m2; linear ramp: stored %.9e, in %.9e, "
+      "exact %.9e m2",
+      rain_stored, rain_in, rain_exact, ramp_stored, ramp_in, ramp_exact);
+  expect(std::fabs(rain_stored - rain_exact) < 1e-6 * rain_exact &&
+             std::fabs(rain_in - rain_exact) < 1e-12 * rain_exact,
+         "step flux series: stored water and inflow volume equal its integral (1e-6, 1e-12)");
+  expect(std::fabs(ramp_stored - ramp_exact) < 1e-6 * ramp_exact &&
+             std::fabs(ramp_in - ramp_exact) < 1e-12 * ramp_exact,
+         "linear flux series: stored water and inflow volume equal its integral (1e-6, 1e-12)");
+}
+
 // The water balance by term, read through monitor() as the CSV writes it: the cumulative
 // storage change against Σ (side inflow volume − outflow volume) + the fixed cells' volume.
 struct BalanceTerms {
@@ -791,5 +873,6 @@ int main(int argc, char** argv) {
                                   {"urea_steady", ureaSteady},
                                   {"urea_full", [] { urea(true); }},
                                   {"balance_terms", balanceTermsCheck},
-                                  {"patches", patches}});
+                                  {"patches", patches},
+                                  {"series", series}});
 }

@@ -11,21 +11,14 @@
 #include <vector>
 
 #include "granflow/case/settings.hpp"
+#include "granflow/case/time_series.hpp"
 #include "granflow/physics/soil_water_retention.hpp"
 
 namespace granflow {
 
-// A piecewise-linear series (t, value), times strictly ascending, held constant outside.
-struct TimeSeriesConfig {
-  std::vector<double> times;
-  std::vector<double> values;
-  std::string file;  // where it was read from, for messages
-  bool empty() const { return times.empty(); }
-  double at(double t) const;
-};
-
-// One side of the box. Values are heads in m (total head h + z for TotalHead and the seepage
-// level) or, for Flux, a Darcy flux in m/s, positive into the domain.
+// One side of the box, or a patch of one. Values are heads in m (total head h + z for TotalHead
+// and the seepage level) or, for Flux, a Darcy flux in m/s, positive into the domain; each a
+// constant or a time series.
 struct RichardsBoundaryConfig {
   enum class Kind { NoFlow, Head, TotalHead, Flux, Seepage };
   Kind kind = Kind::NoFlow;
@@ -35,6 +28,10 @@ struct RichardsBoundaryConfig {
   // the faces above are the dynamic seepage face. −inf: no water outside.
   double level = -std::numeric_limits<double>::infinity();
   double valueAt(double t) const { return series.empty() ? value : series.at(t); }
+  // The mean over [t0, t1] (a flux over a substep: the water it lets in is exact).
+  double meanOver(double t0, double t1) const {
+    return series.empty() ? value : series.meanOver(t0, t1);
+  }
 };
 
 // The sides by index (as CaseConfig::boundaries), as the case and the monitors name them.

@@ -15,15 +15,6 @@
 
 namespace granflow {
 
-double TimeSeriesConfig::at(double t) const {
-  if (t <= times.front()) return values.front();
-  if (t >= times.back()) return values.back();
-  const auto upper = std::upper_bound(times.begin(), times.end(), t);
-  const auto i = static_cast<std::size_t>(upper - times.begin());
-  const double w = (t - times[i - 1]) / (times[i] - times[i - 1]);
-  return (1.0 - w) * values[i - 1] + w * values[i];
-}
-
 std::optional<BoundaryFlowMonitor> boundaryFlowMonitor(std::string_view name) {
   // The longer suffixes first: "a_inflow_volume" is a volume of "a", never a rate.
   struct Suffix {
@@ -214,14 +205,49 @@ struct BoundaryType {
   Names keys;
 };
 constexpr std::string_view kTypeKeys[] = {"type"};
-constexpr std::string_view kValueKeys[] = {"type", "value", "file"};
-constexpr std::string_view kFluxKeys[] = {"type", "value"};
-constexpr std::string_view kSeepageKeys[] = {"type", "level", "level_file"};
+constexpr std::string_view kValueKeys[] = {"type", "value", "file", "interpolation"};
+constexpr std::string_view kSeepageKeys[] = {"type", "level", "level_file", "interpolation"};
 constexpr BoundaryType kBoundaryTypes[] = {{"no_flow", Kind::NoFlow, kTypeKeys},
                                            {"head", Kind::Head, kValueKeys},
                                            {"total_head", Kind::TotalHead, kValueKeys},
-                                           {"flux", Kind::Flux, kFluxKeys},
+                                           {"flux", Kind::Flux, kValueKeys},
                                            {"seepage", Kind::Seepage, kSeepageKeys}};
+struct InterpolationName {
+  std::string_view name;
+  SeriesInterpolation value;
+};
+constexpr InterpolationName kInterpolations[] = {{"linear", SeriesInterpolation::Linear},
+                                                 {"step", SeriesInterpolation::Step}};
+
+// The series named by `file` (a key of `map`), with the map's `interpolation`; it must cover the
+// whole run, [0, time.end]: values past its rows would be guesses.
+TimeSeriesConfig readSeriesOf(const Map& map, const Value& file, const CaseConfig& config) {
+  TimeSeriesConfig series = readSeries(file, config.source_path);
+  if (const auto interpolation = map.find("interpolation"))
+    series.interpolation = toEntry(*interpolation, kInterpolations).value;
+  const std::string problem = seriesCoverageProblem(series, 0.0, config.time.end);
+  if (!problem.empty())
+    file.fail("time series '" + toString(file) + "' " + problem + " (time.end)");
+  return series;
+}
+
+// A constant `value_key` or a series `file_key` (exactly one unless `optional`); `interpolation`
+// only with a series.
+void readValueOrSeries(const Map& map, std::string_view value_key, std::string_view file_key,
+                       bool optional, const CaseConfig& config, double& value,
+                       TimeSeriesConfig& series) {
+  const auto constant = map.find(value_key), file = map.find(file_key);
+  if (constant && file)
+    file->fail("give either " + std::string(value_key) + " or " + std::string(file_key) +
+               ", not both");
+  if (!constant && !file && !optional)
+    map.value().fail("missing required key: " + std::string(value_key) + " (or " +
+                     std::string(file_key) + ")");
+  if (const auto interpolation = map.find("interpolation"); interpolation && !file)
+    interpolation->fail("interpolation applies to a time series (" + std::string(file_key) + ")");
+  if (constant) value = toNumber(*constant);
+  if (file) series = readSeriesOf(map, *file, config);
+}
 
 // `type_keys` and `extra` in one list, for Map::allowOnly.
 std::vector<std::string_view> keysWith(Names type_keys, Names extra) {
@@ -232,7 +258,7 @@ std::vector<std::string_view> keysWith(Names type_keys, Names extra) {
 
 // The condition of a map with `type` (and the keys of that type) besides the keys `extra`;
 // without `type`, no flow where `type_optional` (a side that has patches), else an error.
-RichardsBoundaryConfig readCondition(const Map& map, Names extra, const std::string& case_file,
+RichardsBoundaryConfig readCondition(const Map& map, Names extra, const CaseConfig& config,
                                      bool type_optional) {
   RichardsBoundaryConfig boundary;
   if (type_optional && !map.has("type")) {
@@ -242,20 +268,10 @@ RichardsBoundaryConfig readCondition(const Map& map, Names extra, const std::str
   const BoundaryType& type = toEntry(map.require("type"), kBoundaryTypes);
   map.allowOnly(keysWith(type.keys, extra));
   boundary.kind = type.kind;
-  if (type.kind == Kind::Head || type.kind == Kind::TotalHead) {
-    const auto value = map.find("value"), file = map.find("file");
-    if (value && file) file->fail("give either value or file, not both");
-    if (!value && !file) map.value().fail("missing required key: value (or file)");
-    if (value) boundary.value = toNumber(*value);
-    if (file) boundary.series = readSeries(*file, case_file);
-  } else if (type.kind == Kind::Flux) {
-    boundary.value = toNumber(map.require("value"));
-  } else if (type.kind == Kind::Seepage) {
-    const auto level = map.find("level"), file = map.find("level_file");
-    if (level && file) file->fail("give either level or level_file, not both");
-    if (level) boundary.level = toNumber(*level);
-    if (file) boundary.series = readSeries(*file, case_file);
-  }
+  if (type.kind == Kind::Head || type.kind == Kind::TotalHead || type.kind == Kind::Flux)
+    readValueOrSeries(map, "value", "file", false, config, boundary.value, boundary.series);
+  else if (type.kind == Kind::Seepage)
+    readValueOrSeries(map, "level", "level_file", true, config, boundary.level, boundary.series);
   return boundary;
 }
 
@@ -313,7 +329,7 @@ BoundaryPatchConfig parsePatch(const Value& v, int side, int normal, const CaseC
                        " is the side's normal): give its extent along " + tangential + " only");
   BoundaryPatchConfig patch;
   patch.side = side;
-  patch.condition = readCondition(map, extra, config.source_path, false);
+  patch.condition = readCondition(map, extra, config, false);
   const Value name = map.require("name");
   patch.name = toString(name);
   checkPatchName(name, patch.name, richards);
@@ -380,8 +396,7 @@ RichardsBoundaryConfig parseSide(const Value& v, int side, int normal, const Cas
   }
   const Map map(v);
   const auto patches = map.find("patches");
-  RichardsBoundaryConfig boundary =
-      readCondition(map, kSideExtraKeys, config.source_path, patches.has_value());
+  RichardsBoundaryConfig boundary = readCondition(map, kSideExtraKeys, config, patches.has_value());
   if (!patches) return boundary;
   std::vector<Value> items = toList(*patches);
   std::vector<BoundaryPatchConfig> parsed;

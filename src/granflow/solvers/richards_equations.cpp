@@ -108,7 +108,9 @@ RichardsSolver::FaceFlux RichardsSolver::faceFlux(const ConstFieldView& h, const
       dirichlet(bc.valueAt(t) - zf);
       break;
     case Kind::Flux:
-      f.q = bc.value * area;
+      // The mean over the substep: the volume a flux series lets in is exact however the
+      // substeps fall (heads are states: taken at the end, as backward Euler does).
+      f.q = bc.meanOver(t - dt_, t) * area;
       break;
     case Kind::Seepage: {
       const double level = bc.series.empty() ? bc.level : bc.series.at(t);

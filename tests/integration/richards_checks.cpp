@@ -30,6 +30,10 @@
 //   series         a constant time series equals the constant, bit for bit, for head (column
 //                  top), flux (column top) and seepage level (block); a step and a linear flux
 //                  series let in exactly their integral (stored water within 1e-6)
+//   ponding        rain on a dry column (atmospheric top): above Ks the surface ponds at the
+//                  Green-Ampt (Mein-Larson) time within 5 % where the front is sharp (r >= 5 Ks,
+//                  n = 4; r = 10 Ks, n = 2), with the balance closed to 1e-10; at 0.5 Ks it never
+//                  ponds and equals the flux condition bit for bit
 //   balance_terms  the water balance by term through the monitors (storage change, each
 //                  side's inflow and outflow volumes, the fixed cells' volume) closes to 1 ±
 //                  1e-10 on urea_steady_richards to 600 s and on a box fed by a fixed cell
@@ -40,6 +44,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <map>
 #include <optional>
 #include <sstream>
@@ -47,6 +52,7 @@
 #include <vector>
 
 #include "granflow/case/case_parser.hpp"
+#include "granflow/physics/atmospheric_boundary.hpp"
 #include "granflow/sim/simulation.hpp"
 #include "granflow/solvers/richards.hpp"
 #include "granflow/util/divergence_error.hpp"
@@ -854,6 +860,93 @@ void balanceTermsCheck() {
   sim.finish();
 }
 
+// A 0.5 m column of van Genuchten soil (α = 3.35 1/m, n as given, Ks = 1e-5 m/s) at h = -2 m,
+// rain `rain` m/s on an atmospheric top (ponding head 0), the bottom held at -2 m.
+CaseConfig rainColumn(double n, double end, double max_dt, const std::string& top) {
+  char text[1200];
+  std::snprintf(text, sizeof text, R"(
+name: rain_column
+grid: {extent: [0.002, 0.5], cells: [1, 500]}
+time: {end: %.17g, max_dt: %.17g, initial_dt: %.17g}
+solver: {type: richards}
+richards:
+  soils:
+    soil: {model: van_genuchten, theta_r: 0.05, theta_s: 0.4, alpha: 3.35, n: %.17g,
+           saturated_conductivity: 1.0e-5}
+  initial: {head: -2.0}
+  boundaries:
+    z_max: %s
+    z_min: {type: head, value: -2.0}
+  phreatic_surface: false
+output: {monitors: [ponded_faces]}
+)",
+                end, max_dt, max_dt / 100, n, top.c_str());
+  return parseCase(text, "rain_column");
+}
+
+// A top condition `type` with the value `rain` (m/s), e.g. "atmospheric, ponding_head: 0.0".
+std::string rainTop(const std::string& type, double rain) {
+  char text[200];
+  std::snprintf(text, sizeof text, "{type: %s, value: %.17g}", type.c_str(), rain);
+  return text;
+}
+
+struct PondingRun {
+  double ponding_time;  // first step end with a ponded face, NaN if none
+  double balance_ratio, runoff;
+  std::vector<double> h;
+};
+
+PondingRun runRain(const CaseConfig& config, const std::string& name) {
+  Simulation sim(PETSC_COMM_WORLD, config, scratchRun(name));
+  sim.initialise();
+  PondingRun run{std::numeric_limits<double>::quiet_NaN(), 0.0, 0.0, {}};
+  while (!sim.finished()) {
+    sim.step();
+    if (std::isnan(run.ponding_time) && *sim.solver().monitor("ponded_faces") > 0)
+      run.ponding_time = sim.time();
+  }
+  const BalanceTerms terms = balanceTerms(sim.solver(), 2);
+  run.balance_ratio = terms.ratio();
+  run.runoff = *sim.solver().monitor("runoff");
+  run.h = richardsOf(sim).allHeads();
+  sim.finish();
+  return run;
+}
+
+void ponding() {
+  const double ks = 1e-5;
+  for (const auto& [n, factor] : std::vector<std::pair<double, double>>{{4, 5}, {4, 10}, {2, 10}}) {
+    const double rain = factor * ks;
+    CaseConfig config = rainColumn(n, 1.0, 1.0, rainTop("atmospheric", rain));
+    const SoilHydraulics soil = config.richards.soils.at("soil");
+    const double expected = greenAmptPondingTime(soil, -2.0, rain);
+    config = rainColumn(n, 1.5 * expected, expected / 300, rainTop("atmospheric", rain));
+    const PondingRun run = runRain(config, "ponding");
+    report(
+        "rain %.0f Ks on n = %.0f: ponds at %.2f s, Green-Ampt %.2f s (%+.2f %%; capillary drive "
+        "G = %.4f m); balance ratio - 1 = %.2e; runoff at the end %.3e m2/s of %.3e",
+        factor, n, run.ponding_time, expected, 100.0 * (run.ponding_time / expected - 1.0),
+        capillaryDrive(soil, -2.0), run.balance_ratio - 1.0, run.runoff, rain * 0.002);
+    expect(std::fabs(run.ponding_time - expected) <= 0.05 * expected,
+           "ponding time within 5 % of Green-Ampt");
+    expect(std::fabs(run.balance_ratio - 1.0) < 1e-10, "rain and ponding: balance within 1e-10");
+    expect(run.runoff > 0.0 && run.runoff < rain * 0.002, "ponded: part of the rain runs off");
+  }
+  // Rain below Ks: the surface never saturates; the atmospheric top is the flux condition.
+  const double light = 0.5 * ks;
+  const PondingRun atmospheric =
+      runRain(rainColumn(4, 20000, 100, rainTop("atmospheric", light)), "light_rain");
+  const PondingRun flux = runRain(rainColumn(4, 20000, 100, rainTop("flux", light)), "light_flux");
+  const double dh = maxDifference(atmospheric.h, flux.h);
+  report(
+      "rain 0.5 Ks for 20000 s: ponded faces seen %.0f; max |dh| against the flux condition "
+      "%.3g m; top cell h %.4g m",
+      std::isnan(atmospheric.ponding_time) ? 0.0 : 1.0, dh, atmospheric.h.back());
+  expect(std::isnan(atmospheric.ponding_time), "rain below Ks never ponds");
+  expect(dh == 0.0, "unponded, the atmospheric top equals the flux condition bit for bit");
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -874,5 +967,6 @@ int main(int argc, char** argv) {
                                   {"urea_full", [] { urea(true); }},
                                   {"balance_terms", balanceTermsCheck},
                                   {"patches", patches},
-                                  {"series", series}});
+                                  {"series", series},
+                                  {"ponding", ponding}});
 }

@@ -40,7 +40,8 @@ constexpr std::string_view kMonitorNames[] = {
     // solver richards (richards_parser.cpp checks which solver may list which)
     "mass_balance", "mass_balance_step", "mass_balance_error", "water_volume", "net_inflow",
     "seepage_outflow", "exit_point", "nonlinear_iterations", "substeps", "rejected_steps",
-    "mixed_form_cells", "storage_change", "source_volume", "balance_residual"};
+    "mixed_form_cells", "storage_change", "source_volume", "balance_residual", "ponded_faces",
+    "runoff"};
 
 // Names from `allowed`, or any accepted by `pattern` (checked later by the section that knows
 // its parts).

@@ -20,13 +20,17 @@ namespace granflow {
 // and the seepage level) or, for Flux, a Darcy flux in m/s, positive into the domain; each a
 // constant or a time series.
 struct RichardsBoundaryConfig {
-  enum class Kind { NoFlow, Head, TotalHead, Flux, Seepage };
+  enum class Kind { NoFlow, Head, TotalHead, Flux, Seepage, Atmospheric };
   Kind kind = Kind::NoFlow;
   double value = 0.0;
   TimeSeriesConfig series;  // replaces `value` when not empty
   // Seepage: faces below this total head are held at h = level − z (tail water or reservoir);
   // the faces above are the dynamic seepage face. −inf: no water outside.
   double level = -std::numeric_limits<double>::infinity();
+  // Atmospheric (physics/atmospheric_boundary.hpp): `value` / `series` is the potential flux
+  // (rain > 0, evaporation < 0, m/s); the surface ponds at h = ponding_head and dries to
+  // h = min_head at most.
+  double ponding_head = 0.0, min_head = -100.0;
   double valueAt(double t) const { return series.empty() ? value : series.at(t); }
   // The mean over [t0, t1] (a flux over a substep: the water it lets in is exact).
   double meanOver(double t0, double t1) const {

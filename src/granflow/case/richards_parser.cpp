@@ -41,11 +41,23 @@ using Kind = RichardsBoundaryConfig::Kind;
 // Output names only the Richards solver produces.
 constexpr std::string_view kRichardsFields[] = {"h",          "total_head",   "theta",
                                                 "saturation", "conductivity", "darcy_flux"};
-constexpr std::string_view kRichardsMonitors[] = {
-    "mass_balance",      "mass_balance_step", "mass_balance_error", "water_volume",
-    "net_inflow",        "seepage_outflow",   "exit_point",         "nonlinear_iterations",
-    "linear_iterations", "substeps",          "rejected_steps",     "mixed_form_cells",
-    "storage_change",    "source_volume",     "balance_residual"};
+constexpr std::string_view kRichardsMonitors[] = {"mass_balance",
+                                                  "mass_balance_step",
+                                                  "mass_balance_error",
+                                                  "water_volume",
+                                                  "net_inflow",
+                                                  "seepage_outflow",
+                                                  "exit_point",
+                                                  "nonlinear_iterations",
+                                                  "linear_iterations",
+                                                  "substeps",
+                                                  "rejected_steps",
+                                                  "mixed_form_cells",
+                                                  "storage_change",
+                                                  "source_volume",
+                                                  "balance_residual",
+                                                  "ponded_faces",
+                                                  "runoff"};
 // Flow-solver sections that the richards section replaces, and where their content goes.
 constexpr std::pair<std::string_view, std::string_view> kReplacedSections[] = {
     {"materials", "richards.soils"},
@@ -207,11 +219,14 @@ struct BoundaryType {
 constexpr std::string_view kTypeKeys[] = {"type"};
 constexpr std::string_view kValueKeys[] = {"type", "value", "file", "interpolation"};
 constexpr std::string_view kSeepageKeys[] = {"type", "level", "level_file", "interpolation"};
+constexpr std::string_view kAtmosphericKeys[] = {"type",          "value",        "file",
+                                                 "interpolation", "ponding_head", "min_head"};
 constexpr BoundaryType kBoundaryTypes[] = {{"no_flow", Kind::NoFlow, kTypeKeys},
                                            {"head", Kind::Head, kValueKeys},
                                            {"total_head", Kind::TotalHead, kValueKeys},
                                            {"flux", Kind::Flux, kValueKeys},
-                                           {"seepage", Kind::Seepage, kSeepageKeys}};
+                                           {"seepage", Kind::Seepage, kSeepageKeys},
+                                           {"atmospheric", Kind::Atmospheric, kAtmosphericKeys}};
 struct InterpolationName {
   std::string_view name;
   SeriesInterpolation value;
@@ -272,6 +287,12 @@ RichardsBoundaryConfig readCondition(const Map& map, Names extra, const CaseConf
     readValueOrSeries(map, "value", "file", false, config, boundary.value, boundary.series);
   else if (type.kind == Kind::Seepage)
     readValueOrSeries(map, "level", "level_file", true, config, boundary.level, boundary.series);
+  if (type.kind == Kind::Atmospheric) {
+    readValueOrSeries(map, "value", "file", false, config, boundary.value, boundary.series);
+    boundary.ponding_head = numberOr(map, "ponding_head", boundary.ponding_head, kNonNegative);
+    boundary.min_head =
+        numberOr(map, "min_head", boundary.min_head, Range{-kMaxMagnitude, 0.0, false, true});
+  }
   return boundary;
 }
 

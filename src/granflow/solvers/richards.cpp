@@ -533,7 +533,8 @@ void RichardsSolver::accumulateBalance(double dt, Balance& step) const {
   const auto h = iterate_->readGhosted();
   const auto h_old = h_old_->readOwned();
   const double volume = grid_.cellVolume();
-  double storage = 0.0, inflow = 0.0, gross = 0.0, seepage = 0.0, sources = 0.0;
+  double storage = 0.0, inflow = 0.0, gross = 0.0, seepage = 0.0, sources = 0.0, runoff = 0.0;
+  long long ponded = 0;
   std::array<double, 6> side_q{};
   const std::size_t boundaries = inflow_rate_.size();
   std::vector<double> rates(2 * boundaries, 0.0);  // inflow rates, then outflow rates
@@ -564,6 +565,10 @@ void RichardsSolver::accumulateBalance(double dt, Balance& step) const {
         if (f.patch >= 0) addRate(6 + static_cast<std::size_t>(f.patch), f.q);
         gross += std::fabs(f.q) * dt;
         if (f.seepage_active) seepage -= f.q;
+        if (f.ponded) {
+          ++ponded;
+          runoff += f.runoff;
+        }
       }
     if (fixed) {
       const double source = change / dt - faces;
@@ -577,6 +582,8 @@ void RichardsSolver::accumulateBalance(double dt, Balance& step) const {
   step.gross_exchange += grid_.sum(gross);
   auto* self = const_cast<RichardsSolver*>(this);
   self->seepage_outflow_ = grid_.sum(seepage);
+  self->runoff_ = grid_.sum(runoff);
+  self->ponded_faces_ = grid_.sum(ponded);
   for (std::size_t side = 0; side < 6; ++side) self->side_inflow_[side] = grid_.sum(side_q[side]);
   self->mixed_cells_ = grid_.sum(mixed_cells);
   step.source_volume += grid_.sum(sources);

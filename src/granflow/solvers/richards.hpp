@@ -125,8 +125,10 @@ class RichardsSolver : public Solver {
     double k_other = 0.0;
     bool boundary = false;
     bool seepage_active = false;
-    int side = -1;   // of a boundary face
-    int patch = -1;  // its patch (index in RichardsConfig::patches), -1 if none
+    bool ponded = false;  // an atmospheric face held at its ponding head
+    double runoff = 0.0;  // its rain that does not enter, m³/s
+    int side = -1;        // of a boundary face
+    int patch = -1;       // its patch (index in RichardsConfig::patches), -1 if none
   };
 
   void buildSolver();
@@ -186,6 +188,8 @@ class RichardsSolver : public Solver {
   long long nonlinear_total_ = 0, substeps_total_ = 0, rejected_total_ = 0;
   long long step_nonlinear_ = 0, step_linear_ = 0, step_substeps_ = 0;
   double seepage_outflow_ = 0.0;
+  double runoff_ = 0.0;
+  long long ponded_faces_ = 0;
   std::array<double, 6> side_inflow_{};
   std::vector<double> inflow_rate_, outflow_rate_;  // by boundary, last substep
   long long mixed_cells_ = 0;

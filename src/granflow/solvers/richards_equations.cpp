@@ -9,6 +9,7 @@
 #include <stdexcept>
 #include <vector>
 
+#include "granflow/physics/atmospheric_boundary.hpp"
 #include "granflow/solvers/richards.hpp"
 #include "granflow/util/petsc_error.hpp"
 
@@ -112,6 +113,29 @@ RichardsSolver::FaceFlux RichardsSolver::faceFlux(const ConstFieldView& h, const
       // substeps fall (heads are states: taken at the end, as backward Euler does).
       f.q = bc.meanOver(t - dt_, t) * area;
       break;
+    case Kind::Atmospheric: {
+      // The potential flux unless the face's capacity at the ponding head or the limiting
+      // suction bounds it (physics/atmospheric_boundary.hpp).
+      const double potential = bc.meanOver(t - dt_, t) * area;
+      dirichlet(bc.ponding_head);
+      const FaceFlux ponded = f;
+      dirichlet(bc.min_head);
+      const FaceFlux dry = f;
+      switch (atmosphericMode(potential, dry.q, ponded.q)) {
+        case AtmosphericMode::Ponded:
+          f = ponded;
+          f.ponded = true;
+          f.runoff = potential - ponded.q;
+          break;
+        case AtmosphericMode::Dry:
+          break;  // f holds the flux at min_head
+        case AtmosphericMode::Flux:
+          f.q = potential;
+          f.k_cell = f.dq_cell = 0.0;
+          break;
+      }
+      break;
+    }
     case Kind::Seepage: {
       const double level = bc.series.empty() ? bc.level : bc.series.at(t);
       if (zf < level) {

@@ -1,4 +1,4 @@
-# expect: richards.boundaries.z_max.type: unknown value 'dirichlet' (allowed: no_flow, head, total_head, flux, seepage)
+# expect: richards.boundaries.z_max.type: unknown value 'dirichlet' (allowed: no_flow, head, total_head, flux, seepage, atmospheric)
 # expect-line: 16
 name: broken
 grid:

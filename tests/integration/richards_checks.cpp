@@ -33,7 +33,9 @@
 //   ponding        rain on a dry column (atmospheric top): above Ks the surface ponds at the
 //                  Green-Ampt (Mein-Larson) time within 5 % where the front is sharp (r >= 5 Ks,
 //                  n = 4; r = 10 Ks, n = 2), with the balance closed to 1e-10; at 0.5 Ks it never
-//                  ponds and equals the flux condition bit for bit
+//                  ponds and equals the flux condition bit for bit; far beyond the soil's
+//                  capacity, rain and evaporation equal the head condition at ponding_head and
+//                  min_head bit for bit
 //   balance_terms  the water balance by term through the monitors (storage change, each
 //                  side's inflow and outflow volumes, the fixed cells' volume) closes to 1 ±
 //                  1e-10 on urea_steady_richards to 600 s and on a box fed by a fixed cell
@@ -945,6 +947,21 @@ void ponding() {
       std::isnan(atmospheric.ponding_time) ? 0.0 : 1.0, dh, atmospheric.h.back());
   expect(std::isnan(atmospheric.ponding_time), "rain below Ks never ponds");
   expect(dh == 0.0, "unponded, the atmospheric top equals the flux condition bit for bit");
+  // The limits are head conditions: rain far beyond what the soil takes holds the surface at
+  // ponding_head from the start, evaporation far beyond what it gives at min_head.
+  const double d_ponded = maxDifference(
+      runRain(rainColumn(4, 2000, 20, "{type: atmospheric, value: 1.0, ponding_head: 0.01}"),
+              "cloudburst")
+          .h,
+      runRain(rainColumn(4, 2000, 20, "{type: head, value: 0.01}"), "cloudburst_head").h);
+  const double d_dry = maxDifference(
+      runRain(rainColumn(4, 2000, 20, "{type: atmospheric, value: -1.0, min_head: -5.0}"), "desert")
+          .h,
+      runRain(rainColumn(4, 2000, 20, "{type: head, value: -5.0}"), "desert_head").h);
+  report("limits: max |dh| against the head condition, ponded %.3g m, dry %.3g m", d_ponded, d_dry);
+  expect(d_ponded == 0.0 && d_dry == 0.0,
+         "ponded and dried, the atmospheric top equals the head condition at its limit bit for "
+         "bit");
 }
 
 }  // namespace

@@ -17,18 +17,22 @@
 // residual_tolerance.
 //
 // Boundaries per side (case richards.boundaries), or per patch of a side (a box of its faces,
-// by their centres): no flow, fixed h, fixed h + z, flux, h or h + z
-// from a time series, and the dynamic seepage face (§5.2.3, Scudeler et al. 2017): a face below
-// the outside water level is held at h = level − z; above it a face is an outflow face at h = 0
-// when its cell is saturated (h_c >= 0) and water leaves, no-flow otherwise. The choice is made
-// face by face at every residual evaluation, i.e. within every nonlinear iteration, so the
-// converged state is consistent with it. Cells containing richards.fixed_points hold their head.
+// by their centres): no flow, fixed h, fixed h + z, flux, the dynamic seepage face (§5.2.3,
+// Scudeler et al. 2017) and the atmospheric surface; every value a constant or a time series
+// (heads and levels at the end of the substep, fluxes as the series' mean over it). Seepage: a
+// face below the outside water level is held at h = level − z; above it a face is an outflow
+// face at h = 0 when its cell is saturated (h_c >= 0) and water leaves, no-flow otherwise.
+// Atmospheric (physics/atmospheric_boundary.hpp): the potential flux, bounded by the face's flux
+// at the ponding head and at the limiting suction. Both choices are made face by face at every
+// residual evaluation, i.e. within every nonlinear iteration, so the converged state is
+// consistent with them. Cells containing richards.fixed_points hold their head.
 //
 // Time: the driver's step is covered by substeps of an adaptive Δt that grows after steps that
 // converge in few iterations and shrinks after many; a failed substep is rejected and retried at
 // half the Δt; below numerics.min_dt the solver throws DivergenceError (the driver keeps the last
 // good checkpoint). Mass balance uses the same face fluxes as the residual: the ratio of the
-// change in stored water (true θ) to the net inflow, per step and cumulative.
+// change in stored water (true θ) to the net inflow, per step and cumulative, and the same water
+// by term (each boundary's inflow and outflow, the fixed cells).
 
 #include <petscsnes.h>
 #include <filesystem>

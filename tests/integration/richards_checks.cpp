@@ -23,7 +23,8 @@
 //   urea_steady    the steady urea case to 2 h: inflow = outflow, discharge within 2 % of
 //                  Dupuit-Charny with the capillary fringe, a seepage face above the bed
 //   patches        the seepage block with its sides written as patches: one patch over a whole
-//                  side, or two that tile it, give the side's result bit for bit; a total-head
+//                  side, or two that tile it, give the side's result bit for bit (and four
+//                  boxes tiling a 3-D column's top); a total-head
 //                  patch over the upstream side below the water level (no flow above) gives
 //                  the Dupuit-Charny discharge within 2 %, all the side's inflow, and the h of
 //                  the seepage side with that level (the same condition below the level)
@@ -643,6 +644,22 @@ BlockRun runSeepageBlock(const std::string& x_min, const std::string& x_max,
   return run;
 }
 
+// A 3-D column (2 x 2 cells across) whose top is four patches, the quarters of the side, each
+// with the side's condition: the same h as the side, bit for bit.
+double quarterPatchesDifference() {
+  const std::string grid = "dimension: 3, extent: [0.01, 0.01, 0.6], cells: [2, 2, 120]";
+  const std::string head = "type: head, value: -0.75";
+  std::string quarters = "{patches: [";
+  for (const char* x : {"[0, 0.005]", "[0.005, 0.01]"})
+    for (const char* y : {"[0, 0.005]", "[0.005, 0.01]"})
+      quarters += std::string(quarters.back() == '[' ? "" : ", ") + "{name: q" +
+                  std::to_string(quarters.size()) + ", x: " + x + ", y: " + y + ", " + head + "}";
+  quarters += "]}";
+  return maxDifference(
+      runColumn(columnCase(grid, "{" + head + "}", "{type: head, value: -10.0}"), "side_3d"),
+      runColumn(columnCase(grid, quarters, "{type: head, value: -10.0}"), "quarters_3d"));
+}
+
 void patches() {
   const std::vector<std::string> sides{"x_min_inflow", "x_min_outflow", "x_max_inflow",
                                        "x_max_outflow"};
@@ -666,6 +683,9 @@ void patches() {
       dh, m.at("x_max_outflow"), reference.monitors.at("x_max_outflow"), m.at("lower_outflow"),
       m.at("upper_outflow"));
   expect(dh == 0.0, "a patch over a whole side, and two tiling it, equal the side bit for bit");
+  const double d_quarters = quarterPatchesDifference();
+  report("3-D column, top as four quarter patches: max |dh| = %.3g m", d_quarters);
+  expect(d_quarters == 0.0, "3-D: four patches tiling the top equal the side bit for bit");
   expect(m.at("x_max_outflow") == reference.monitors.at("x_max_outflow") &&
              m.at("x_min_inflow") == reference.monitors.at("x_min_inflow") &&
              m.at("upstream_inflow") == m.at("x_min_inflow"),

@@ -140,7 +140,7 @@ granflow_check_program(richards_checks)
 granflow_checks(richards_checks PREFIX richards LABELS richards
                 CHECKS celia2 celia1 picard_newton seepage urea restart switching column3d
                        flux_fixed steep_dry urea_picard balance_terms patches
-                       series ponding)
+                       series ponding anisotropy)
 granflow_checks(richards_checks PREFIX richards RANKS 2 LABELS mpi richards
                 CHECKS ranks patches balance_terms)
 # The steady urea case to 2 h (about 5-10 s serial); the urea transient as shipped (1 cm cells,

@@ -37,6 +37,9 @@
 //                  ponds and equals the flux condition bit for bit; far beyond the soil's
 //                  capacity, rain and evaporation equal the head condition at ponding_head and
 //                  min_head bit for bit
+//   anisotropy     a saturated square with K_x = 1 Ks, K_z = 0.1 Ks (anisotropy [1, 0.1]) driven
+//                  along x, and along z: Darcy's discharge to 1e-12; the soil turned by 90°
+//                  ([0.1, 1]) swaps the two discharges exactly
 //   balance_terms  the water balance by term through the monitors (storage change, each
 //                  side's inflow and outflow volumes, the fixed cells' volume) closes to 1 ±
 //                  1e-10 on urea_steady_richards to 600 s and on a box fed by a fixed cell
@@ -984,6 +987,56 @@ void ponding() {
          "bit");
 }
 
+// The steady discharge through a saturated 1 m square (10 x 10 cells, Ks = 1e-5 m/s, Ss = 0)
+// between total heads 3 and 2 m on the two sides across `axis` ("x" or "z"), the others closed.
+double anisotropicDischarge(const std::string& axis, const std::string& anisotropy) {
+  const std::string low = axis + "_min", high = axis + "_max";
+  const std::string text = R"(
+name: anisotropic_square
+grid: {extent: [1.0, 1.0], cells: [10, 10]}
+time: {end: 1.0, max_dt: 1.0, initial_dt: 1.0}
+solver: {type: richards}
+richards:
+  soils: {layered: {model: brooks_corey, theta_r: 0.05, theta_s: 0.4, air_entry: 0.3, lambda: 2.0,
+                    saturated_conductivity: 1.0e-5, anisotropy: )" +
+                           anisotropy + R"(}}
+  initial: {total_head: 2.5}
+  boundaries:
+    )" + low + R"(: {type: total_head, value: 3.0}
+    )" + high + R"(: {type: total_head, value: 2.0}
+  phreatic_surface: false
+output: {monitors: [mass_balance]}
+)";
+  Simulation sim(PETSC_COMM_WORLD, parseCase(text, "anisotropic_square"),
+                 scratchRun("anisotropic_" + axis));
+  sim.initialise();
+  while (!sim.finished()) sim.step();
+  const double discharge = *sim.solver().monitor(low + "_inflow");
+  const double outflow = *sim.solver().monitor(high + "_outflow");
+  sim.finish();
+  if (std::fabs(discharge - outflow) > 1e-12 * discharge)
+    throw std::runtime_error("anisotropic square not steady");
+  return discharge;
+}
+
+void anisotropy() {
+  const double ks = 1e-5, gradient = 1.0;  // (3 − 2) m over 1 m, per metre of width
+  const double x_layered = anisotropicDischarge("x", "[1.0, 0.1]");
+  const double z_layered = anisotropicDischarge("z", "[1.0, 0.1]");
+  const double x_turned = anisotropicDischarge("x", "[0.1, 1.0]");
+  const double z_turned = anisotropicDischarge("z", "[0.1, 1.0]");
+  report(
+      "anisotropy [1, 0.1]: discharge along x %.15e, along z %.15e m2/s; turned by 90 deg "
+      "([0.1, 1]): along x %.15e, along z %.15e",
+      x_layered, z_layered, x_turned, z_turned);
+  expect(std::fabs(x_layered - ks * gradient) <= 1e-12 * ks &&
+             std::fabs(z_layered - 0.1 * ks * gradient) <= 1e-12 * ks,
+         "anisotropic square: Darcy's K_x and K_z discharges to 1e-12");
+  expect(std::fabs(x_turned - z_layered) <= 1e-12 * z_layered &&
+             std::fabs(z_turned - x_layered) <= 1e-12 * x_layered,
+         "the soil turned by 90 deg swaps the discharges (1e-12)");
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -1005,5 +1058,6 @@ int main(int argc, char** argv) {
                                   {"balance_terms", balanceTermsCheck},
                                   {"patches", patches},
                                   {"series", series},
-                                  {"ponding", ponding}});
+                                  {"ponding", ponding},
+                                  {"anisotropy", anisotropy}});
 }

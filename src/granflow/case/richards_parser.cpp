@@ -130,20 +130,29 @@ void readHaverkamp(const Map& map, SoilHydraulics& soil) {
 }
 
 constexpr std::string_view kVanGenuchtenKeys[] = {
-    "model", "theta_r", "theta_s", "saturated_conductivity", "specific_storage", "alpha", "n"};
+    "model",      "theta_r", "theta_s", "saturated_conductivity", "specific_storage",
+    "anisotropy", "alpha",   "n"};
 constexpr std::string_view kBrooksCoreyKeys[] = {
-    "model",     "theta_r", "theta_s", "saturated_conductivity", "specific_storage",
-    "air_entry", "lambda"};
-constexpr std::string_view kHaverkampKeys[] = {
-    "model", "theta_r", "theta_s",   "saturated_conductivity", "specific_storage", "alpha", "beta",
-    "A",     "gamma",   "head_scale"};
+    "model",      "theta_r",   "theta_s", "saturated_conductivity", "specific_storage",
+    "anisotropy", "air_entry", "lambda"};
+constexpr std::string_view kHaverkampKeys[] = {"model",
+                                               "theta_r",
+                                               "theta_s",
+                                               "saturated_conductivity",
+                                               "specific_storage",
+                                               "anisotropy",
+                                               "alpha",
+                                               "beta",
+                                               "A",
+                                               "gamma",
+                                               "head_scale"};
 constexpr SoilModelType kSoilModels[] = {
     {"van_genuchten", RetentionModel::VanGenuchten, kVanGenuchtenKeys, readVanGenuchten},
     {"brooks_corey", RetentionModel::BrooksCorey, kBrooksCoreyKeys, readBrooksCorey},
     {"haverkamp", RetentionModel::Haverkamp, kHaverkampKeys, readHaverkamp},
 };
 
-SoilHydraulics parseSoil(const Value& v) {
+SoilHydraulics parseSoil(const Value& v, int dimension) {
   const Map map(v);
   const SoilModelType& type = toEntry(map.require("model"), kSoilModels);
   map.allowOnly(type.keys);
@@ -153,6 +162,11 @@ SoilHydraulics parseSoil(const Value& v) {
   soil.theta_s = toNumber(map.require("theta_s"));
   soil.saturated_conductivity = toNumber(map.require("saturated_conductivity"));
   soil.specific_storage = numberOr(map, "specific_storage", 0.0);
+  if (const auto anisotropy = map.find("anisotropy")) {
+    const std::vector<double> factors =
+        toNumbers(*anisotropy, static_cast<std::size_t>(dimension), kPositive);
+    for (std::size_t a = 0; a < factors.size(); ++a) soil.anisotropy[a] = factors[a];
+  }
   type.read(map, soil);
   const std::string error = validationError(soil);
   if (!error.empty()) v.fail(error);
@@ -573,7 +587,7 @@ RichardsConfig parseRichards(const Value& v, const CaseConfig& config) {
   const Value soils = map.require("soils");
   const Map soil_map(soils);
   for (const auto& [name, entry] : soil_map.entries())
-    richards.soils.emplace(name, parseSoil(entry));
+    richards.soils.emplace(name, parseSoil(entry, config.grid.dimension));
   if (richards.soils.empty()) soils.fail("at least one soil is required");
   if (auto soil = map.find("soil")) {
     richards.soil = soilName(*soil, richards);

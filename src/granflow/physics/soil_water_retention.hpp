@@ -22,6 +22,7 @@
 // The specific storage Ss (1/m) is carried here but enters the equations in the solver
 // (Ss S_w ∂h/∂t, eqs 5.7 and 5.9).
 
+#include <array>
 #include <string>
 
 namespace granflow {
@@ -39,6 +40,10 @@ struct SoilHydraulics {
   double air_entry = 0.0, lambda = 0.0;     // Brooks-Corey: h_b (m, > 0), λ (> 0)
   double beta = 0.0, a = 0.0, gamma = 0.0;  // Haverkamp exponents and A
   double head_scale = 1.0;                  // Haverkamp: metres per unit of s
+  // Conductivity along each grid axis over K(h): a tensor aligned with the axes (layered fills,
+  // K_h != K_v), K_a = anisotropy[a] K(h); all 1 for an isotropic soil. Used by the solver's
+  // face fluxes, not by the functions here.
+  std::array<double, 3> anisotropy{1.0, 1.0, 1.0};
 };
 
 // Everything the Richards residual and its Jacobian need at one head.

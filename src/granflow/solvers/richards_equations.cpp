@@ -68,18 +68,24 @@ RichardsSolver::FaceFlux RichardsSolver::faceFlux(const ConstFieldView& h, const
   const double area = grid_.cellVolume() / grid_.spacing(axis);
   const double hc = at(h, c), zc = zOf(c), head_c = hc + zc;
   const SoilPoint& pc = point_[ghostedIndex(c)];
+  // K along this axis (anisotropy), of the cell and, below, of its neighbour.
+  const SoilHydraulics& soil = soils_[static_cast<std::size_t>(soil_of_[ghostedIndex(c)])];
+  const double ac = soil.anisotropy[static_cast<std::size_t>(axis)];
+  const double kc = ac * pc.conductivity, dkc = ac * pc.dconductivity;
   FaceFlux f;
   const GridIndex nb = shifted(c, axis, high ? 1 : -1);
   if (inside(nb)) {
     const double t_over_d = area / grid_.spacing(axis);
     const double head_n = at(h, nb) + zOf(nb);
     const SoilPoint& pn = point_[ghostedIndex(nb)];
-    const FaceK k = faceConductivity(rule, pc.conductivity, pn.conductivity, head_c, head_n);
+    const double an = soils_[static_cast<std::size_t>(soil_of_[ghostedIndex(nb)])]
+                          .anisotropy[static_cast<std::size_t>(axis)];
+    const FaceK k = faceConductivity(rule, kc, an * pn.conductivity, head_c, head_n);
     f.q = k.k * t_over_d * (head_n - head_c);
     f.k_cell = -k.k * t_over_d;
     f.k_other = k.k * t_over_d;
-    f.dq_cell = f.k_cell + k.dk_a * pc.dconductivity * t_over_d * (head_n - head_c);
-    f.dq_other = f.k_other + k.dk_b * pn.dconductivity * t_over_d * (head_n - head_c);
+    f.dq_cell = f.k_cell + k.dk_a * dkc * t_over_d * (head_n - head_c);
+    f.dq_other = f.k_other + k.dk_b * (an * pn.dconductivity) * t_over_d * (head_n - head_c);
     return f;
   }
   f.boundary = true;
@@ -92,12 +98,11 @@ RichardsSolver::FaceFlux RichardsSolver::faceFlux(const ConstFieldView& h, const
   const double t_over_d = 2.0 * area / grid_.spacing(axis);  // half a cell to the face
   // A face held at head hb: the same flux law with the boundary value in place of a neighbour.
   const auto dirichlet = [&](double hb) {
-    const SoilHydraulics& soil = soils_[static_cast<std::size_t>(soil_of_[ghostedIndex(c)])];
-    const double kb = conductivity(soil, hb);
-    const FaceK k = faceConductivity(rule, pc.conductivity, kb, head_c, hb + zf);
+    const double kb = ac * conductivity(soil, hb);
+    const FaceK k = faceConductivity(rule, kc, kb, head_c, hb + zf);
     f.q = k.k * t_over_d * (hb + zf - head_c);
     f.k_cell = -k.k * t_over_d;
-    f.dq_cell = f.k_cell + k.dk_a * pc.dconductivity * t_over_d * (hb + zf - head_c);
+    f.dq_cell = f.k_cell + k.dk_a * dkc * t_over_d * (hb + zf - head_c);
   };
   switch (bc.kind) {
     case Kind::NoFlow:

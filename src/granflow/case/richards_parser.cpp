@@ -10,17 +10,26 @@
 #include <optional>
 #include <sstream>
 
+#include "granflow/case/section_parsers.hpp"
 #include "granflow/case/solver_registry.hpp"
 
 namespace granflow {
 
-double TimeSeriesConfig::at(double t) const {
-  if (t <= times.front()) return values.front();
-  if (t >= times.back()) return values.back();
-  const auto upper = std::upper_bound(times.begin(), times.end(), t);
-  const auto i = static_cast<std::size_t>(upper - times.begin());
-  const double w = (t - times[i - 1]) / (times[i] - times[i - 1]);
-  return (1.0 - w) * values[i - 1] + w * values[i];
+std::optional<BoundaryFlowMonitor> boundaryFlowMonitor(std::string_view name) {
+  // The longer suffixes first: "a_inflow_volume" is a volume of "a", never a rate.
+  struct Suffix {
+    std::string_view text;
+    bool outflow, cumulative;
+  };
+  constexpr Suffix kSuffixes[] = {{"_inflow_volume", false, true},
+                                  {"_outflow_volume", true, true},
+                                  {"_inflow", false, false},
+                                  {"_outflow", true, false}};
+  for (const Suffix& suffix : kSuffixes)
+    if (name.size() > suffix.text.size() && name.ends_with(suffix.text))
+      return BoundaryFlowMonitor{std::string(name.substr(0, name.size() - suffix.text.size())),
+                                 suffix.outflow, suffix.cumulative};
+  return std::nullopt;
 }
 
 namespace case_detail {
@@ -32,10 +41,23 @@ using Kind = RichardsBoundaryConfig::Kind;
 // Output names only the Richards solver produces.
 constexpr std::string_view kRichardsFields[] = {"h",          "total_head",   "theta",
                                                 "saturation", "conductivity", "darcy_flux"};
-constexpr std::string_view kRichardsMonitors[] = {
-    "mass_balance",      "mass_balance_step", "mass_balance_error", "water_volume",
-    "net_inflow",        "seepage_outflow",   "exit_point",         "nonlinear_iterations",
-    "linear_iterations", "substeps",          "rejected_steps",     "mixed_form_cells"};
+constexpr std::string_view kRichardsMonitors[] = {"mass_balance",
+                                                  "mass_balance_step",
+                                                  "mass_balance_error",
+                                                  "water_volume",
+                                                  "net_inflow",
+                                                  "seepage_outflow",
+                                                  "exit_point",
+                                                  "nonlinear_iterations",
+                                                  "linear_iterations",
+                                                  "substeps",
+                                                  "rejected_steps",
+                                                  "mixed_form_cells",
+                                                  "storage_change",
+                                                  "source_volume",
+                                                  "balance_residual",
+                                                  "ponded_faces",
+                                                  "runoff"};
 // Flow-solver sections that the richards section replaces, and where their content goes.
 constexpr std::pair<std::string_view, std::string_view> kReplacedSections[] = {
     {"materials", "richards.soils"},
@@ -108,20 +130,29 @@ void readHaverkamp(const Map& map, SoilHydraulics& soil) {
 }
 
 constexpr std::string_view kVanGenuchtenKeys[] = {
-    "model", "theta_r", "theta_s", "saturated_conductivity", "specific_storage", "alpha", "n"};
+    "model",      "theta_r", "theta_s", "saturated_conductivity", "specific_storage",
+    "anisotropy", "alpha",   "n"};
 constexpr std::string_view kBrooksCoreyKeys[] = {
-    "model",     "theta_r", "theta_s", "saturated_conductivity", "specific_storage",
-    "air_entry", "lambda"};
-constexpr std::string_view kHaverkampKeys[] = {
-    "model", "theta_r", "theta_s",   "saturated_conductivity", "specific_storage", "alpha", "beta",
-    "A",     "gamma",   "head_scale"};
+    "model",      "theta_r",   "theta_s", "saturated_conductivity", "specific_storage",
+    "anisotropy", "air_entry", "lambda"};
+constexpr std::string_view kHaverkampKeys[] = {"model",
+                                               "theta_r",
+                                               "theta_s",
+                                               "saturated_conductivity",
+                                               "specific_storage",
+                                               "anisotropy",
+                                               "alpha",
+                                               "beta",
+                                               "A",
+                                               "gamma",
+                                               "head_scale"};
 constexpr SoilModelType kSoilModels[] = {
     {"van_genuchten", RetentionModel::VanGenuchten, kVanGenuchtenKeys, readVanGenuchten},
     {"brooks_corey", RetentionModel::BrooksCorey, kBrooksCoreyKeys, readBrooksCorey},
     {"haverkamp", RetentionModel::Haverkamp, kHaverkampKeys, readHaverkamp},
 };
 
-SoilHydraulics parseSoil(const Value& v) {
+SoilHydraulics parseSoil(const Value& v, int dimension) {
   const Map map(v);
   const SoilModelType& type = toEntry(map.require("model"), kSoilModels);
   map.allowOnly(type.keys);
@@ -131,6 +162,11 @@ SoilHydraulics parseSoil(const Value& v) {
   soil.theta_s = toNumber(map.require("theta_s"));
   soil.saturated_conductivity = toNumber(map.require("saturated_conductivity"));
   soil.specific_storage = numberOr(map, "specific_storage", 0.0);
+  if (const auto anisotropy = map.find("anisotropy")) {
+    const std::vector<double> factors =
+        toNumbers(*anisotropy, static_cast<std::size_t>(dimension), kPositive);
+    for (std::size_t a = 0; a < factors.size(); ++a) soil.anisotropy[a] = factors[a];
+  }
   type.read(map, soil);
   const std::string error = validationError(soil);
   if (!error.empty()) v.fail(error);
@@ -180,6 +216,13 @@ TimeSeriesConfig readSeries(const Value& v, const std::string& case_file) {
   return series;
 }
 
+void checkFileName(const Value& v, const std::string& name) {
+  const bool ok = !name.empty() && std::all_of(name.begin(), name.end(), [](char c) {
+    return std::isalnum(static_cast<unsigned char>(c)) || c == '_' || c == '-' || c == '.';
+  });
+  if (!ok) v.fail("name '" + name + "' must be non-empty and use only [A-Za-z0-9_.-]");
+}
+
 // ---- boundaries ------------------------------------------------------------------------------
 
 struct BoundaryType {
@@ -188,71 +231,232 @@ struct BoundaryType {
   Names keys;
 };
 constexpr std::string_view kTypeKeys[] = {"type"};
-constexpr std::string_view kValueKeys[] = {"type", "value", "file"};
-constexpr std::string_view kFluxKeys[] = {"type", "value"};
-constexpr std::string_view kSeepageKeys[] = {"type", "level", "level_file"};
+constexpr std::string_view kValueKeys[] = {"type", "value", "file", "interpolation"};
+constexpr std::string_view kSeepageKeys[] = {"type", "level", "level_file", "interpolation"};
+constexpr std::string_view kAtmosphericKeys[] = {"type",          "value",        "file",
+                                                 "interpolation", "ponding_head", "min_head"};
 constexpr BoundaryType kBoundaryTypes[] = {{"no_flow", Kind::NoFlow, kTypeKeys},
                                            {"head", Kind::Head, kValueKeys},
                                            {"total_head", Kind::TotalHead, kValueKeys},
-                                           {"flux", Kind::Flux, kFluxKeys},
-                                           {"seepage", Kind::Seepage, kSeepageKeys}};
+                                           {"flux", Kind::Flux, kValueKeys},
+                                           {"seepage", Kind::Seepage, kSeepageKeys},
+                                           {"atmospheric", Kind::Atmospheric, kAtmosphericKeys}};
+struct InterpolationName {
+  std::string_view name;
+  SeriesInterpolation value;
+};
+constexpr InterpolationName kInterpolations[] = {{"linear", SeriesInterpolation::Linear},
+                                                 {"step", SeriesInterpolation::Step}};
 
-RichardsBoundaryConfig parseBoundary(const Value& v, const std::string& case_file) {
+// The series named by `file` (a key of `map`), with the map's `interpolation`; it must cover the
+// whole run, [0, time.end]: values past its rows would be guesses.
+TimeSeriesConfig readSeriesOf(const Map& map, const Value& file, const CaseConfig& config) {
+  TimeSeriesConfig series = readSeries(file, config.source_path);
+  if (const auto interpolation = map.find("interpolation"))
+    series.interpolation = toEntry(*interpolation, kInterpolations).value;
+  const std::string problem = seriesCoverageProblem(series, 0.0, config.time.end);
+  if (!problem.empty())
+    file.fail("time series '" + toString(file) + "' " + problem + " (time.end)");
+  return series;
+}
+
+// A constant `value_key` or a series `file_key` (exactly one unless `optional`); `interpolation`
+// only with a series.
+void readValueOrSeries(const Map& map, std::string_view value_key, std::string_view file_key,
+                       bool optional, const CaseConfig& config, double& value,
+                       TimeSeriesConfig& series) {
+  const auto constant = map.find(value_key), file = map.find(file_key);
+  if (constant && file)
+    file->fail("give either " + std::string(value_key) + " or " + std::string(file_key) +
+               ", not both");
+  if (!constant && !file && !optional)
+    map.value().fail("missing required key: " + std::string(value_key) + " (or " +
+                     std::string(file_key) + ")");
+  if (const auto interpolation = map.find("interpolation"); interpolation && !file)
+    interpolation->fail("interpolation applies to a time series (" + std::string(file_key) + ")");
+  if (constant) value = toNumber(*constant);
+  if (file) series = readSeriesOf(map, *file, config);
+}
+
+// `type_keys` and `extra` in one list, for Map::allowOnly.
+std::vector<std::string_view> keysWith(Names type_keys, Names extra) {
+  std::vector<std::string_view> keys(type_keys.begin(), type_keys.end());
+  keys.insert(keys.end(), extra.begin(), extra.end());
+  return keys;
+}
+
+// The condition of a map with `type` (and the keys of that type) besides the keys `extra`;
+// without `type`, no flow where `type_optional` (a side that has patches), else an error.
+RichardsBoundaryConfig readCondition(const Map& map, Names extra, const CaseConfig& config,
+                                     bool type_optional) {
   RichardsBoundaryConfig boundary;
-  if (v.node.IsScalar()) {  // shorthand: "no_flow", "seepage"
-    const BoundaryType& type = toEntry(v, kBoundaryTypes);
-    if (type.kind != Kind::NoFlow && type.kind != Kind::Seepage)
-      v.fail("boundary type '" + std::string(type.name) + "' needs a map with its value");
-    boundary.kind = type.kind;
+  if (type_optional && !map.has("type")) {
+    map.allowOnly(keysWith(kTypeKeys, extra));
     return boundary;
   }
-  const Map map(v);
   const BoundaryType& type = toEntry(map.require("type"), kBoundaryTypes);
-  map.allowOnly(type.keys);
+  map.allowOnly(keysWith(type.keys, extra));
   boundary.kind = type.kind;
-  if (type.kind == Kind::Head || type.kind == Kind::TotalHead) {
-    const auto value = map.find("value"), file = map.find("file");
-    if (value && file) file->fail("give either value or file, not both");
-    if (!value && !file) v.fail("missing required key: value (or file)");
-    if (value) boundary.value = toNumber(*value);
-    if (file) boundary.series = readSeries(*file, case_file);
-  } else if (type.kind == Kind::Flux) {
-    boundary.value = toNumber(map.require("value"));
-  } else if (type.kind == Kind::Seepage) {
-    const auto level = map.find("level"), file = map.find("level_file");
-    if (level && file) file->fail("give either level or level_file, not both");
-    if (level) boundary.level = toNumber(*level);
-    if (file) boundary.series = readSeries(*file, case_file);
+  if (type.kind == Kind::Head || type.kind == Kind::TotalHead || type.kind == Kind::Flux)
+    readValueOrSeries(map, "value", "file", false, config, boundary.value, boundary.series);
+  else if (type.kind == Kind::Seepage)
+    readValueOrSeries(map, "level", "level_file", true, config, boundary.level, boundary.series);
+  if (type.kind == Kind::Atmospheric) {
+    readValueOrSeries(map, "value", "file", false, config, boundary.value, boundary.series);
+    boundary.ponding_head = numberOr(map, "ponding_head", boundary.ponding_head, kNonNegative);
+    boundary.min_head =
+        numberOr(map, "min_head", boundary.min_head, Range{-kMaxMagnitude, 0.0, false, true});
   }
   return boundary;
 }
 
 constexpr std::string_view kSides2d[] = {"x_min", "x_max", "z_min", "z_max"};
 constexpr std::string_view kSides3d[] = {"x_min", "x_max", "y_min", "y_max", "z_min", "z_max"};
+constexpr std::string_view kSideExtraKeys[] = {"patches"};
+constexpr std::string_view kAxisNames[] = {"x", "y", "z"};
+constexpr std::string_view kPatchKeys[] = {"name", "x", "y", "z"};  // for the document
 
-std::array<RichardsBoundaryConfig, 6> parseBoundaries(const Value& v, const CaseConfig& config) {
+std::string_view axisName(int axis, int dimension) {
+  return kAxisNames[axis == dimension - 1 ? 2 : axis];
+}
+
+// The faces of side `normal` have centres (i + 1/2) dx along a tangential axis: is one in
+// [lo, hi)?
+bool coversAFaceCentre(const GridConfig& grid, int axis, double lo, double hi) {
+  const double dx = grid.extent[axis] / grid.cells[axis];
+  for (int i = 0; i < grid.cells[axis]; ++i) {
+    const double centre = grid.origin[axis] + (i + 0.5) * dx;
+    if (centre >= lo && centre < hi) return true;
+  }
+  return false;
+}
+
+void checkPatchName(const Value& v, const std::string& name, const RichardsConfig& richards) {
+  checkFileName(v, name);
+  if (contains(kSides3d, name)) v.fail("patch name '" + name + "' is the name of a side");
+  for (const BoundaryPatchConfig& other : richards.patches)
+    if (other.name == name) v.fail("patch name '" + name + "' is used twice");
+  // Its monitors must not be the solver's own (a patch 'net' and monitor net_inflow).
+  for (const char* suffix : {"_inflow", "_outflow", "_inflow_volume", "_outflow_volume"})
+    if (contains(namedMonitors(), name + suffix))
+      v.fail("patch name '" + name + "' would make its monitor '" + name + suffix +
+             "' the monitor of that name: choose another");
+}
+
+// One patch of side `side` (grid axis `normal`): name, extent along the side's tangential axes
+// (each left out: the whole side along it) and its condition.
+BoundaryPatchConfig parsePatch(const Value& v, int side, int normal, const CaseConfig& config,
+                               const RichardsConfig& richards) {
+  const Map map(v);
+  const GridConfig& grid = config.grid;
+  const int dim = grid.dimension;
+  const std::string side_name(kRichardsSideNames[side]);
+  std::vector<std::string_view> extra{"name"};
+  std::string tangential;
+  for (int a = 0; a < dim; ++a)
+    if (a != normal) {
+      extra.push_back(axisName(a, dim));
+      tangential += (tangential.empty() ? "" : " and ") + std::string(axisName(a, dim));
+    }
+  if (auto along_normal = map.find(axisName(normal, dim)))
+    along_normal->fail("a patch of side " + side_name + " lies on it (" +
+                       std::string(axisName(normal, dim)) +
+                       " is the side's normal): give its extent along " + tangential + " only");
+  BoundaryPatchConfig patch;
+  patch.side = side;
+  patch.condition = readCondition(map, extra, config, false);
+  const Value name = map.require("name");
+  patch.name = toString(name);
+  checkPatchName(name, patch.name, richards);
+  for (int a = 0; a < dim; ++a) {
+    if (a == normal) continue;
+    const double lo = grid.origin[a], hi = lo + grid.extent[a];
+    patch.lo[a] = lo;
+    patch.hi[a] = hi;
+    const auto interval = map.find(axisName(a, dim));
+    if (!interval) continue;
+    const std::vector<double> bounds = toNumbers(*interval, 2);
+    const std::string label(axisName(a, dim));
+    if (bounds[1] <= bounds[0])
+      interval->fail("expected [low, high] with high > low, got [" + formatNumber(bounds[0]) +
+                     ", " + formatNumber(bounds[1]) + "]");
+    const double slack = 1e-12 * grid.extent[a];
+    if (bounds[0] < lo - slack || bounds[1] > hi + slack)
+      interval->fail("[" + formatNumber(bounds[0]) + ", " + formatNumber(bounds[1]) +
+                     "] lies outside side " + side_name + ", which spans " + label + " from " +
+                     formatNumber(lo) + " to " + formatNumber(hi));
+    if (!coversAFaceCentre(grid, a, bounds[0], bounds[1]))
+      interval->fail("[" + formatNumber(bounds[0]) + ", " + formatNumber(bounds[1]) +
+                     "] holds no face centre (the faces are " +
+                     formatNumber(grid.extent[a] / grid.cells[a]) + " m wide along " + label +
+                     "; a face belongs to the patch whose interval holds its centre)");
+    patch.lo[a] = bounds[0];
+    patch.hi[a] = bounds[1];
+  }
+  return patch;
+}
+
+// Patches of one side may touch but not overlap: the first pair that does is an error at the
+// later one, naming both.
+void checkOverlaps(const std::vector<Value>& items, const std::vector<BoundaryPatchConfig>& patches,
+                   int normal, int dim) {
+  for (std::size_t i = 1; i < patches.size(); ++i)
+    for (std::size_t j = 0; j < i; ++j) {
+      std::string where;
+      bool overlap = true;
+      for (int a = 0; a < dim && overlap; ++a) {
+        if (a == normal) continue;
+        const double lo = std::max(patches[i].lo[a], patches[j].lo[a]);
+        const double hi = std::min(patches[i].hi[a], patches[j].hi[a]);
+        overlap = lo < hi;
+        where += std::string(where.empty() ? "" : ", ") + std::string(axisName(a, dim)) + " in [" +
+                 formatNumber(lo) + ", " + formatNumber(hi) + "]";
+      }
+      if (overlap)
+        items[i].fail("patch '" + patches[i].name + "' overlaps " + items[j].path + " ('" +
+                      patches[j].name + "', line " + std::to_string(items[j].line) + ") over " +
+                      where + ": patches of a side must not overlap");
+    }
+}
+
+RichardsBoundaryConfig parseSide(const Value& v, int side, int normal, const CaseConfig& config,
+                                 RichardsConfig& richards) {
+  if (v.node.IsScalar()) {  // shorthand: "no_flow", "seepage"
+    const BoundaryType& type = toEntry(v, kBoundaryTypes);
+    if (type.kind != Kind::NoFlow && type.kind != Kind::Seepage)
+      v.fail("boundary type '" + std::string(type.name) + "' needs a map with its value");
+    RichardsBoundaryConfig boundary;
+    boundary.kind = type.kind;
+    return boundary;
+  }
+  const Map map(v);
+  const auto patches = map.find("patches");
+  RichardsBoundaryConfig boundary = readCondition(map, kSideExtraKeys, config, patches.has_value());
+  if (!patches) return boundary;
+  std::vector<Value> items = toList(*patches);
+  std::vector<BoundaryPatchConfig> parsed;
+  for (const Value& item : items) {
+    parsed.push_back(parsePatch(item, side, normal, config, richards));
+    richards.patches.push_back(parsed.back());
+  }
+  checkOverlaps(items, parsed, normal, config.grid.dimension);
+  return boundary;
+}
+
+void parseBoundaries(const Value& v, const CaseConfig& config, RichardsConfig& richards) {
   const Map map(v);
   const int dim = config.grid.dimension;
   map.allowOnly(dim == 2 ? Names(kSides2d) : Names(kSides3d), "side");
-  std::array<RichardsBoundaryConfig, 6> boundaries;
   for (int axis = 0; axis < dim; ++axis)
     for (bool high : {false, true}) {
       const int side = sideOf(axis, high, dim);
-      const std::string name = axisLabel(axis, dim) + (high ? "_max" : "_min");
-      if (auto value = map.find(name))
-        boundaries[static_cast<std::size_t>(side)] = parseBoundary(*value, config.source_path);
+      if (auto value = map.find(kRichardsSideNames[side]))
+        richards.boundaries[static_cast<std::size_t>(side)] =
+            parseSide(*value, side, axis, config, richards);
     }
-  return boundaries;
 }
 
 // ---- the rest ------------------------------------------------------------------------------
-
-void checkFileName(const Value& v, const std::string& name) {
-  const bool ok = !name.empty() && std::all_of(name.begin(), name.end(), [](char c) {
-    return std::isalnum(static_cast<unsigned char>(c)) || c == '_' || c == '-' || c == '.';
-  });
-  if (!ok) v.fail("name '" + name + "' must be non-empty and use only [A-Za-z0-9_.-]");
-}
 
 std::string soilName(const Value& v, const RichardsConfig& richards) {
   std::string name = toString(v);
@@ -383,7 +587,7 @@ RichardsConfig parseRichards(const Value& v, const CaseConfig& config) {
   const Value soils = map.require("soils");
   const Map soil_map(soils);
   for (const auto& [name, entry] : soil_map.entries())
-    richards.soils.emplace(name, parseSoil(entry));
+    richards.soils.emplace(name, parseSoil(entry, config.grid.dimension));
   if (richards.soils.empty()) soils.fail("at least one soil is required");
   if (auto soil = map.find("soil")) {
     richards.soil = soilName(*soil, richards);
@@ -396,7 +600,7 @@ RichardsConfig parseRichards(const Value& v, const CaseConfig& config) {
     for (const Value& item : toList(*regions))
       richards.soil_regions.push_back(parseSoilRegion(item, config, richards));
   parseInitial(map.require("initial"), richards);
-  richards.boundaries = parseBoundaries(sectionOf(map, "boundaries"), config);
+  parseBoundaries(sectionOf(map, "boundaries"), config, richards);
   if (auto points = map.find("fixed_points"))
     for (const Value& item : toList(*points))
       richards.fixed_points.push_back(parseFixedPoint(item, config.grid));
@@ -413,8 +617,17 @@ RichardsConfig parseRichards(const Value& v, const CaseConfig& config) {
   return richards;
 }
 
+// The boundaries whose flows the monitors may name: this dimension's sides (and the patches).
+std::vector<std::string_view> boundaryNames(const CaseConfig& config) {
+  const Names sides = config.grid.dimension == 2 ? Names(kSides2d) : Names(kSides3d);
+  std::vector<std::string_view> names(sides.begin(), sides.end());
+  for (const BoundaryPatchConfig& patch : config.richards.patches) names.push_back(patch.name);
+  return names;
+}
+
 // output.fields / output.monitors: Richards names only with the Richards solver, and the
-// Richards defaults where the case lists none.
+// Richards defaults where the case lists none. Called after the richards section is read (the
+// monitors may name its patches).
 void checkOutputNames(const Map& top, CaseConfig& config, bool richards) {
   std::optional<Map> output;
   if (auto value = top.find("output")) output.emplace(*value);
@@ -426,6 +639,16 @@ void checkOutputNames(const Map& top, CaseConfig& config, bool richards) {
   const auto check = [&](const std::optional<Value>& list, const std::vector<std::string>& names,
                          Names richards_names, const char* what) {
     for (std::size_t i = 0; i < names.size(); ++i) {
+      const auto flow = boundaryFlowMonitor(names[i]);
+      if (flow && what == std::string("monitor") && !contains(namedMonitors(), names[i])) {
+        if (!richards)
+          list->element(i).fail("monitor '" + names[i] + "' needs solver type 'richards'");
+        const std::vector<std::string_view> boundaries = boundaryNames(config);
+        if (!contains(boundaries, flow->boundary))
+          list->element(i).fail("monitor '" + names[i] + "': '" + flow->boundary +
+                                "' is no boundary of this case" + allowedSuffix(boundaries));
+        continue;
+      }
       const bool richards_name = contains(richards_names, names[i]);
       // linear_iterations is shared with the flow solvers.
       if (richards_name == richards || names[i] == "linear_iterations") continue;
@@ -443,8 +666,8 @@ void checkOutputNames(const Map& top, CaseConfig& config, bool richards) {
 
 void parseRichardsSection(const Map& top, CaseConfig& config) {
   const bool richards = acceptsSection(config.solver.type, "richards");
-  checkOutputNames(top, config, richards);
   if (!richards) {
+    checkOutputNames(top, config, richards);
     if (auto section = top.find("richards"))
       section->fail("the richards section needs solver type 'richards' (solver.type is '" +
                     toString(config.solver.type) + "')");
@@ -454,11 +677,14 @@ void parseRichardsSection(const Map& top, CaseConfig& config) {
     if (auto section = top.find(key))
       section->fail("not used by solver 'richards': use " + std::string(replacement));
   config.richards = parseRichards(top.require("richards"), config);
+  checkOutputNames(top, config, richards);
 }
 
 std::vector<std::string_view> richardsKeys() {
   std::vector<std::string_view> keys(std::begin(kRichardsKeys), std::end(kRichardsKeys));
   keys.insert(keys.end(), std::begin(kNumericsKeys), std::end(kNumericsKeys));
+  keys.insert(keys.end(), std::begin(kSideExtraKeys), std::end(kSideExtraKeys));
+  keys.insert(keys.end(), std::begin(kPatchKeys), std::end(kPatchKeys));
   return keys;
 }
 

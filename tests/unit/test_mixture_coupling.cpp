@@ -2,6 +2,7 @@
 // 6.8, §6.3) and the mixture section of a case file.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 
 #include "granflow/case/case_parser.hpp"
@@ -66,8 +67,8 @@ TEST(MixtureCoupling, PoresSwitchAboveTheSpeedThreshold) {
   EXPECT_EQ(poreStateAt(pores, 0.02).permeability, 2.4e-8);
 }
 
-TEST(MixtureCoupling, CaseSectionParses) {
-  const std::string text = R"(name: saturated
+// A saturated dam break with every mixture key but dilatancy (the dilatancy tests append it).
+const std::string kSaturatedCase = R"(name: saturated
 grid: {origin: [-1, 0], extent: [2.0, 0.5], cells: [20, 5]}
 time: {end: 0.1}
 materials:
@@ -88,6 +89,9 @@ mixture:
   water_boundaries: {x_max: open}
 solver: {type: coupled_mixture}
 )";
+
+TEST(MixtureCoupling, CaseSectionParses) {
+  const std::string text = kSaturatedCase;
   const CaseConfig config = parseCase(text, "inline.yaml");
   EXPECT_EQ(config.solver.type, SolverType::CoupledMixture);
   EXPECT_EQ(config.mixture.water_material, "water");
@@ -101,6 +105,89 @@ solver: {type: coupled_mixture}
   // c = −σ_s tan φ (eq 6.8)
   EXPECT_NEAR(std::get<SaturatedMixture>(*config.materials.at("mix").rheology).cohesion,
               0.71 * std::tan(35.0 * M_PI / 180.0), 1e-12);
+}
+
+// The case with `lines` appended to its mixture section (indented under it).
+std::string withDilatancy(const std::string& lines) {
+  std::string text = kSaturatedCase;
+  const std::string anchor = "solver: {type: coupled_mixture}\n";
+  text.insert(text.find(anchor), lines);
+  return text;
+}
+
+CaseError dilatancyError(const std::string& lines) {
+  try {
+    parseCase(withDilatancy(lines), "inline.yaml");
+  } catch (const CaseError& e) {
+    return e;
+  }
+  ADD_FAILURE() << "expected a CaseError for:\n" << lines;
+  return CaseError("", 0, "", "");
+}
+
+TEST(DilatancyCase, AbsentLeavesTheFixedPacking) {
+  EXPECT_FALSE(parseCase(kSaturatedCase, "inline.yaml").mixture.dilatancy.has_value());
+}
+
+TEST(DilatancyCase, DefaultsFromTheLiterature) {
+  const CaseConfig config =
+      parseCase(withDilatancy("  dilatancy: {grain_diameter: 2.867e-3}\n"), "inline.yaml");
+  ASSERT_TRUE(config.mixture.dilatancy.has_value());
+  const DilatancyConfig& d = *config.mixture.dilatancy;
+  EXPECT_EQ(d.law.dilatancy_coefficient, 4.09);
+  EXPECT_EQ(d.law.critical_solid_fraction, 0.585);
+  EXPECT_EQ(d.law.shear_number_coefficient, 1.0);
+  EXPECT_EQ(d.law.regime, DilatancyRegime::Viscous);
+  EXPECT_EQ(d.permeability, DilatancyConfig::Permeability::CarmanKozeny);
+  EXPECT_EQ(d.grain_diameter, 2.867e-3);
+}
+
+TEST(DilatancyCase, EveryKeyRead) {
+  const CaseConfig config =
+      parseCase(withDilatancy("  dilatancy: {K: 40, phi_c: 0.57, b: 0.5, regime: combined,\n"
+                              "              permeability: fixed, grain_diameter: 225e-6}\n"),
+                "inline.yaml");
+  const DilatancyConfig& d = *config.mixture.dilatancy;
+  EXPECT_EQ(d.law.dilatancy_coefficient, 40.0);
+  EXPECT_EQ(d.law.critical_solid_fraction, 0.57);
+  EXPECT_EQ(d.law.shear_number_coefficient, 0.5);
+  EXPECT_EQ(d.law.regime, DilatancyRegime::Combined);
+  EXPECT_EQ(d.permeability, DilatancyConfig::Permeability::Fixed);
+  EXPECT_EQ(d.grain_diameter, 225e-6);
+  // K = 0 with fixed permeability needs no diameter (the viscous regime does not use d).
+  EXPECT_EQ(parseCase(withDilatancy("  dilatancy: {K: 0, permeability: fixed}\n"), "inline.yaml")
+                .mixture.dilatancy->law.dilatancy_coefficient,
+            0.0);
+}
+
+TEST(DilatancyCase, ErrorsNameFileLineAndKey) {
+  // The dilatancy line takes the place of the solver line, the case's last.
+  const int line = static_cast<int>(std::count(kSaturatedCase.begin(), kSaturatedCase.end(), '\n'));
+  CaseError e = dilatancyError("  dilatancy: {K: -1, grain_diameter: 1e-3}\n");
+  EXPECT_EQ(e.file(), "inline.yaml");
+  EXPECT_EQ(e.line(), line);
+  EXPECT_EQ(e.key(), "mixture.dilatancy.K");
+  e = dilatancyError("  dilatancy: {phi_c: 1.0, grain_diameter: 1e-3}\n");
+  EXPECT_EQ(e.key(), "mixture.dilatancy.phi_c");
+  e = dilatancyError("  dilatancy: {b: -0.1, grain_diameter: 1e-3}\n");
+  EXPECT_EQ(e.key(), "mixture.dilatancy.b");
+  e = dilatancyError("  dilatancy: {regime: quasi_static, grain_diameter: 1e-3}\n");
+  EXPECT_EQ(e.key(), "mixture.dilatancy.regime");
+  EXPECT_NE(e.problem().find("allowed: viscous, inertial, combined"), std::string::npos);
+  e = dilatancyError("  dilatancy: {permeability: ergun, grain_diameter: 1e-3}\n");
+  EXPECT_EQ(e.key(), "mixture.dilatancy.permeability");
+  e = dilatancyError("  dilatancy: {grain_diameter: 0}\n");
+  EXPECT_EQ(e.key(), "mixture.dilatancy.grain_diameter");
+  e = dilatancyError("  dilatancy: {Kk: 1, grain_diameter: 1e-3}\n");
+  EXPECT_EQ(e.key(), "mixture.dilatancy.Kk");
+  // Carman-Kozeny (the default) and the inertial number need d.
+  e = dilatancyError("  dilatancy: {K: 4}\n");
+  EXPECT_EQ(e.key(), "mixture.dilatancy");
+  EXPECT_EQ(e.line(), line);
+  EXPECT_NE(e.problem().find("grain_diameter"), std::string::npos);
+  EXPECT_NE(e.problem().find("Carman-Kozeny"), std::string::npos);
+  e = dilatancyError("  dilatancy: {permeability: fixed, regime: inertial}\n");
+  EXPECT_NE(e.problem().find("inertial number"), std::string::npos);
 }
 
 }  // namespace

@@ -17,6 +17,7 @@
 #include "granflow/case/settings.hpp"
 #include "granflow/core/boundary_kind.hpp"
 #include "granflow/core/geometry.hpp"
+#include "granflow/physics/dilatancy.hpp"
 #include "granflow/physics/gate_motion.hpp"
 #include "granflow/physics/rheology.hpp"
 
@@ -155,6 +156,14 @@ struct PorousConfig {
 // The coupled mixture solver (solver type coupled_mixture; docs/case-format.md, "mixture"): the
 // heavy phase is the grain-water mixture; the pore water is a second two-phase flow (water and
 // the light phase) through the grains (solvers/coupled_mixture.hpp).
+// mixture.dilatancy: a packing that dilates and contracts (physics/dilatancy.hpp, issue 23).
+struct DilatancyConfig {
+  DilatancyLaw law;  // K, φ_c, b and the regime of φ_eq
+  // The pore water's drag: Carman-Kozeny k(φ) with n = 1 − φ, or the rest/moving values (§6.3).
+  enum class Permeability { CarmanKozeny, Fixed } permeability = Permeability::CarmanKozeny;
+  double grain_diameter = 0.0;  // d, m: Carman-Kozeny and the inertial number (0: not needed)
+};
+
 struct MixtureConfig {
   double solid_fraction = 0.0;  // φs of the mixture, (0, 1)
   double grain_density = 0.0;   // ρs, kg/m³
@@ -171,6 +180,8 @@ struct MixtureConfig {
   // Verification: the grains stay where they are (no mixture step, u_s = 0): the water then
   // drains through a static medium, as the porous Navier-Stokes solver.
   bool hold_grains = false;
+  // Absent: the packing is fixed at solid_fraction (the model of chapter 6, unchanged).
+  std::optional<DilatancyConfig> dilatancy;
 };
 
 struct CaseConfig {

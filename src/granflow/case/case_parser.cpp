@@ -201,6 +201,7 @@ std::vector<SectionKeys> acceptedKeys() {
           {"porous", list(case_detail::porousKeys())},
           {"richards", list(case_detail::richardsKeys())},
           {"mixture", list(case_detail::mixtureKeys())},
+          {"mixture.dilatancy", list(case_detail::mixtureDilatancyKeys())},
           {"solver_options", list(kOptionPrefixes)}};
 }
 

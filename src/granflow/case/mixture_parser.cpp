@@ -14,9 +14,11 @@ namespace {
 
 constexpr std::string_view kMixtureKeys[] = {"solid_fraction",   "grain_density", "water_material",
                                              "water_regions",    "rest",          "moving",
-                                             "water_boundaries", "hold_grains"};
+                                             "water_boundaries", "hold_grains",   "dilatancy"};
 constexpr std::string_view kRestKeys[] = {"porosity", "permeability"};
 constexpr std::string_view kMovingKeys[] = {"porosity", "permeability", "speed_threshold"};
+constexpr std::string_view kDilatancyKeys[] = {"K",      "phi_c",        "b",
+                                               "regime", "permeability", "grain_diameter"};
 constexpr std::string_view kSideKeys[] = {"x_min", "x_max", "y_min", "y_max", "z_min", "z_max"};
 constexpr Range kOpenUnit{0.0, 1.0, true, true};  // (0, 1)
 
@@ -30,6 +32,40 @@ void checkMixtureDensity(const Value& where, const CaseConfig& config, const Mix
     where.fail("the mixture '" + heavy.name + "' has density " + formatNumber(heavy.density) +
                " but solid_fraction x grain_density + (1 - solid_fraction) x water density = " +
                formatNumber(expected) + " kg/m^3 (eq 6.4): make them agree");
+}
+
+// mixture.dilatancy (physics/dilatancy.hpp): each key has the default of DilatancyConfig.
+DilatancyConfig parseDilatancy(const Value& where) {
+  const Map map(where);
+  map.allowOnly(kDilatancyKeys);
+  DilatancyConfig dilatancy;
+  DilatancyLaw& law = dilatancy.law;
+  if (auto k = map.find("K")) law.dilatancy_coefficient = toNumber(*k, kNonNegative);
+  if (auto phi_c = map.find("phi_c")) law.critical_solid_fraction = toNumber(*phi_c, kOpenUnit);
+  if (auto b = map.find("b")) law.shear_number_coefficient = toNumber(*b, kNonNegative);
+  if (auto regime = map.find("regime")) {
+    constexpr std::string_view kRegimes[] = {"viscous", "inertial", "combined"};
+    const std::string chosen = toChoice(*regime, kRegimes);
+    law.regime = chosen == "inertial"   ? DilatancyRegime::Inertial
+                 : chosen == "combined" ? DilatancyRegime::Combined
+                                        : DilatancyRegime::Viscous;
+  }
+  if (auto permeability = map.find("permeability")) {
+    constexpr std::string_view kPermeabilities[] = {"carman_kozeny", "fixed"};
+    if (toChoice(*permeability, kPermeabilities) == "fixed")
+      dilatancy.permeability = DilatancyConfig::Permeability::Fixed;
+  }
+  const bool carman_kozeny = dilatancy.permeability == DilatancyConfig::Permeability::CarmanKozeny;
+  const bool inertial = law.regime != DilatancyRegime::Viscous;
+  if (auto diameter = map.find("grain_diameter"))
+    dilatancy.grain_diameter = toNumber(*diameter, kPositive);
+  else if (carman_kozeny || inertial)
+    where.fail(std::string("needs grain_diameter (m) for ") +
+               (carman_kozeny
+                    ? "the Carman-Kozeny permeability (permeability: carman_kozeny, "
+                      "the default; 'fixed' keeps rest/moving)"
+                    : "the inertial number of regime '" + toString(map.require("regime")) + "'"));
+  return dilatancy;
 }
 
 }  // namespace
@@ -100,11 +136,16 @@ void parseMixtureSection(const Map& top, CaseConfig& config) {
     constexpr std::string_view kBooleans[] = {"true", "false"};
     mixture.hold_grains = toChoice(*hold, kBooleans) == "true";
   }
+  if (auto dilatancy = map.find("dilatancy")) mixture.dilatancy = parseDilatancy(*dilatancy);
   config.mixture = std::move(mixture);
 }
 
 std::vector<std::string_view> mixtureKeys() {
   return {std::begin(kMixtureKeys), std::end(kMixtureKeys)};
+}
+
+std::vector<std::string_view> mixtureDilatancyKeys() {
+  return {std::begin(kDilatancyKeys), std::end(kDilatancyKeys)};
 }
 
 }  // namespace granflow::case_detail

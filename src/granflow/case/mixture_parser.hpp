@@ -16,5 +16,7 @@ void parseMixtureSection(const Map& top, CaseConfig& config);
 
 // The keys of the section that docs/case-format.md lists in its "mixture" tables (the doc test).
 std::vector<std::string_view> mixtureKeys();
+// The keys of mixture.dilatancy (its own table, section "mixture.dilatancy" of the document).
+std::vector<std::string_view> mixtureDilatancyKeys();
 
 }  // namespace granflow::case_detail

@@ -147,13 +147,15 @@ granflow_checks(richards_checks PREFIX validation_richards LABELS validation ric
                 CHECKS urea_steady urea_full)
 granflow_checks_registered(richards_checks)
 
-# Coupled mixture solver verification (issue 7): one CTest test per check; conservation also on
-# 2 ranks. trends runs the reduced saturated dam break three times (validation).
+# Coupled mixture solver verification (issue 7): one CTest test per check; conservation and the
+# dilatancy checks (issue 23) also on 2 ranks. trends runs the reduced saturated dam break three
+# times (validation).
 granflow_check_program(coupled_checks)
 granflow_checks(coupled_checks PREFIX coupled LABELS coupled TIMEOUT 600
-                CHECKS rest dry_limit held_grains conservation conservation3d)
+                CHECKS rest dry_limit held_grains conservation conservation3d dilatancy_off
+                       dilatancy_signs)
 granflow_checks(coupled_checks PREFIX coupled RANKS 2 LABELS mpi coupled TIMEOUT 600
-                CHECKS conservation)
+                CHECKS conservation dilatancy_off dilatancy_signs)
 granflow_checks(coupled_checks PREFIX validation_coupled LABELS validation coupled TIMEOUT 1800
                 CHECKS trends)
 granflow_checks_registered(coupled_checks)

@@ -14,6 +14,14 @@
 //                 below 1e-10 relative;
 //   conservation3d  a 3-D saturated column collapsing out of an open side: the mixture and
 //                 water balances (with what left through the side) close to 1e-10 relative;
+//   dilatancy_off  mixture.dilatancy with K = 0 and permeability: fixed: every state field of a
+//                 short saturated dam break equal bit for bit to the run without the section;
+//   dilatancy_signs  a dense (φ0 = 0.66) and a loose (φ0 = 0.50) packing of the same dam break
+//                 with the default law (issue 23): the dense one only dilates (φ ≤ φ0, some cell
+//                 below φ0 − 0.005), the loose one contracts and never past φ_c (φ ≤ 0.585, some
+//                 cell above φ0 + 0.005; it dilates too where p_eff → 0); the grain volume Σ γ φ V
+//                 changes by what the law changed and by nothing else (the carrying of φ
+//                 conserves it) to 1e-10 relative;
 //   trends        (validation) the reduced saturated dam break with c = 0, 0.5 and 5 Pa
 //                 (φ = 35°) and φ = 30° (c = 0.5): φ = 30° runs out further than 35° by more
 //                 than a cell (dissertation §6.4.4); cohesion gives a shorter run-out and a
@@ -54,23 +62,26 @@ std::string format(const char* pattern, double a = 0, double b = 0, double c = 0
 constexpr double kSolid = 0.66, kGrain = 1422.0, kWater = 1000.0, kAir = 1.2, kG = 9.81;
 const double kMixture = kSolid * kGrain + (1.0 - kSolid) * kWater;
 
-std::string materials(double friction_deg, double cohesion, double consistency) {
+std::string materials(double friction_deg, double cohesion, double consistency,
+                      double solid = kSolid) {
   return format(
       "materials:\n"
       "  mix: {model: saturated_mixture, density: %.10g, friction_angle_deg: %.10g,\n"
       "        cohesion: %.10g, consistency: %.10g, flow_index: 0.33}\n"
       "  water: {density: 1000.0, viscosity: 1.0e-3}\n"
       "  air: {density: 1.2, viscosity: 1.8e-5}\n",
-      kMixture, friction_deg, cohesion, consistency);
+      solid * kGrain + (1.0 - solid) * kWater, friction_deg, cohesion, consistency);
 }
 
 std::string mixtureSection(const std::string& water_regions, const std::string& extra = "",
-                           double k_rest = 2.4e-9, double k_moving = 2.4e-8) {
+                           double k_rest = 2.4e-9, double k_moving = 2.4e-8,
+                           double solid = kSolid) {
   return format(
-             "mixture:\n  solid_fraction: 0.66\n  grain_density: 1422\n  water_material: water\n"
+             "mixture:\n  solid_fraction: %.10g\n  grain_density: 1422\n  water_material: "
+             "water\n"
              "  rest: {porosity: 0.34, permeability: %.10g}\n"
              "  moving: {porosity: 0.42, permeability: %.10g, speed_threshold: 0.01}\n",
-             k_rest, k_moving) +
+             solid, k_rest, k_moving) +
          (water_regions.empty() ? "" : "  water_regions: " + water_regions + "\n") + extra;
 }
 
@@ -393,6 +404,110 @@ void trends() {
                 c.runout, b.runout));
 }
 
+// A small saturated dam break (1 cm cells): a 0.25 m reservoir 0.1 m deep behind the gate, 0.75 m
+// of channel, packing φ0, `dilatancy` the mixture's dilatancy lines (may be empty).
+std::string packingCase(const std::string& name, double solid, const std::string& dilatancy,
+                        double end) {
+  return "name: " + name + "\ngrid: {origin: [-0.25, 0], extent: [1.0, 0.15], cells: [100, 15]}\n" +
+         format("time: {end: %.10g, cfl: 0.5, max_dt: 0.001}\n", end) +
+         materials(35.0, 0.5, 0.3, solid) +
+         "initial: {regions: [{type: box, material: mix, min: [-0.25, 0], max: [0, 0.1]}]}\n"
+         "boundaries: {x_max: open, z_max: open, z_min: {type: coulomb_slip, "
+         "friction_coefficient: 0.4}}\n"
+         "gate: {position: 0.0, motion: two_stage, acceleration_time: 0.013, speed: 8}\n" +
+         mixtureSection("[{type: box, min: [-0.25, 0], max: [0, 0.1]}]", dilatancy, 2.4e-9, 2.4e-8,
+                        solid) +
+         "output: {fields: [gamma], monitors: [volume]}\nsolver: {type: coupled_mixture}\n";
+}
+
+// The largest |a − b| over the owned values of two fields (collective).
+double largestDifference(const Field& a, const Field& b) {
+  auto x = a.readOwned();
+  auto y = b.readOwned();
+  double worst = 0.0;
+  forEach(a.owned(), [&](int i, int j, int k) {
+    const double d = x(i, j, k) == y(i, j, k) ? 0.0 : std::abs(x(i, j, k) - y(i, j, k));
+    worst = std::max(worst, std::isnan(d) ? INFINITY : d);
+  });
+  return a.grid().max(worst);
+}
+
+void dilatancyOff() {
+  const auto plain = runToEnd(packingCase("plain", kSolid, "", 0.3), "plain");
+  const auto off = runToEnd(
+      packingCase("k_zero", kSolid, "  dilatancy: {K: 0, permeability: fixed}\n", 0.3), "k_zero");
+  expect(off->stepCount() == plain->stepCount(),
+         format("dilatancy_off: %g steps with K = 0 against %g without",
+                static_cast<double>(off->stepCount()), static_cast<double>(plain->stepCount())));
+  const double front = frontPosition(plain->fields().get("gamma"));
+  expect(front > 0.1, format("dilatancy_off: the mixture ran out to %.3f m (> 0.1)", front));
+  const auto& solver = dynamic_cast<CoupledMixtureSolver&>(plain->solver());
+  for (const std::string& name : solver.stateFields()) {
+    const double difference = largestDifference(plain->fields().get(name), off->fields().get(name));
+    expect(difference == 0.0, "dilatancy_off: " + name + " equal bit for bit (largest difference " +
+                                  format("%.3e)", difference));
+  }
+}
+
+// Extremes of the packing over the cells that hold mixture (γ > 0), on every rank.
+struct PackingRange {
+  double lowest, highest;
+};
+PackingRange packingRange(const FieldSet& fields) {
+  auto g = fields.get("gamma").readOwned();
+  auto phi = fields.get("solid_fraction").readOwned();
+  double lowest = INFINITY, highest = -INFINITY;
+  forEach(fields.get("gamma").owned(), [&](int i, int j, int k) {
+    if (g(i, j, k) <= 0.0) return;
+    lowest = std::min(lowest, phi(i, j, k));
+    highest = std::max(highest, phi(i, j, k));
+  });
+  const Grid& grid = fields.grid();
+  return {-grid.max(-lowest), grid.max(highest)};
+}
+
+void dilatancySigns() {
+  const std::string law = "  dilatancy: {grain_diameter: 2.867e-3}\n";  // defaults, PET pellets
+  for (const double solid : {0.66, 0.50}) {
+    const bool dense = solid > 0.585;
+    const std::string name = dense ? "dense" : "loose";
+    Simulation sim(PETSC_COMM_WORLD, parseCase(packingCase(name, solid, law, 0.3), name + ".yaml"),
+                   scratchRun(name));
+    sim.initialise();
+    auto& solver = dynamic_cast<CoupledMixtureSolver&>(sim.solver());
+    const double grains0 = solver.monitor("grain_volume").value();
+    while (!sim.finished()) sim.step();
+    sim.finish();
+    const PackingRange range = packingRange(sim.fields());
+    if (worldRank() == 0)
+      std::printf("dilatancy_signs: %s phi0 %.2f: phi in [%.6f, %.6f] at %.2f s\n", name.c_str(),
+                  solid, range.lowest, range.highest, sim.time());
+    if (dense)
+      expect(range.highest <= solid + 1e-12 && range.lowest < solid - 0.005,
+             format("dilatancy_signs: the dense packing only dilates: phi in [%.6f, %.6f], "
+                    "phi0 %.2f",
+                    range.lowest, range.highest, solid));
+    else  // it contracts at depth; where p_eff → 0 (the surface) φ_eq → 0 and it dilates too
+      expect(range.highest <= 0.585 + 1e-12 && range.highest > solid + 0.005,
+             format("dilatancy_signs: the loose packing contracts, never past phi_c 0.585: "
+                    "phi in [%.6f, %.6f], phi0 %.2f",
+                    range.lowest, range.highest, solid));
+    const double grains = solver.monitor("grain_volume").value();
+    const double by_law = solver.monitor("dilatancy_grain_change").value();
+    const double outflow = solver.monitor("boundary_inflow").value_or(0.0);
+    const double balance = std::abs(grains - grains0 - by_law) / grains0;
+    expect(std::abs(by_law) > 1e-6 * grains0,
+           "dilatancy_signs: " + name +
+               format(": the law changed the grain volume by %.3e m^2 (of %.4e)", by_law, grains0));
+    expect(std::abs(outflow) <= 1e-14 * grains0 && balance <= 1e-10,
+           "dilatancy_signs: " + name +
+               format(": grain volume %.12g -> %.12g m^2, by the law %.4e, balance relative "
+                      "%.1e <= 1e-10",
+                      grains0, grains, by_law, balance) +
+               format(" (outflow %.1e)", outflow));
+  }
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -402,5 +517,7 @@ int main(int argc, char** argv) {
                                   {"held_grains", heldGrains},
                                   {"conservation", conservation},
                                   {"conservation3d", conservation3d},
+                                  {"dilatancy_off", dilatancyOff},
+                                  {"dilatancy_signs", dilatancySigns},
                                   {"trends", trends}});
 }

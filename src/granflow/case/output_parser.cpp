@@ -24,6 +24,8 @@ constexpr std::string_view kFieldNames[] = {
     // coupled_mixture: the pore water and the grains' effective pressure
     "water_gamma", "pore_pressure", "effective_pressure", "mixture_porosity",
     "mixture_permeability", "water_velocity",
+    // coupled_mixture with mixture.dilatancy: φ and tan ψ (physics/dilatancy.hpp)
+    "solid_fraction", "dilatancy_tangent",
     // solver richards (richards_parser.cpp checks which solver may list which)
     "h", "total_head", "theta", "saturation", "conductivity", "darcy_flux"};
 constexpr std::string_view kMonitorNames[] = {
@@ -32,7 +34,7 @@ constexpr std::string_view kMonitorNames[] = {
     // coupled_mixture (solvers/coupled_mixture.hpp)
     "pore_water_volume", "grain_volume", "water_boundary_inflow", "water_clipped_volume",
     "water_linear_iterations", "upstream_volume", "downstream_volume", "gate_discharge",
-    "water_gate_discharge", "mixture_max_speed",
+    "water_gate_discharge", "mixture_max_speed", "dilatancy_grain_change",
     // two_phase solver diagnostics, gate, porous media
     "pressure_iterations", "viscous_diffusion_number", "pressure_clipped_cells", "gate_lip",
     "held_volume", "boundary_inflow", "clipped_volume", "face_density_mismatch",

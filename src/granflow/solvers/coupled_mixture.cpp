@@ -10,6 +10,9 @@
 #include "granflow/grid/boundary_ghosts.hpp"
 #include "granflow/io/porous_surfaces.hpp"
 #include "granflow/numerics/porous_drag.hpp"
+#include "granflow/numerics/vof_advection.hpp"
+#include "granflow/physics/dilatancy.hpp"
+#include "granflow/physics/rheology.hpp"
 #include "granflow/solvers/porous_medium.hpp"
 #include "granflow/solvers/two_phase/modules/momentum_source.hpp"
 #include "granflow/util/petsc_error.hpp"
@@ -17,6 +20,9 @@
 namespace granflow {
 
 namespace {
+
+// Below this heavy fraction a cell's φ is not G/γ (round-off would make it anything).
+constexpr double kEmptyCellVolume = 1e-9;
 
 // The water's case: the pore water against the light phase, through a medium set from outside.
 CaseConfig waterConfigOf(const CaseConfig& config) {
@@ -121,6 +127,19 @@ CoupledMixtureSolver::CoupledMixtureSolver(const CaseConfig& config, FieldSet& f
       std::make_unique<MomentumSource>(mixture_->state(), "diffusion_stress", force));
   water_->porousMedium()->setMediumVelocity(medium);
   water_->setPorosityChange(porosity_change_.get());
+  if (m.dilatancy) {
+    fields_.add("solid_fraction", Location::cell());
+    fields_.add("dilatancy_tangent", Location::cell());
+    for (int a = 0; a < dim; ++a) {
+      const auto slot = static_cast<std::size_t>(a);
+      grain_flux_fields_[slot] =
+          std::make_unique<Field>(grid_, Location::faceNormalTo(a), "grain_flux");
+      grain_flux_[slot] = grain_flux_fields_[slot].get();
+    }
+    mixture_->setHeavyFluxOutput(&grain_flux_);
+    packing_volume_ = std::make_unique<Field>(grid_, Location::cell(), "packing_volume");
+    packing_content_ = std::make_unique<Field>(grid_, Location::cell(), "packing_content");
+  }
   gate_x_ = config.gate ? config.gate->position : 0.0;
   gate_face_ = static_cast<int>(std::lround((gate_x_ - grid_.origin(0)) / grid_.spacing(0)));
 }
@@ -131,6 +150,7 @@ bool CoupledMixtureSolver::setInitialState(double) {
   fillInitialFraction(fields_.get("gamma"), config_.regions, config_.physics.heavy_material);
   fillInitialFraction(fields_.get("water_gamma"), water_config_.regions,
                       water_config_.physics.heavy_material);
+  if (config_.mixture.dilatancy) fields_.get("solid_fraction").fill(config_.mixture.solid_fraction);
   return true;
 }
 
@@ -139,6 +159,7 @@ std::vector<std::string> CoupledMixtureSolver::stateFields() const {
   names.insert(names.end(), {"water_gamma", "pore_pressure"});
   for (int a = 0; a < grid_.dimension(); ++a)
     names.push_back("water_face_" + velocityFieldName(a, grid_.dimension()));
+  if (config_.mixture.dilatancy) names.push_back("solid_fraction");
   return names;
 }
 
@@ -147,6 +168,18 @@ void CoupledMixtureSolver::attach(StagePipeline& pipeline) {
     pipeline.add("properties", "mixture_exchange",
                  [this](const StepContext&) { exchangeToMixture(); });
     mixture_->attach(pipeline);
+    if (config_.mixture.dilatancy) {
+      pipeline.add(
+          "properties", "dilatancy_law",
+          [this](const StepContext& c) { advanceSolidFraction(c.dt); },
+          two_phase_slot::kPhaseProperties + 1);  // after ‖Dⁿ‖ and with χ p_wⁿ
+      pipeline.add(
+          "interface_advection", "grain_packing_start",
+          [this](const StepContext&) { startCarrying(); }, -1);  // before vof_plic
+      pipeline.add(
+          "interface_advection", "grain_packing",
+          [this](const StepContext& c) { carrySolidFraction(c); }, 1);  // after vof_plic
+    }
   }
   attachWater();
   pipeline.addNested("post_step", "pore_water", water_pipeline_);
@@ -195,12 +228,157 @@ void CoupledMixtureSolver::computeMedium(Field& mask, Field& porosity, Field& pe
   auto m = mask.writeOwned();
   auto n = porosity.writeOwned();
   auto k = permeability.writeOwned();
+  const std::optional<DilatancyConfig>& dilatancy = config_.mixture.dilatancy;
+  std::optional<Field::Access<const double>> phi;  // the packing, when k follows it
+  if (dilatancy && dilatancy->permeability == DilatancyConfig::Permeability::CarmanKozeny)
+    phi.emplace(fields_.get("solid_fraction").readOwned());
   forEach(grid_.ownedCells(), [&](int i, int j, int kk) {
-    const PoreState pores = poreStateAt(pores_, cellSpeed(u, dim, {i, j, kk}));
     m(i, j, kk) = std::clamp(g(i, j, kk), 0.0, 1.0);
+    if (phi) {
+      n(i, j, kk) = 1.0 - (*phi)(i, j, kk);
+      k(i, j, kk) = carmanKozenyPermeability(dilatancy->grain_diameter, (*phi)(i, j, kk));
+      return;
+    }
+    const PoreState pores = poreStateAt(pores_, cellSpeed(u, dim, {i, j, kk}));
     n(i, j, kk) = pores.porosity;
     k(i, j, kk) = pores.permeability;
   });
+}
+
+void CoupledMixtureSolver::advanceSolidFraction(double dt) {
+  const DilatancyConfig& dilatancy = *config_.mixture.dilatancy;
+  const DilatancyLaw& law = dilatancy.law;
+  const double fluid_viscosity = config_.materials.at(config_.mixture.water_material).viscosity;
+  const bool inertial = law.regime != DilatancyRegime::Viscous;
+  auto g = fields_.get("gamma").readOwned();
+  auto shear = fields_.get("strain_rate").readOwned();
+  auto p = fields_.get("pressure").readOwned();
+  auto p_grain = grain_pore_pressure_->readOwned();
+  auto phi = fields_.get("solid_fraction").writeOwned();
+  auto tangent = fields_.get("dilatancy_tangent").writeOwned();
+  double change = 0.0;  // Σ γ Δφ: the grain volume the law adds (the mixture keeps its volume)
+  forEach(grid_.ownedCells(), [&](int i, int j, int k) {
+    if (g(i, j, k) <= 0.0) {  // no grains here: nothing to dilate
+      tangent(i, j, k) = 0.0;
+      return;
+    }
+    const double rate = shear(i, j, k);
+    const double p_eff = p(i, j, k) - p_grain(i, j, k);  // as the rheology's (eq 6.7)
+    const double viscous = viscousNumber(fluid_viscosity, rate, p_eff);
+    const double inertia =
+        inertial ? inertialNumber(rate, p_eff, dilatancy.grain_diameter, composition_.grain_density)
+                 : 0.0;
+    const double phi_eq = equilibriumSolidFraction(law, shearNumber(law, inertia, viscous));
+    tangent(i, j, k) = dilatancyAngleTangent(law, phi(i, j, k), phi_eq);
+    const double relaxed =
+        relaxedSolidFraction(phi(i, j, k), phi_eq, law.dilatancy_coefficient * rate, dt);
+    change += g(i, j, k) * (relaxed - phi(i, j, k));
+    phi(i, j, k) = relaxed;
+  });
+  law_grain_change_ += grid_.sum(change) * grid_.cellVolume();
+}
+
+void CoupledMixtureSolver::startCarrying() {
+  // γⁿ and the grain content's excess over the case's packing, γⁿ (φⁿ − φs), before the mixture's
+  // sweeps overwrite γ (the excess: a uniform φs stays φs bit for bit, and no cancellation).
+  packing_volume_->copyFrom(fields_.get("gamma"));
+  auto g = fields_.get("gamma").readOwned();
+  auto phi = fields_.get("solid_fraction").readOwned();
+  auto content = packing_content_->writeOwned();
+  forEach(grid_.ownedCells(), [&](int i, int j, int k) {
+    content(i, j, k) = g(i, j, k) * (phi(i, j, k) - composition_.solid_fraction);
+  });
+}
+
+void CoupledMixtureSolver::carrySolidFraction(const StepContext& context) {
+  // The grain content G = γ (φ − φs) replays the mixture's split sweeps
+  // (numerics/vof_advection.hpp) in their order, each with the fluxes F that sweep moved (the
+  // only sweep that touches the faces of its axis): per sweep, cell i's
+  //   G ← G − Σ_out |F| e_i + Σ_in |F| e_donor + c_c ΔC eⁿ_i,   γ ← γ − Σ_out |F| + Σ_in |F| + c_c
+  //   ΔC
+  // with e = G/γ (= φ − φs) of the sweep's start on each face's donor (the same number on both
+  // sides of the face, so Σ G moves only through the boundary) and Weymouth & Yue's dilation term
+  // c_c ΔC carrying eⁿ (summed over the sweeps it is c_c Δt ∇_h·u ≈ 0, as for γ).
+  // φⁿ⁺¹ = φs + G/γⁿ⁺¹.
+  const int dim = grid_.dimension();
+  const IndexBox& cells = grid_.ownedCells();
+  const double reference = composition_.solid_fraction;
+  Field& phi_field = fields_.get("solid_fraction");
+  std::vector<double> dilation(cells.count());
+  {
+    auto g = packing_volume_->readOwned();
+    computeDilationIndicator(cells, g.view(), FieldView(dilation.data(), cells));
+  }
+  const ConstFieldView c_c(dilation.data(), cells);
+  const GhostedVelocity u(fields_);  // uⁿ, the sweeps' (ghosts fresh)
+  phi_field.updateGhosts();
+  extrapolateBoundaryGhosts(phi_field);
+  const auto order = vofSweepOrder(context.step, dim);
+  for (int s = 0; s < dim; ++s) {
+    const int axis = order[static_cast<std::size_t>(s)];
+    Field& flux_field = *grain_flux_[static_cast<std::size_t>(axis)];
+    flux_field.updateGhosts();  // the high face of the last owned cell may be the next rank's
+    for (Field* f : {packing_volume_.get(), packing_content_.get()}) {
+      f->updateGhosts();
+      extrapolateBoundaryGhosts(*f);
+    }
+    auto volume = packing_volume_->readGhosted();
+    auto content = packing_content_->readGhosted();
+    auto phi_start = phi_field.readGhosted();  // φⁿ (after the law)
+    // φ − φs of a donor cell at this sweep's start; a cell with next to no mixture keeps φⁿ's.
+    const auto donorExcess = [&](const GridIndex& cell) {
+      const double v = at(volume.view(), cell);
+      return v > kEmptyCellVolume
+                 ? std::clamp(at(content.view(), cell) / v, -reference, 1.0 - reference)
+                 : at(phi_start.view(), cell) - reference;
+    };
+    auto flux = flux_field.readGhosted();
+    const ConstFieldView& f = flux.view();
+    const double courant = context.dt / grid_.spacing(axis);
+    std::vector<double> new_volume(cells.count()), new_content(cells.count());
+    const FieldView next_volume(new_volume.data(), cells), next_content(new_content.data(), cells);
+    forEach(cells, [&](int i, int j, int k) {
+      const GridIndex cell{i, j, k}, up = shifted(cell, axis, 1);
+      const double low = at(f, cell), high = at(f, up);
+      const double own = donorExcess(cell);
+      // Through the low face: in from the cell below if F > 0, out of this one if F < 0.
+      const double low_excess = low > 0.0 ? donorExcess(shifted(cell, axis, -1)) : own;
+      const double high_excess = high < 0.0 ? donorExcess(up) : own;
+      const double swelling =
+          c_c(i, j, k) * courant * (at(u[axis], up) - at(u[axis], cell));  // W&Y's c_c ΔC
+      next_volume(i, j, k) = at(volume.view(), cell) + low - high + swelling;
+      next_content(i, j, k) = at(content.view(), cell) + low * low_excess - high * high_excess +
+                              swelling * (at(phi_start.view(), cell) - reference);
+    });
+    auto v_out = packing_volume_->writeOwned();
+    auto g_out = packing_content_->writeOwned();
+    forEach(cells, [&](int i, int j, int k) {
+      v_out(i, j, k) = next_volume(i, j, k);
+      g_out(i, j, k) = next_content(i, j, k);
+    });
+  }
+  // φⁿ⁺¹ from the mixture's own γⁿ⁺¹ (its sweeps clip round-off to [0, 1]).
+  auto g = fields_.get("gamma").readOwned();
+  auto content = packing_content_->readOwned();
+  auto phi = phi_field.writeOwned();
+  forEach(cells, [&](int i, int j, int k) {
+    if (g(i, j, k) > kEmptyCellVolume)
+      phi(i, j, k) =
+          reference + std::clamp(content(i, j, k) / g(i, j, k), -reference, 1.0 - reference);
+  });
+}
+
+double CoupledMixtureSolver::grainVolume() const {
+  const double fixed = composition_.solid_fraction * heavyVolume(fields_.get("gamma"));
+  if (!config_.mixture.dilatancy) return fixed;
+  // Σ γ φ V as φs Σ γ V + Σ γ (φ − φs) V: exactly the fixed packing's number while φ ≡ φs.
+  auto g = fields_.get("gamma").readOwned();
+  auto phi = fields_.get("solid_fraction").readOwned();
+  double change = 0.0;
+  forEach(grid_.ownedCells(), [&](int i, int j, int k) {
+    change += g(i, j, k) * (phi(i, j, k) - composition_.solid_fraction);
+  });
+  return fixed + grid_.sum(change) * grid_.cellVolume();
 }
 
 void CoupledMixtureSolver::exchangeToMixture() {
@@ -401,8 +579,8 @@ std::optional<double> CoupledMixtureSolver::monitor(const std::string& name) con
   };
   const std::map<std::string, std::function<std::optional<double>()>> own{
       {"pore_water_volume", [this] { return waterVolume(); }},
-      {"grain_volume",
-       [this] { return composition_.solid_fraction * heavyVolume(fields_.get("gamma")); }},
+      {"grain_volume", [this] { return grainVolume(); }},
+      {"dilatancy_grain_change", [this] { return law_grain_change_; }},
       {"water_boundary_inflow", [this] { return water_->monitor("boundary_inflow"); }},
       {"water_clipped_volume", [this] { return water_->monitor("clipped_volume"); }},
       {"water_linear_iterations", [this] { return water_->monitor("linear_iterations"); }},
@@ -420,6 +598,7 @@ std::vector<std::string> CoupledMixtureSolver::outputFieldsFor(const CaseConfig&
   std::vector<std::string> names = TwoPhaseSolver::outputFieldsFor(config);  // as mixture_
   names.insert(names.end(), {"water_gamma", "pore_pressure", "effective_pressure",
                              "mixture_porosity", "mixture_permeability", "water_velocity"});
+  if (config.mixture.dilatancy) names.insert(names.end(), {"solid_fraction", "dilatancy_tangent"});
   return names;
 }
 

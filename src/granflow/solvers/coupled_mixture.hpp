@@ -35,9 +35,22 @@
 //                                 the water's
 // p_wⁿ⁺¹ and u_wⁿ⁺¹ reach the mixture in the next step's mixture_exchange.
 //
+// With mixture.dilatancy (physics/dilatancy.hpp, issue 23) the packing φ is a state field,
+// `solid_fraction`, in two more actions of the mixture's step:
+//   properties/dilatancy_law            after phase_properties (‖Dⁿ‖, pⁿ, χ p_wⁿ): φ_eq and
+//                                       tan ψ per cell, φ advanced over Δt by the exact logistic
+//                                       solution at those frozen values
+//   interface_advection/grain_packing   after vof_plic: φ carried by the mixture's own VOF fluxes,
+//                                       sweep by sweep (the grain content γ φ moves with them and
+//                                       is conserved as γ is)
+// and the water's medium takes n = 1 − φ and the Carman-Kozeny k(φ) unless `permeability: fixed`.
+// Without the section none of this exists: no field, no action, the step of chapter 6.
+//
 // Known limits of the model (dissertation §6.4, §7.2): the mixture density is constant (the
 // saturated ρ of 6.4 even where the pores have drained); the mixture does not dilate (its volume
-// is conserved) while the pore space of the water does (porosity at rest → moving).
+// is conserved) while the pore space of the water does (porosity at rest → moving). With
+// dilatancy, φ changes but neither the mixture's volume nor the pore volume follows it yet, and
+// the friction does not take tan ψ (issue 23, later parts).
 
 #include <array>
 #include <memory>
@@ -90,6 +103,14 @@ class CoupledMixtureSolver : public Solver {
   void attachWater();            // the water's sub-pipeline
   void computeNewMedium();       // the medium of tⁿ⁺¹ into new_*
   void finishWaterStep();        // the water's γ to the new pores; the new medium becomes its
+  // The dilatancy law's part of the step (φ and tan ψ per cell; see above).
+  void advanceSolidFraction(double dt);
+  // φ carried by the mixture's VOF fluxes of the step just taken (grain_flux_), from the γⁿ and
+  // γⁿ φⁿ that startCarrying() kept.
+  void startCarrying();
+  void carrySolidFraction(const StepContext& context);
+  // Grain volume Σ γ φ V with dilatancy, φs Σ γ V without (m³, m² in 2-D).
+  double grainVolume() const;
   // Mixture volume (m³) on the upstream (x < gate or x < 0) and downstream side.
   std::array<double, 2> sideVolumes() const;
 
@@ -108,6 +129,10 @@ class CoupledMixtureSolver : public Solver {
   std::array<std::unique_ptr<Field>, 6> stress_;  // T′ components xx, yy, zz, xy, xz, yz (cells)
   std::array<std::unique_ptr<Field>, 3> slip_;    // u_m − u_w at cell centres
   FaceFields medium_velocity_, diffusion_force_;
+  std::array<Field*, 3> grain_flux_{nullptr, nullptr, nullptr};  // the mixture's F (dilatancy)
+  FaceFields grain_flux_fields_;
+  std::unique_ptr<Field> packing_volume_, packing_content_;  // γ and γ φ through the sweeps
+  double law_grain_change_ = 0.0;  // Σ over the steps of the law's Σ γ Δφ V (m³, m² in 2-D)
   double gate_x_ = 0.0;  // the section between upstream and downstream (the gate, else x = 0)
   int gate_face_ = 0;
 };

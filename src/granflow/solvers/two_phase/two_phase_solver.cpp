@@ -209,10 +209,16 @@ void TwoPhaseSolver::advectInterface(const StepContext& context) {
       porosity.face[static_cast<std::size_t>(a)] = &state_.porous->facePorosity(a);
     stats = transport_.advect(fields, context.dt, context.step, &porosity);
   } else if (const std::array<Field*, 3>* fluxes = advection_form_->vofMassFluxes()) {
-    stats = transport_.advect(fields, context.dt, context.step, nullptr, fluxes);
+    // The form turns its fluxes into mass fluxes in place: an output of F takes a copy first.
+    stats = transport_.advect(fields, context.dt, context.step, nullptr,
+                              heavy_flux_output_ ? heavy_flux_output_ : fluxes);
+    if (heavy_flux_output_)
+      for (int a = 0; a < state_.grid.dimension(); ++a)
+        (*fluxes)[static_cast<std::size_t>(a)]->copyFrom(
+            *(*heavy_flux_output_)[static_cast<std::size_t>(a)]);
     advection_form_->acceptVofFluxes(context.dt, context.step);
   } else {
-    stats = transport_.advect(fields, context.dt, context.step);
+    stats = transport_.advect(fields, context.dt, context.step, nullptr, heavy_flux_output_);
   }
   // The water-volume balance (monitors boundary_inflow, clipped_volume): Σ n γ V changes by
   // exactly these two between steps (and by held_volume with a held level).

@@ -113,6 +113,10 @@ class TwoPhaseSolver : public Solver {
   // which must then run after the projection, with the medium of tⁿ — moves γ to the new pore
   // volume so that Σ n_c γ V stays exact (solvers/coupled_mixture.hpp). Null: a static medium.
   void setPorosityChange(const Field* change) { state_.porosity_change = change; }
+  // Face fields (one per axis) that receive each step's VOF fluxes F of the heavy phase (its
+  // volume through the face in the step, in cell volumes; owned faces): what the coupled
+  // solver carries the packing with. Not for a porous medium. Null: not written.
+  void setHeavyFluxOutput(const std::array<Field*, 3>* fluxes) { heavy_flux_output_ = fluxes; }
   void correctForPorosityChange(const Field& new_cell_porosity);
 
  private:
@@ -133,6 +137,7 @@ class TwoPhaseSolver : public Solver {
   // Water-volume balance since the start of the run: volume in through the domain boundary
   // (the VOF fluxes of its faces) and added by the clipping of γ to [0, 1], in m³ (m² in 2-D).
   double boundary_inflow_ = 0.0, clipped_volume_ = 0.0;
+  const std::array<Field*, 3>* heavy_flux_output_ = nullptr;
   PropertyStats last_property_stats_;
 };
 

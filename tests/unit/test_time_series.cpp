@@ -56,7 +56,9 @@ TEST(TimeSeries, CoverageOfTheRun) {
   const TimeSeriesConfig series{{0.0, 100.0}, {1.0, 2.0}, "test"};
   EXPECT_EQ(seriesCoverageProblem(series, 0.0, 100.0), "");
   EXPECT_EQ(seriesCoverageProblem(series, 0.0, 50.0), "");
-  EXPECT_NE(seriesCoverageProblem(series, 0.0, 100.5).find("covers t = 0 to 100 s, not the whole run, 0 to 100.5 s"), std::string::npos);
+  EXPECT_NE(seriesCoverageProblem(series, 0.0, 100.5)
+                .find("covers t = 0 to 100 s, not the whole run, 0 to 100.5 s"),
+            std::string::npos);
   const TimeSeriesConfig late{{5.0, 200.0}, {1.0, 2.0}, "test"};
   EXPECT_NE(seriesCoverageProblem(late, 0.0, 100.0), "");
 }

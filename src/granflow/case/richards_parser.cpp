@@ -636,17 +636,24 @@ void checkOutputNames(const Map& top, CaseConfig& config, bool richards) {
   if (richards && !fields) config.output.fields = {"h", "theta", "saturation"};
   if (richards && !monitors)
     config.output.monitors = {"mass_balance", "water_volume", "net_inflow", "nonlinear_iterations"};
+  // A boundary's flow ("x_min_inflow", "toe_drain_outflow_volume"): Richards only, and the
+  // boundary must be one of the case's sides or patches.
+  const auto checkFlowMonitor = [&](const Value& item, const std::string& name,
+                                    const BoundaryFlowMonitor& flow) {
+    if (!richards) item.fail("monitor '" + name + "' needs solver type 'richards'");
+    const std::vector<std::string_view> boundaries = boundaryNames(config);
+    if (!contains(boundaries, flow.boundary))
+      item.fail("monitor '" + name + "': '" + flow.boundary + "' is no boundary of this case" +
+                allowedSuffix(boundaries));
+  };
   const auto check = [&](const std::optional<Value>& list, const std::vector<std::string>& names,
-                         Names richards_names, const char* what) {
+                         Names richards_names, const char* what, bool monitor_list) {
     for (std::size_t i = 0; i < names.size(); ++i) {
-      const auto flow = boundaryFlowMonitor(names[i]);
-      if (flow && what == std::string("monitor") && !contains(namedMonitors(), names[i])) {
-        if (!richards)
-          list->element(i).fail("monitor '" + names[i] + "' needs solver type 'richards'");
-        const std::vector<std::string_view> boundaries = boundaryNames(config);
-        if (!contains(boundaries, flow->boundary))
-          list->element(i).fail("monitor '" + names[i] + "': '" + flow->boundary +
-                                "' is no boundary of this case" + allowedSuffix(boundaries));
+      const auto flow = monitor_list && !contains(namedMonitors(), names[i])
+                            ? boundaryFlowMonitor(names[i])
+                            : std::nullopt;
+      if (flow) {
+        checkFlowMonitor(list->element(i), names[i], *flow);
         continue;
       }
       const bool richards_name = contains(richards_names, names[i]);
@@ -658,8 +665,8 @@ void checkOutputNames(const Map& top, CaseConfig& config, bool richards) {
           (richards ? allowedSuffix(richards_names) : std::string()));
     }
   };
-  if (fields) check(fields, config.output.fields, kRichardsFields, "field");
-  if (monitors) check(monitors, config.output.monitors, kRichardsMonitors, "monitor");
+  if (fields) check(fields, config.output.fields, kRichardsFields, "field", false);
+  if (monitors) check(monitors, config.output.monitors, kRichardsMonitors, "monitor", true);
 }
 
 }  // namespace

@@ -103,10 +103,6 @@ class RichardsSolver : public Solver {
   // z_min, z_max; a 2-D case's y sides carry nothing), then the named patches. A side's flows
   // include those of its patches.
   std::vector<std::string> boundaryNames() const;
-  // Rates through one boundary at the end of the last substep, m³/s (m²/s per unit width in
-  // 2-D), both >= 0: the sum of the faces where water enters and of those where it leaves.
-  double boundaryInflowRate(std::size_t b) const { return inflow_rate_[b]; }
-  double boundaryOutflowRate(std::size_t b) const { return outflow_rate_[b]; }
   // Cumulative storage change minus every term of the balance (m³): zero up to round-off.
   double balanceResidual() const;
   // Every cell's h on every rank, x fastest (small grids: one value per cell per rank).
@@ -195,7 +191,9 @@ class RichardsSolver : public Solver {
   double runoff_ = 0.0;
   long long ponded_faces_ = 0;
   std::array<double, 6> side_inflow_{};
-  std::vector<double> inflow_rate_, outflow_rate_;  // by boundary, last substep
+  // By boundary (boundaryNames()), at the end of the last substep, m³/s (m²/s per unit width in
+  // 2-D), both >= 0: the sum over the faces where water enters, and where it leaves.
+  std::vector<double> inflow_rate_, outflow_rate_;
   long long mixed_cells_ = 0;
   std::string last_failure_;  // failureDiagnosis of the last failed substep
 };

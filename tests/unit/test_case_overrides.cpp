@@ -4,6 +4,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cstdio>
 #include <filesystem>
 #include <string>
 
@@ -138,8 +139,9 @@ TEST(CaseOverrides, ParsesAssignments) {
   EXPECT_THROW(parseOverride("time.end="), std::invalid_argument);
 }
 
-// time.end is in every shipped case: overriding it (with twice its value, so that output times
-// stay inside the run) changes that and nothing else, whatever the layout of the file.
+// Every shipped case takes two overrides, whatever the layout of its file: time.end replaced by
+// its own value (so that output times and series still cover the run) and time.cfl replaced or
+// added. The edited case parses to the same settings but the CFL number.
 TEST(CaseOverrides, EveryShippedCaseTakesAnOverride) {
   int cases = 0;
   for (const auto& entry : std::filesystem::directory_iterator(GRANFLOW_SOURCE_DIR "/cases")) {
@@ -147,10 +149,14 @@ TEST(CaseOverrides, EveryShippedCaseTakesAnOverride) {
     const std::string path = entry.path().string();
     const std::string text = readCaseText(path);
     const CaseConfig before = parseCase(text, path);
-    const std::string edited = set(text, "time.end", std::to_string(2 * before.time.end));
+    char end[40];
+    std::snprintf(end, sizeof end, "%.17g", before.time.end);
+    const std::string edited = set(set(text, "time.end", end), "time.cfl", "0.3125");
     const CaseConfig after = parseCase(edited, path);
-    EXPECT_NEAR(after.time.end, 2 * before.time.end, 1e-6 * before.time.end) << path;
+    EXPECT_EQ(after.time.end, before.time.end) << path;
+    EXPECT_EQ(after.time.cfl, 0.3125) << path;
     EXPECT_EQ(after.grid.cells, before.grid.cells) << path;
+    EXPECT_EQ(after.output.monitors, before.output.monitors) << path;
     ++cases;
   }
   EXPECT_GT(cases, 30);

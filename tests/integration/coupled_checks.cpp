@@ -2,7 +2,8 @@
 // named by the first argument (run under mpirun on 1 or 2 ranks):
 //   rest          a saturated column at rest in a box: no motion (max |u| <= 1e-8 m/s, mixture
 //                 and water), p_w hydrostatic, p_eff = the buoyant weight of the grains
-//                 φs (ρs − ρw) g depth (Terzaghi), both within 1e-6 relative at the bed cell;
+//                 φs (ρs − ρw) g depth (Terzaghi), both within 1e-6 relative at the bed cell, and
+//                 the output excess_pore_pressure (p_w − p_hydrostatic) within 1e-6 ρw g H of 0;
 //   dry_limit     no water: the coupled solver's collapse equals the dry solver's (constant
 //                 friction, same column) — final front within 0.5 %;
 //   held_grains   grains held still (mixture.hold_grains): the water drains out of the block as
@@ -128,6 +129,13 @@ void rest() {
   expect(std::abs(p_w - p_w_expected) <= 1e-6 * p_w_expected,
          format("rest: bed-cell p_w %.8g Pa vs hydrostatic %.8g (relative %.1e <= 1e-6)", p_w,
                 p_w_expected, std::abs(p_w - p_w_expected) / p_w_expected));
+  // The excess pore pressure p_w − p_hydrostatic (output excess_pore_pressure) vanishes at rest.
+  const Field& excess = sim.fields().get("excess_pore_pressure");
+  const double largest_excess = std::max(fieldMax(excess), -fieldMin(excess));
+  const double scale = kWater * kG * height;
+  expect(largest_excess <= 1e-6 * scale,
+         format("rest: max |p_w - p_hydrostatic| %.2e Pa (<= 1e-6 rho_w g H = %.2e)",
+                largest_excess, 1e-6 * scale));
   const double p_eff = cellValue(sim.fields().get("effective_pressure"), 5, 0);
   const double buoyant = kSolid * (kGrain - kWater) * kG * depth;
   expect(std::abs(p_eff - buoyant) <= 1e-6 * buoyant,

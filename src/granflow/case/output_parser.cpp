@@ -23,7 +23,7 @@ constexpr std::string_view kFieldNames[] = {
     "porosity", "permeability", "porous_mask",
     // coupled_mixture: the pore water and the grains' effective pressure
     "water_gamma", "pore_pressure", "effective_pressure", "mixture_porosity",
-    "mixture_permeability", "water_velocity",
+    "mixture_permeability", "water_velocity", "excess_pore_pressure",
     // coupled_mixture with mixture.dilatancy: φ and tan ψ (physics/dilatancy.hpp)
     "solid_fraction", "dilatancy_tangent",
     // solver richards (richards_parser.cpp checks which solver may list which)

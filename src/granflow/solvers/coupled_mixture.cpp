@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <functional>
+#include <limits>
 #include <optional>
 
 #include "granflow/core/diagnostics.hpp"
@@ -96,7 +97,8 @@ CoupledMixtureSolver::CoupledMixtureSolver(const CaseConfig& config, FieldSet& f
   water_ = std::make_unique<TwoPhaseSolver>(water_config_, water_fields_, "water_");
   const int dim = grid_.dimension();
   // Output-only companions of the water's state.
-  for (const char* name : {"effective_pressure", "mixture_porosity", "mixture_permeability"})
+  for (const char* name :
+       {"effective_pressure", "mixture_porosity", "mixture_permeability", "excess_pore_pressure"})
     fields_.add(name, Location::cell());
   for (int a = 0; a < dim; ++a) {
     const std::string axis = velocityFieldName(a, dim).substr(std::string("velocity").size());
@@ -596,8 +598,9 @@ std::optional<double> CoupledMixtureSolver::monitor(const std::string& name) con
 
 std::vector<std::string> CoupledMixtureSolver::outputFieldsFor(const CaseConfig& config) {
   std::vector<std::string> names = TwoPhaseSolver::outputFieldsFor(config);  // as mixture_
-  names.insert(names.end(), {"water_gamma", "pore_pressure", "effective_pressure",
-                             "mixture_porosity", "mixture_permeability", "water_velocity"});
+  names.insert(names.end(),
+               {"water_gamma", "pore_pressure", "effective_pressure", "mixture_porosity",
+                "mixture_permeability", "water_velocity", "excess_pore_pressure"});
   if (config.mixture.dilatancy) names.insert(names.end(), {"solid_fraction", "dilatancy_tangent"});
   return names;
 }
@@ -612,6 +615,7 @@ void CoupledMixtureSolver::prepareOutput() {
     forEach(grid_.ownedCells(),
             [&](int i, int j, int k) { out(i, j, k) = p(i, j, k) - grain(i, j, k); });
   }
+  writeExcessPorePressure(fields_.get("excess_pore_pressure"));
   fields_.get("mixture_porosity").copyFrom(water_fields_.get("drag_porosity"));
   fields_.get("mixture_permeability").copyFrom(water_fields_.get("permeability"));
   const GhostedVelocity u_w(water_fields_);
@@ -623,6 +627,35 @@ void CoupledMixtureSolver::prepareOutput() {
       out(i, j, k) = cellVelocity(u_w, a, cell);
     });
   }
+}
+
+void CoupledMixtureSolver::writeExcessPorePressure(Field& out) const {
+  // The water at rest under its column's free surface z_s (io/porous_surfaces.hpp: the highest
+  // cell with γ_w ≥ ½), with the air at rest above it up to the open top (p = 0 there):
+  //   p_hydrostatic = ρ_w |g| (z_s − z) + ρ_air |g| (z_top − z_s), in the cells with water whose
+  // centre lies below z_s (0 elsewhere).
+  const int vertical = grid_.verticalAxis();
+  const double gravity = std::abs(config_.physics.gravity[static_cast<std::size_t>(vertical)]);
+  const double rho_water = composition_.water_density;
+  const double rho_air = config_.materials.at(config_.physics.light_material).density;
+  const double z_top = grid_.faceCoordinate(vertical, grid_.cells(vertical));
+  std::vector<double> surface(static_cast<std::size_t>(grid_.cells(0)),
+                              std::numeric_limits<double>::quiet_NaN());
+  for (const auto& [x, z] : freeSurface(water_fields_)) {
+    const long column = std::lround((x - grid_.origin(0)) / grid_.spacing(0) - 0.5);
+    surface[static_cast<std::size_t>(column)] = z;
+  }
+  auto p_w = water_fields_.get("pressure").readOwned();
+  auto s = water_fields_.get("gamma").readOwned();
+  auto excess = out.writeOwned();
+  forEach(grid_.ownedCells(), [&](int i, int j, int k) {
+    const double z_s = surface[static_cast<std::size_t>(i)];
+    const double z = grid_.cellCentre(vertical, vertical == 1 ? j : k);
+    excess(i, j, k) = 0.0;  // no water here, no surface in the column, or above it
+    if (s(i, j, k) <= 0.0 || std::isnan(z_s) || z > z_s) return;
+    excess(i, j, k) =
+        p_w(i, j, k) - rho_water * gravity * (z_s - z) - rho_air * gravity * (z_top - z_s);
+  });
 }
 
 bool CoupledMixtureSolver::writeProfile(double time, const std::filesystem::path& run_folder) {

@@ -111,6 +111,8 @@ class CoupledMixtureSolver : public Solver {
   void carrySolidFraction(const StepContext& context);
   // Grain volume Σ γ φ V with dilatancy, φs Σ γ V without (m³, m² in 2-D).
   double grainVolume() const;
+  // p_w − p_hydrostatic (output field excess_pore_pressure), Pa.
+  void writeExcessPorePressure(Field& out) const;
   // Mixture volume (m³) on the upstream (x < gate or x < 0) and downstream side.
   std::array<double, 2> sideVolumes() const;
 

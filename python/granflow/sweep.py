@@ -22,36 +22,15 @@ import threading
 import time
 
 import numpy as np
-import pandas as pd
 import yaml
 
 from ._executable import granflow_executable
 from .results import read_run
+from .yaml_values import to_yaml as format_value  # the --set text of a value
 
 __all__ = ["sweep", "format_value"]
 
 _RESUMABLE = "completed"
-
-
-def format_value(value):
-    """`value` as the YAML text of a `--set KEY=VALUE`: ints as str(int), floats as repr(float)
-    (round-trips the double; .inf, -.inf, .nan), bools true/false, strings as they are (quote
-    them yourself where YAML needs it), lists and tuples as [a, b, ...] of their elements.
-    NumPy scalars count as the Python ones."""
-    if isinstance(value, (bool, np.bool_)):
-        return "true" if value else "false"
-    if isinstance(value, (int, np.integer)):
-        return str(int(value))
-    if isinstance(value, (float, np.floating)):
-        value = float(value)
-        if value != value or value in (float("inf"), float("-inf")):
-            return {"nan": ".nan", "inf": ".inf", "-inf": "-.inf"}[repr(value)]  # YAML's names
-        return repr(value)
-    if isinstance(value, str):
-        return value
-    if isinstance(value, (list, tuple, np.ndarray)):
-        return "[" + ", ".join(format_value(v) for v in value) + "]"
-    raise TypeError(f"sweep: cannot write {value!r} ({type(value).__name__}) as a case value")
 
 
 def _labels(keys):
@@ -96,18 +75,21 @@ def _case_name(text, fallback):
 
 
 def _last_error_line(text):
-    """The last line of a log that reports an error, else its last non-empty line."""
+    """The last line of a log that reports an error, else its last warning (granflow's "stopped
+    by signal ..." of an interrupted run), else its last non-empty line."""
     lines = [line.strip() for line in text.splitlines() if line.strip()]
-    for line in reversed(lines):
-        if "error" in line.lower():
-            return line
+    for word in ("error", "warning"):
+        for line in reversed(lines):
+            if word in line.lower():
+                return line
     return lines[-1] if lines else ""
 
 
 def _prepare_base(case):
-    """(absolute path of the base case file, its case name). A Case object is saved as
-    <folder>/base.yaml; an existing base.yaml of other content is refused, since the runs
-    beside it were made from it."""
+    """(absolute path of the base case file or None, its case name, its text, the overrides
+    every variant starts with). A Case loaded from a file runs that file with the Case's own
+    overrides first (so relative paths in the case still resolve from its folder); a Case made
+    from text has no file and is saved as <folder>/base.yaml by the caller."""
     if isinstance(case, (str, os.PathLike)):
         path = os.path.abspath(os.fspath(case))
         if not os.path.isfile(path):
@@ -115,17 +97,22 @@ def _prepare_base(case):
         with open(path, encoding="utf-8") as f:
             text = f.read()
         stem = os.path.splitext(os.path.basename(path))[0]
-        return path, _case_name(text, stem), text
+        return path, _case_name(text, stem), text, []
     if not (hasattr(case, "text") and hasattr(case, "save")):
         raise TypeError("sweep: case must be a path or a granflow.Case (with .text and .save)")
     source = getattr(case, "path", None)
     fallback = os.path.splitext(os.path.basename(source))[0] if source else "case"
-    return None, _case_name(case.text, fallback), case.text
+    if source and os.path.isfile(source):
+        return (os.path.abspath(source), _case_name(case.text, fallback), case.text,
+                list(getattr(case, "overrides", [])))
+    return None, _case_name(case.text, fallback), case.text, []
 
 
 def _save_case(case, folder):
     path = os.path.join(folder, "base.yaml")
     fresh = os.path.join(folder, ".base.yaml.new")
+    if os.path.exists(fresh):
+        os.remove(fresh)  # our own temporary file, left by a sweep that was stopped here
     case.save(fresh)
     with open(fresh, encoding="utf-8") as f:
         text = f.read()
@@ -225,6 +212,21 @@ def _check_variants(executable, base, variants, extra_args, jobs):
                                  f"(exit {done.returncode}): {message}")
 
 
+def _status_of(returncode, run_folder):
+    """A finished run's status from granflow's exit code (README, "Exit codes"): the manifest
+    alone could be an older run's, where granflow refused to start (exit 2)."""
+    if returncode == 0:
+        manifest = os.path.join(run_folder, "manifest.yaml")
+        if os.path.isfile(manifest) and read_run(run_folder).status == "completed":
+            return "completed"
+        return "failed"
+    if returncode == 3:
+        return "diverged"
+    if returncode >= 128 or returncode < 0:  # 128 + signal; Popen gives -signal when killed
+        return "interrupted"
+    return "failed"
+
+
 def _set_args(overrides):
     return [a for override in overrides for a in ("--set", override)]
 
@@ -234,7 +236,9 @@ def sweep(case, parameters, ranks=1, jobs=2, folder=None, progress=True, extra_a
 
     Args:
         case: a case file's path, or a `granflow.Case` (saved as <folder>/base.yaml, which the
-            runs then use: relative paths inside the case resolve from the sweep folder).
+            runs then use: relative paths inside the case resolve from the sweep folder, so a
+            Case reading data files by relative path is better saved beside them and passed
+            as a path).
         parameters: {dotted key: [values]}, e.g. {"materials.beads.mu_s": [0.38, 0.48]}. The
             variants are the Cartesian product in the dict's order, the last key varying
             fastest. Values are written as YAML by `format_value`.
@@ -248,8 +252,8 @@ def sweep(case, parameters, ranks=1, jobs=2, folder=None, progress=True, extra_a
         extra_args: more arguments for every `granflow run` (and check), e.g. PETSc options
             or a `--set KEY=VALUE` common to all variants.
 
-    Every variant is first validated with `granflow check BASE --set KEY=VALUE ...`; a refused
-    one raises ValueError with granflow's message, and nothing runs.
+    Every variant to run is first validated with `granflow check BASE --set KEY=VALUE ...`; a
+    refused one raises ValueError with granflow's message, and nothing runs.
 
     Resuming: a variant whose folder holds a completed run (manifest status "completed") of the
     same base case file and the same overrides (the manifest's `overrides`) is not run again
@@ -258,7 +262,8 @@ def sweep(case, parameters, ranks=1, jobs=2, folder=None, progress=True, extra_a
 
     Returns a pandas DataFrame, one row per variant in the variants' order: the parameter keys
     (the values given), "variant" (folder name), "folder" (absolute path), "status"
-    ("completed", "reused", or the failed run's status: "failed", "diverged", "interrupted"),
+    ("completed", "reused", or from granflow's exit code "failed" (1, 2), "diverged" (3),
+    "interrupted" (128 + signal)),
     "returncode" (of granflow; None when reused), "wall_time_s" (the manifest's, the time loop
     of granflow; NaN without one), "elapsed_s" (the subprocess's wall clock in this sweep, 0 when
     reused), "error" (the last error line of the variant's log, "" when it completed) and
@@ -283,7 +288,7 @@ def sweep(case, parameters, ranks=1, jobs=2, folder=None, progress=True, extra_a
     ranks, jobs = int(ranks), int(jobs)
 
     executable = granflow_executable()
-    base_path, name, _ = _prepare_base(case)
+    base_path, name, _, base_overrides = _prepare_base(case)
     folder = os.path.abspath(folder if folder is not None
                              else os.path.join("runs", _safe_name(name) + "_sweep"))
     new_folder = not os.path.exists(folder)
@@ -300,10 +305,14 @@ def sweep(case, parameters, ranks=1, jobs=2, folder=None, progress=True, extra_a
 
     combinations = list(itertools.product(*(list(parameters[k]) for k in keys)))
     names = _variant_names(keys, combinations)
-    overrides = [[f"{k}={format_value(v)}" for k, v in zip(keys, values)]
+    overrides = [base_overrides + [f"{k}={format_value(v)}" for k, v in zip(keys, values)]
                  for values in combinations]
+    recorded = [o + _extra_overrides(extra_args) for o in overrides]  # as granflow records them
+    # Runs that will be reused passed the check when they ran; check the others.
+    to_check = [(names[i], overrides[i]) for i in range(len(names))
+                if not _reusable(os.path.join(folder, names[i]), recorded[i], base_path)]
     try:
-        _check_variants(executable, base_path, list(zip(names, overrides)), extra_args, jobs)
+        _check_variants(executable, base_path, to_check, extra_args, jobs)
     except ValueError:
         if new_folder:  # leave no trace of a sweep that never started
             if saved_base:
@@ -323,7 +332,7 @@ def sweep(case, parameters, ranks=1, jobs=2, folder=None, progress=True, extra_a
         row = {"variant": names[index], "folder": run_folder, "returncode": None,
                "elapsed_s": 0.0, "error": ""}
         # granflow records the overrides in command-line order: the variant's, then extra_args'.
-        if _reusable(run_folder, overrides[index] + _extra_overrides(extra_args), base_path):
+        if _reusable(run_folder, recorded[index], base_path):
             log.write(f"{names[index]}: reused ({run_folder})")
             bar.update(finished=1)
             row["status"] = "reused"
@@ -342,6 +351,8 @@ def sweep(case, parameters, ranks=1, jobs=2, folder=None, progress=True, extra_a
                                        env=_environment(ranks))
             with running_lock:
                 running.add(process)
+                if stop.is_set():  # Ctrl-C came while this one was starting
+                    process.send_signal(signal.SIGUSR2)
             try:
                 returncode = process.wait()
             finally:
@@ -349,13 +360,8 @@ def sweep(case, parameters, ranks=1, jobs=2, folder=None, progress=True, extra_a
                     running.discard(process)
         row["elapsed_s"] = time.monotonic() - began
         row["returncode"] = returncode
-        status = None
-        if os.path.isfile(os.path.join(run_folder, "manifest.yaml")):
-            status = read_run(run_folder).status
-        if returncode == 0 and status == "completed":
-            row["status"] = "completed"
-        else:
-            row["status"] = status if status not in (None, "completed", "running") else "failed"
+        row["status"] = _status_of(returncode, run_folder)
+        if row["status"] != "completed":
             with open(run_folder + ".log", encoding="utf-8", errors="replace") as f:
                 row["error"] = _last_error_line(f.read()) or f"exit code {returncode}"
         log.write(f"{names[index]}: {row['status']} (exit {returncode}, "
@@ -370,8 +376,8 @@ def sweep(case, parameters, ranks=1, jobs=2, folder=None, progress=True, extra_a
     except KeyboardInterrupt:
         # Stop the runs as granflow expects (SIGUSR2: a checkpoint, then exit; mpirun forwards
         # it to every rank), wait for them and start no others.
-        stop.set()
         with running_lock:
+            stop.set()
             for process in running:
                 process.send_signal(signal.SIGUSR2)
         pool.shutdown(wait=True, cancel_futures=True)
@@ -381,6 +387,7 @@ def sweep(case, parameters, ranks=1, jobs=2, folder=None, progress=True, extra_a
     pool.shutdown()
     bar.close()
 
+    import pandas as pd  # imported when used: it takes 0.15 s to load
     table = pd.DataFrame([_table_row(keys, combinations[i], rows[i]) for i in range(len(rows))])
     table.to_csv(os.path.join(folder, "sweep.csv"), index=False)
     counts = table["status"].value_counts().to_dict()

@@ -22,6 +22,27 @@
 //                  search to start: the seepage faces of the saturated block)
 //   urea_steady    the steady urea case to 2 h: inflow = outflow, discharge within 2 % of
 //                  Dupuit-Charny with the capillary fringe, a seepage face above the bed
+//   patches        the seepage block with its sides written as patches: one patch over a whole
+//                  side, or two that tile it, give the side's result bit for bit (and four
+//                  boxes tiling a 3-D column's top); a total-head
+//                  patch over the upstream side below the water level (no flow above) gives
+//                  the Dupuit-Charny discharge within 2 %, all the side's inflow, and the h of
+//                  the seepage side with that level (the same condition below the level)
+//   series         a constant time series equals the constant, bit for bit, for head (column
+//                  top), flux (column top) and seepage level (block); a step and a linear flux
+//                  series let in exactly their integral (stored water within 1e-6)
+//   ponding        rain on a dry column (atmospheric top): above Ks the surface ponds at the
+//                  Green-Ampt (Mein-Larson) time within 5 % where the front is sharp (r >= 5 Ks,
+//                  n = 4; r = 10 Ks, n = 2), with the balance closed to 1e-10; at 0.5 Ks it never
+//                  ponds and equals the flux condition bit for bit; far beyond the soil's
+//                  capacity, rain and evaporation equal the head condition at ponding_head and
+//                  min_head bit for bit
+//   anisotropy     a saturated square with K_x = 1 Ks, K_z = 0.1 Ks (anisotropy [1, 0.1]) driven
+//                  along x, and along z: Darcy's discharge to 1e-12; the soil turned by 90°
+//                  ([0.1, 1]) swaps the two discharges exactly
+//   balance_terms  the water balance by term through the monitors (storage change, each
+//                  side's inflow and outflow volumes, the fixed cells' volume) closes to 1 ±
+//                  1e-10 on urea_steady_richards to 600 s and on a box fed by a fixed cell
 
 #include <petscsys.h>
 
@@ -29,11 +50,15 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <limits>
+#include <map>
+#include <optional>
 #include <sstream>
 #include <string>
 #include <vector>
 
 #include "granflow/case/case_parser.hpp"
+#include "granflow/physics/atmospheric_boundary.hpp"
 #include "granflow/sim/simulation.hpp"
 #include "granflow/solvers/richards.hpp"
 #include "granflow/util/divergence_error.hpp"
@@ -48,9 +73,11 @@ using test_support::expect;
 using test_support::scratchRun;
 using test_support::worldRank;
 
-void report(const char* format, double a = 0, double b = 0, double c = 0, double d = 0) {
+// printf of numbers (doubles) on rank 0, one line.
+template <typename... Numbers>
+void report(const char* format, Numbers... numbers) {
   if (worldRank() == 0) {
-    std::printf(format, a, b, c, d);
+    std::printf(format, static_cast<double>(numbers)...);
     std::printf("\n");
   }
 }
@@ -370,6 +397,18 @@ std::pair<double, double> hydrostaticMiss(const CaseConfig& config, const std::s
   return {worst, ratio};
 }
 
+// The column's sand in a closed 1 m box at h = -1 m, one cell held at h + z = 0.5 m.
+CaseConfig fixedPointBox(double end, double max_dt) {
+  CaseConfig box = columnCase("extent: [1.0, 1.0], cells: [10, 10]", "no_flow", "no_flow");
+  box.time.end = end;
+  box.time.max_dt = max_dt;
+  box.time.initial_dt = 1.0;
+  box.richards.initial_value = -1.0;
+  box.richards.numerics = RichardsNumericsConfig{};
+  box.richards.fixed_points.push_back(FixedPointConfig{{0.55, 0.25, 0.0}, 0.5, true});
+  return box;
+}
+
 // A dry column (h = -10 m) fed through the top by a specified flux, closed at the bottom: the
 // water stored after t equals q A t. And a closed box fed by one fixed-total-head cell reaches
 // the hydrostatic state h + z = that head everywhere, the cell's source closing the balance.
@@ -392,14 +431,7 @@ void fluxAndFixedPoint() {
     expect(std::fabs(stored - injected) < 1e-6 * injected, "stored water equals q A t within 1e-6");
     sim.finish();
   }
-  // The column's sand in a closed 1 m box at h = -1 m, one cell held at h + z = 0.5 m.
-  CaseConfig box = columnCase("extent: [1.0, 1.0], cells: [10, 10]", "no_flow", "no_flow");
-  box.time.end = 2e6;
-  box.time.max_dt = 1e5;
-  box.time.initial_dt = 1.0;
-  box.richards.initial_value = -1.0;
-  box.richards.numerics = RichardsNumericsConfig{};
-  box.richards.fixed_points.push_back(FixedPointConfig{{0.55, 0.25, 0.0}, 0.5, true});
+  CaseConfig box = fixedPointBox(2e6, 1e5);
   const auto [worst, ratio] = hydrostaticMiss(box, "fixed_point", 0.5);
   report("fixed point: max |h + z - 0.5 m| = %.3g m at 2e6 s, mass balance ratio %.12f", worst,
          ratio);
@@ -459,13 +491,22 @@ void restart() {
                            std::fabs(whole.total.storage_change);
   const double d_inflow = std::fabs(whole.total.net_inflow - resumed.total.net_inflow) /
                           std::fabs(whole.total.net_inflow);
-  report("restart at 20 ks: max |dh| = %.3g m, storage %.3g, inflow %.3g (relative differences)",
-         dh, d_storage, d_inflow);
+  // The balance by term: each boundary's volumes, which the checkpoint carries too.
+  double d_terms = 0.0;
+  for (std::size_t b = 0; b < whole.total.inflow_volume.size(); ++b)
+    d_terms =
+        std::max({d_terms, std::fabs(whole.total.inflow_volume[b] - resumed.total.inflow_volume[b]),
+                  std::fabs(whole.total.outflow_volume[b] - resumed.total.outflow_volume[b])});
+  d_terms /= std::fabs(whole.total.net_inflow);
+  report(
+      "restart at 20 ks: max |dh| = %.3g m, storage %.3g, inflow %.3g, boundary volumes %.3g "
+      "(relative differences)",
+      dh, d_storage, d_inflow, d_terms);
   report("restart: substeps %.0f vs %.0f, iterations %.0f vs %.0f",
          static_cast<double>(whole.substeps), static_cast<double>(resumed.substeps),
          static_cast<double>(whole.iterations), static_cast<double>(resumed.iterations));
   expect(dh <= 1e-12, "restarted h equals the uninterrupted run within 1e-12 m");
-  expect(d_storage <= 1e-12 && d_inflow <= 1e-12,
+  expect(d_storage <= 1e-12 && d_inflow <= 1e-12 && d_terms <= 1e-12,
          "restarted mass-balance totals equal the uninterrupted run within 1e-12");
   expect(whole.substeps == resumed.substeps && whole.iterations == resumed.iterations,
          "restart takes the same substeps and iterations");
@@ -579,6 +620,423 @@ void ureaSteady() {
   expect(exit > 0.02, "urea steady: a seepage face above the bed (exit point > 2 cm)");
 }
 
+// The seepage block with other x_min and x_max conditions, run to its end: every cell's h and
+// the listed monitors.
+struct BlockRun {
+  std::vector<double> h;
+  std::map<std::string, double> monitors;
+};
+
+BlockRun runSeepageBlock(const std::string& x_min, const std::string& x_max,
+                         const std::vector<std::string>& monitors, const std::string& name) {
+  std::string text = kSeepageBlock;
+  const std::string sides =
+      "    x_min: {type: seepage, level: 5.0}\n    x_max: {type: seepage, level: 1.0}\n";
+  text.replace(text.find(sides), sides.size(),
+               "    x_min: " + x_min + "\n    x_max: " + x_max + "\n");
+  Simulation sim(PETSC_COMM_WORLD, parseCase(text, name), scratchRun(name));
+  sim.initialise();
+  while (!sim.finished()) sim.step();
+  BlockRun run{richardsOf(sim).allHeads(), {}};
+  for (const std::string& monitor : monitors) {
+    const std::optional<double> value = sim.solver().monitor(monitor);
+    if (!value) throw std::runtime_error("no monitor '" + monitor + "'");
+    run.monitors[monitor] = *value;
+  }
+  sim.finish();
+  return run;
+}
+
+// A 3-D column (2 x 2 cells across) whose top is four patches, the quarters of the side, each
+// with the side's condition: the same h as the side, bit for bit.
+double quarterPatchesDifference() {
+  const std::string grid = "dimension: 3, extent: [0.01, 0.01, 0.6], cells: [2, 2, 120]";
+  const std::string head = "type: head, value: -0.75";
+  std::string quarters = "{patches: [";
+  for (const char* x : {"[0, 0.005]", "[0.005, 0.01]"})
+    for (const char* y : {"[0, 0.005]", "[0.005, 0.01]"})
+      quarters += std::string(quarters.back() == '[' ? "" : ", ") + "{name: q" +
+                  std::to_string(quarters.size()) + ", x: " + x + ", y: " + y + ", " + head + "}";
+  quarters += "]}";
+  return maxDifference(
+      runColumn(columnCase(grid, "{" + head + "}", "{type: head, value: -10.0}"), "side_3d"),
+      runColumn(columnCase(grid, quarters, "{type: head, value: -10.0}"), "quarters_3d"));
+}
+
+void patches() {
+  const std::vector<std::string> sides{"x_min_inflow", "x_min_outflow", "x_max_inflow",
+                                       "x_max_outflow"};
+  const BlockRun reference = runSeepageBlock("{type: seepage, level: 5.0}",
+                                             "{type: seepage, level: 1.0}", sides, "patch_sides");
+  // One patch over the whole upstream side; two that tile the downstream side at z = 1.2 m
+  // (below: the tail water's fixed-head faces and the foot of the seepage face; above: the rest).
+  std::vector<std::string> names = sides;
+  for (const char* patch : {"upstream_inflow", "lower_outflow", "upper_outflow"})
+    names.push_back(patch);
+  const BlockRun tiled = runSeepageBlock(
+      "{patches: [{name: upstream, type: seepage, level: 5.0}]}",
+      "{type: no_flow, patches: [{name: lower, z: [0, 1.2], type: seepage, level: 1.0},"
+      " {name: upper, z: [1.2, 6], type: seepage, level: 1.0}]}",
+      names, "patch_tiled");
+  const double dh = maxDifference(reference.h, tiled.h);
+  const auto& m = tiled.monitors;
+  report(
+      "patches over whole sides: max |dh| = %.3g m; outflow %.9e (side form %.9e) = lower %.9e "
+      "+ upper %.9e",
+      dh, m.at("x_max_outflow"), reference.monitors.at("x_max_outflow"), m.at("lower_outflow"),
+      m.at("upper_outflow"));
+  expect(dh == 0.0, "a patch over a whole side, and two tiling it, equal the side bit for bit");
+  const double d_quarters = quarterPatchesDifference();
+  report("3-D column, top as four quarter patches: max |dh| = %.3g m", d_quarters);
+  expect(d_quarters == 0.0, "3-D: four patches tiling the top equal the side bit for bit");
+  expect(m.at("x_max_outflow") == reference.monitors.at("x_max_outflow") &&
+             m.at("x_min_inflow") == reference.monitors.at("x_min_inflow") &&
+             m.at("upstream_inflow") == m.at("x_min_inflow"),
+         "the sides' flows equal the side form's bit for bit, the whole-side patch's its side's");
+  expect(std::fabs(m.at("lower_outflow") + m.at("upper_outflow") - m.at("x_max_outflow")) <=
+             1e-12 * m.at("x_max_outflow"),
+         "the tiling patches' outflows add up to the side's (1e-12)");
+
+  // The reservoir as a total-head patch below its level, no flow above it.
+  names = sides;
+  names.push_back("reservoir_inflow");
+  const BlockRun partial =
+      runSeepageBlock("{patches: [{name: reservoir, z: [0, 5], type: total_head, value: 5.0}]}",
+                      "{type: seepage, level: 1.0}", names, "patch_partial");
+  const double k = 1e-3, h1 = 5.0, h2 = 1.0, length = 10.0;
+  const double exact = k * (h1 * h1 - h2 * h2) / (2.0 * length);
+  const auto& p = partial.monitors;
+  const double discharge = p.at("x_max_outflow");
+  report(
+      "head patch z in [0, 5] m: inflow %.9e, discharge %.9e m2/s, Dupuit-Charny %.6e (%+.3f %%); "
+      "max |dh| against the seepage side with level 5 m: %.3g m",
+      p.at("reservoir_inflow"), discharge, exact, 100.0 * (discharge - exact) / exact,
+      maxDifference(partial.h, reference.h));
+  expect(std::fabs(discharge - exact) <= 0.02 * exact,
+         "head patch: discharge within 2 % of Dupuit-Charny");
+  expect(std::fabs(p.at("reservoir_inflow") - discharge) <= 1e-4 * discharge,
+         "head patch: steady, inflow through the patch equals the outflow (1e-4)");
+  expect(maxDifference(partial.h, reference.h) < 1e-6,
+         "head patch: h equals the seepage side's below its level (the same condition), 1e-6 m");
+  expect(p.at("reservoir_inflow") == p.at("x_min_inflow") && p.at("x_min_outflow") == 0.0,
+         "head patch: all the side's flow goes through the patch (no flow above it)");
+}
+
+// Writes rows (t, v) to a CSV in a scratch folder and returns its path.
+std::string seriesFile(const std::string& name,
+                       const std::vector<std::pair<double, double>>& rows) {
+  const std::filesystem::path folder = scratchRun("series_files").output_folder;
+  std::filesystem::create_directories(folder);
+  const std::filesystem::path path = folder / (name + ".csv");
+  if (worldRank() == 0) {
+    std::ofstream out(path);
+    out << "time,value\n";
+    out.precision(17);
+    for (const auto& [t, v] : rows) out << t << "," << v << "\n";
+  }
+  MPI_Barrier(PETSC_COMM_WORLD);
+  return path.string();
+}
+
+// The water stored in the column over its run and the volume in through its top.
+std::pair<double, double> storedAndInflow(const CaseConfig& config, const std::string& name) {
+  Simulation sim(PETSC_COMM_WORLD, config, scratchRun(name));
+  sim.initialise();
+  const double before = richardsOf(sim).waterVolume();
+  while (!sim.finished()) sim.step();
+  const double stored = richardsOf(sim).waterVolume() - before;
+  const double inflow = *sim.solver().monitor("z_max_inflow_volume");
+  sim.finish();
+  return {stored, inflow};
+}
+
+void series() {
+  const std::string grid = "extent: [0.005, 0.6], cells: [1, 120]";
+  const double end = 17000.0, width = 0.005;
+  // Head: the column's top at h = -0.75 m, as a value and as a constant series of three rows.
+  const std::string head_file = seriesFile("head", {{0, -0.75}, {8500, -0.75}, {end, -0.75}});
+  const double d_head = maxDifference(
+      runColumn(columnCase(grid, "{type: head, value: -0.75}", "no_flow"), "series_head_value"),
+      runColumn(columnCase(grid, "{type: head, file: '" + head_file + "'}", "no_flow"),
+                "series_head_file"));
+  // Flux: 2e-6 m/s into the top.
+  const std::string flux_file = seriesFile("flux", {{0, 2e-6}, {end, 2e-6}});
+  const double d_flux = maxDifference(
+      runColumn(columnCase(grid, "{type: flux, value: 2.0e-6}", "no_flow"), "series_flux_value"),
+      runColumn(columnCase(grid, "{type: flux, file: '" + flux_file + "'}", "no_flow"),
+                "series_flux_file"));
+  // Seepage level: the block's reservoir at 5 m.
+  const std::string level_file = seriesFile("level", {{0, 5.0}, {200000, 5.0}});
+  const double d_level =
+      maxDifference(runSeepageBlock("{type: seepage, level: 5.0}", "{type: seepage, level: 1.0}",
+                                    {}, "series_level_value")
+                        .h,
+                    runSeepageBlock("{type: seepage, level_file: '" + level_file + "'}",
+                                    "{type: seepage, level: 1.0}", {}, "series_level_file")
+                        .h);
+  report("constant series vs constant: max |dh| head %.3g, flux %.3g, seepage level %.3g m", d_head,
+         d_flux, d_level);
+  expect(d_head == 0.0 && d_flux == 0.0 && d_level == 0.0,
+         "a constant series equals the constant condition bit for bit (head, flux, seepage)");
+
+  // Rain of 2e-6 m/s that stops at 8450 s (inside a 100 s substep), and a ramp from 0 to 4e-6.
+  const std::string rain = seriesFile("rain", {{0, 2e-6}, {8450, 0.0}, {end, 0.0}});
+  const auto [rain_stored, rain_in] = storedAndInflow(
+      columnCase(grid, "{type: flux, file: '" + rain + "', interpolation: step}", "no_flow"),
+      "series_rain");
+  const double rain_exact = 2e-6 * 8450 * width;
+  const std::string ramp = seriesFile("ramp", {{0, 0.0}, {end, 4e-6}});
+  const auto [ramp_stored, ramp_in] = storedAndInflow(
+      columnCase(grid, "{type: flux, file: '" + ramp + "'}", "no_flow"), "series_ramp");
+  const double ramp_exact = 0.5 * 4e-6 * end * width;
+  report(
+      "step rain: stored %.9e, in %.9e, exact %.9e m2; linear ramp: stored %.9e, in %.9e, "
+      "exact %.9e m2",
+      rain_stored, rain_in, rain_exact, ramp_stored, ramp_in, ramp_exact);
+  expect(std::fabs(rain_stored - rain_exact) < 1e-6 * rain_exact &&
+             std::fabs(rain_in - rain_exact) < 1e-12 * rain_exact,
+         "step flux series: stored water and inflow volume equal its integral (1e-6, 1e-12)");
+  expect(std::fabs(ramp_stored - ramp_exact) < 1e-6 * ramp_exact &&
+             std::fabs(ramp_in - ramp_exact) < 1e-12 * ramp_exact,
+         "linear flux series: stored water and inflow volume equal its integral (1e-6, 1e-12)");
+}
+
+// The water balance by term, read through monitor() as the CSV writes it: the cumulative
+// storage change against Σ (side inflow volume − outflow volume) + the fixed cells' volume.
+struct BalanceTerms {
+  double storage = 0.0, boundaries = 0.0, sources = 0.0, gross = 0.0;
+  double ratio() const { return storage / (boundaries + sources); }
+};
+
+BalanceTerms balanceTerms(const Solver& solver, int dimension) {
+  const auto get = [&](const std::string& name) {
+    const std::optional<double> value = solver.monitor(name);
+    if (!value) throw std::runtime_error("no monitor '" + name + "'");
+    return *value;
+  };
+  BalanceTerms terms;
+  terms.storage = get("storage_change");
+  terms.sources = get("source_volume");
+  terms.gross = std::fabs(terms.sources);
+  for (const char* side : {"x_min", "x_max", "y_min", "y_max", "z_min", "z_max"}) {
+    if (dimension == 2 && side[0] == 'y') continue;
+    const double in = get(std::string(side) + "_inflow_volume"),
+                 out = get(std::string(side) + "_outflow_volume");
+    const double rate_in = get(std::string(side) + "_inflow"),
+                 rate_out = get(std::string(side) + "_outflow");
+    if (worldRank() == 0)
+      std::printf("  %s: inflow volume %.9e, outflow volume %.9e (rates now %.6e in, %.6e out)\n",
+                  side, in, out, rate_in, rate_out);
+    terms.boundaries += in - out;
+    terms.gross += in + out;
+  }
+  report("  storage change %.12e, boundaries %.12e, sources %.12e, balance_residual %.3e",
+         terms.storage, terms.boundaries, terms.sources, get("balance_residual"));
+  return terms;
+}
+
+void balanceTermsCheck() {
+  // The steady urea case from rest: the reservoir side takes water through its faces below the
+  // level (held at h = level − z), the downstream seepage face lets it out.
+  CaseConfig config = shippedCase("urea_steady_richards");
+  config.time.end = 600.0;
+  config.output.profile_times = {};
+  config.output.field_interval = 0;
+  {
+    Simulation sim(PETSC_COMM_WORLD, config, scratchRun("balance_urea"));
+    sim.initialise();
+    while (!sim.finished()) sim.step();
+    const Solver& solver = sim.solver();
+    report("urea steady to 600 s, balance by term:");
+    const BalanceTerms terms = balanceTerms(solver, 2);
+    const double seepage = *solver.monitor("seepage_outflow");
+    const double x_max_out = *solver.monitor("x_max_outflow");
+    report("urea: ratio storage / terms - 1 = %.3e; x_max outflow %.9e vs seepage_outflow %.9e",
+           terms.ratio() - 1.0, x_max_out, seepage);
+    expect(std::fabs(terms.ratio() - 1.0) < 1e-10, "urea: balance by term closes to 1 ± 1e-10");
+    expect(std::fabs(*solver.monitor("net_inflow") - terms.boundaries - terms.sources) <
+               1e-12 * terms.gross,
+           "urea: the terms add up to net_inflow (1e-12 of the exchange)");
+    expect(*solver.monitor("x_min_inflow_volume") > 0.01 * terms.gross,
+           "urea: the reservoir side's fixed-head faces take water in");
+    expect(*solver.monitor("x_max_outflow_volume") > 0.01 * terms.gross,
+           "urea: the seepage face lets water out");
+    expect(std::fabs(x_max_out - seepage) <= 1e-12 * seepage,
+           "urea: x_max outflow equals seepage_outflow (no tail water on that side)");
+    expect(*solver.monitor("z_min_inflow_volume") == 0.0 &&
+               *solver.monitor("z_min_outflow_volume") == 0.0 &&
+               *solver.monitor("z_max_inflow_volume") == 0.0 &&
+               *solver.monitor("z_max_outflow_volume") == 0.0,
+           "urea: nothing through the no-flow sides");
+    expect(std::fabs(*solver.monitor("balance_residual")) < 1e-10 * terms.gross,
+           "urea: balance_residual within 1e-10 of the exchange");
+    sim.finish();
+  }
+  // A closed box fed by one fixed-total-head cell: the sources term carries it all.
+  Simulation sim(PETSC_COMM_WORLD, fixedPointBox(1e5, 1e4), scratchRun("balance_fixed_point"));
+  sim.initialise();
+  while (!sim.finished()) sim.step();
+  report("box fed by a fixed cell to 1e5 s, balance by term:");
+  const BalanceTerms terms = balanceTerms(sim.solver(), 2);
+  report("fixed cell: ratio storage / terms - 1 = %.3e", terms.ratio() - 1.0);
+  expect(terms.sources > 0.01, "fixed cell: the sources term carries the water in");
+  expect(terms.boundaries == 0.0, "fixed cell: nothing through the closed sides");
+  expect(std::fabs(terms.ratio() - 1.0) < 1e-10, "fixed cell: balance by term closes to 1 ± 1e-10");
+  sim.finish();
+}
+
+// A 0.5 m column of van Genuchten soil (α = 3.35 1/m, n as given, Ks = 1e-5 m/s) at h = -2 m,
+// rain `rain` m/s on an atmospheric top (ponding head 0), the bottom held at -2 m.
+CaseConfig rainColumn(double n, double end, double max_dt, const std::string& top) {
+  char text[1200];
+  std::snprintf(text, sizeof text, R"(
+name: rain_column
+grid: {extent: [0.002, 0.5], cells: [1, 500]}
+time: {end: %.17g, max_dt: %.17g, initial_dt: %.17g}
+solver: {type: richards}
+richards:
+  soils:
+    soil: {model: van_genuchten, theta_r: 0.05, theta_s: 0.4, alpha: 3.35, n: %.17g,
+           saturated_conductivity: 1.0e-5}
+  initial: {head: -2.0}
+  boundaries:
+    z_max: %s
+    z_min: {type: head, value: -2.0}
+  phreatic_surface: false
+output: {monitors: [ponded_faces]}
+)",
+                end, max_dt, max_dt / 100, n, top.c_str());
+  return parseCase(text, "rain_column");
+}
+
+// A top condition `type` with the value `rain` (m/s), e.g. "atmospheric, ponding_head: 0.0".
+std::string rainTop(const std::string& type, double rain) {
+  char text[200];
+  std::snprintf(text, sizeof text, "{type: %s, value: %.17g}", type.c_str(), rain);
+  return text;
+}
+
+struct PondingRun {
+  double ponding_time;  // first step end with a ponded face, NaN if none
+  double balance_ratio, runoff;
+  std::vector<double> h;
+};
+
+PondingRun runRain(const CaseConfig& config, const std::string& name) {
+  Simulation sim(PETSC_COMM_WORLD, config, scratchRun(name));
+  sim.initialise();
+  PondingRun run{std::numeric_limits<double>::quiet_NaN(), 0.0, 0.0, {}};
+  while (!sim.finished()) {
+    sim.step();
+    if (std::isnan(run.ponding_time) && *sim.solver().monitor("ponded_faces") > 0)
+      run.ponding_time = sim.time();
+  }
+  const BalanceTerms terms = balanceTerms(sim.solver(), 2);
+  run.balance_ratio = terms.ratio();
+  run.runoff = *sim.solver().monitor("runoff");
+  run.h = richardsOf(sim).allHeads();
+  sim.finish();
+  return run;
+}
+
+void ponding() {
+  const double ks = 1e-5;
+  for (const auto& [n, factor] : std::vector<std::pair<double, double>>{{4, 5}, {4, 10}, {2, 10}}) {
+    const double rain = factor * ks;
+    CaseConfig config = rainColumn(n, 1.0, 1.0, rainTop("atmospheric", rain));
+    const SoilHydraulics soil = config.richards.soils.at("soil");
+    const double expected = greenAmptPondingTime(soil, -2.0, rain);
+    config = rainColumn(n, 1.5 * expected, expected / 300, rainTop("atmospheric", rain));
+    const PondingRun run = runRain(config, "ponding");
+    report(
+        "rain %.0f Ks on n = %.0f: ponds at %.2f s, Green-Ampt %.2f s (%+.2f %%; capillary drive "
+        "G = %.4f m); balance ratio - 1 = %.2e; runoff at the end %.3e m2/s of %.3e",
+        factor, n, run.ponding_time, expected, 100.0 * (run.ponding_time / expected - 1.0),
+        capillaryDrive(soil, -2.0), run.balance_ratio - 1.0, run.runoff, rain * 0.002);
+    expect(std::fabs(run.ponding_time - expected) <= 0.05 * expected,
+           "ponding time within 5 % of Green-Ampt");
+    expect(std::fabs(run.balance_ratio - 1.0) < 1e-10, "rain and ponding: balance within 1e-10");
+    expect(run.runoff > 0.0 && run.runoff < rain * 0.002, "ponded: part of the rain runs off");
+  }
+  // Rain below Ks: the surface never saturates; the atmospheric top is the flux condition.
+  const double light = 0.5 * ks;
+  const PondingRun atmospheric =
+      runRain(rainColumn(4, 20000, 100, rainTop("atmospheric", light)), "light_rain");
+  const PondingRun flux = runRain(rainColumn(4, 20000, 100, rainTop("flux", light)), "light_flux");
+  const double dh = maxDifference(atmospheric.h, flux.h);
+  report(
+      "rain 0.5 Ks for 20000 s: ponded faces seen %.0f; max |dh| against the flux condition "
+      "%.3g m; top cell h %.4g m",
+      std::isnan(atmospheric.ponding_time) ? 0.0 : 1.0, dh, atmospheric.h.back());
+  expect(std::isnan(atmospheric.ponding_time), "rain below Ks never ponds");
+  expect(dh == 0.0, "unponded, the atmospheric top equals the flux condition bit for bit");
+  // The limits are head conditions: rain far beyond what the soil takes holds the surface at
+  // ponding_head from the start, evaporation far beyond what it gives at min_head.
+  const double d_ponded = maxDifference(
+      runRain(rainColumn(4, 2000, 20, "{type: atmospheric, value: 1.0, ponding_head: 0.01}"),
+              "cloudburst")
+          .h,
+      runRain(rainColumn(4, 2000, 20, "{type: head, value: 0.01}"), "cloudburst_head").h);
+  const double d_dry = maxDifference(
+      runRain(rainColumn(4, 2000, 20, "{type: atmospheric, value: -1.0, min_head: -5.0}"), "desert")
+          .h,
+      runRain(rainColumn(4, 2000, 20, "{type: head, value: -5.0}"), "desert_head").h);
+  report("limits: max |dh| against the head condition, ponded %.3g m, dry %.3g m", d_ponded, d_dry);
+  expect(d_ponded == 0.0 && d_dry == 0.0,
+         "ponded and dried, the atmospheric top equals the head condition at its limit bit for "
+         "bit");
+}
+
+// The steady discharge through a saturated 1 m square (10 x 10 cells, Ks = 1e-5 m/s, Ss = 0)
+// between total heads 3 and 2 m on the two sides across `axis` ("x" or "z"), the others closed.
+double anisotropicDischarge(const std::string& axis, const std::string& anisotropy) {
+  const std::string low = axis + "_min", high = axis + "_max";
+  const std::string text = R"(
+name: anisotropic_square
+grid: {extent: [1.0, 1.0], cells: [10, 10]}
+time: {end: 1.0, max_dt: 1.0, initial_dt: 1.0}
+solver: {type: richards}
+richards:
+  soils: {layered: {model: brooks_corey, theta_r: 0.05, theta_s: 0.4, air_entry: 0.3, lambda: 2.0,
+                    saturated_conductivity: 1.0e-5, anisotropy: )" +
+                           anisotropy + R"(}}
+  initial: {total_head: 2.5}
+  boundaries:
+    )" + low + R"(: {type: total_head, value: 3.0}
+    )" + high + R"(: {type: total_head, value: 2.0}
+  phreatic_surface: false
+output: {monitors: [mass_balance]}
+)";
+  Simulation sim(PETSC_COMM_WORLD, parseCase(text, "anisotropic_square"),
+                 scratchRun("anisotropic_" + axis));
+  sim.initialise();
+  while (!sim.finished()) sim.step();
+  const double discharge = *sim.solver().monitor(low + "_inflow");
+  const double outflow = *sim.solver().monitor(high + "_outflow");
+  sim.finish();
+  if (std::fabs(discharge - outflow) > 1e-12 * discharge)
+    throw std::runtime_error("anisotropic square not steady");
+  return discharge;
+}
+
+void anisotropy() {
+  const double ks = 1e-5, gradient = 1.0;  // (3 − 2) m over 1 m, per metre of width
+  const double x_layered = anisotropicDischarge("x", "[1.0, 0.1]");
+  const double z_layered = anisotropicDischarge("z", "[1.0, 0.1]");
+  const double x_turned = anisotropicDischarge("x", "[0.1, 1.0]");
+  const double z_turned = anisotropicDischarge("z", "[0.1, 1.0]");
+  report(
+      "anisotropy [1, 0.1]: discharge along x %.15e, along z %.15e m2/s; turned by 90 deg "
+      "([0.1, 1]): along x %.15e, along z %.15e",
+      x_layered, z_layered, x_turned, z_turned);
+  expect(std::fabs(x_layered - ks * gradient) <= 1e-12 * ks &&
+             std::fabs(z_layered - 0.1 * ks * gradient) <= 1e-12 * ks,
+         "anisotropic square: Darcy's K_x and K_z discharges to 1e-12");
+  expect(std::fabs(x_turned - z_layered) <= 1e-12 * z_layered &&
+             std::fabs(z_turned - x_layered) <= 1e-12 * x_layered,
+         "the soil turned by 90 deg swaps the discharges (1e-12)");
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -596,5 +1054,10 @@ int main(int argc, char** argv) {
                                   {"flux_fixed", fluxAndFixedPoint},
                                   {"urea_picard", [] { urea(false, "picard"); }},
                                   {"urea_steady", ureaSteady},
-                                  {"urea_full", [] { urea(true); }}});
+                                  {"urea_full", [] { urea(true); }},
+                                  {"balance_terms", balanceTermsCheck},
+                                  {"patches", patches},
+                                  {"series", series},
+                                  {"ponding", ponding},
+                                  {"anisotropy", anisotropy}});
 }

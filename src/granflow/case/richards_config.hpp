@@ -5,34 +5,74 @@
 #include <array>
 #include <limits>
 #include <map>
+#include <optional>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "granflow/case/settings.hpp"
+#include "granflow/case/time_series.hpp"
 #include "granflow/physics/soil_water_retention.hpp"
 
 namespace granflow {
 
-// A piecewise-linear series (t, value), times strictly ascending, held constant outside.
-struct TimeSeriesConfig {
-  std::vector<double> times;
-  std::vector<double> values;
-  std::string file;  // where it was read from, for messages
-  bool empty() const { return times.empty(); }
-  double at(double t) const;
-};
-
-// One side of the box. Values are heads in m (total head h + z for TotalHead and the seepage
-// level) or, for Flux, a Darcy flux in m/s, positive into the domain.
+// One side of the box, or a patch of one. Values are heads in m (total head h + z for TotalHead
+// and the seepage level) or, for Flux, a Darcy flux in m/s, positive into the domain; each a
+// constant or a time series.
 struct RichardsBoundaryConfig {
-  enum class Kind { NoFlow, Head, TotalHead, Flux, Seepage };
+  enum class Kind { NoFlow, Head, TotalHead, Flux, Seepage, Atmospheric };
   Kind kind = Kind::NoFlow;
   double value = 0.0;
   TimeSeriesConfig series;  // replaces `value` when not empty
   // Seepage: faces below this total head are held at h = level − z (tail water or reservoir);
   // the faces above are the dynamic seepage face. −inf: no water outside.
   double level = -std::numeric_limits<double>::infinity();
+  // Atmospheric (physics/atmospheric_boundary.hpp): `value` / `series` is the potential flux
+  // (rain > 0, evaporation < 0, m/s); the surface ponds at h = ponding_head and dries to
+  // h = min_head at most.
+  double ponding_head = 0.0, min_head = -100.0;
   double valueAt(double t) const { return series.empty() ? value : series.at(t); }
+  // The mean over [t0, t1] (a flux over a substep: the water it lets in is exact).
+  double meanOver(double t0, double t1) const {
+    return series.empty() ? value : series.meanOver(t0, t1);
+  }
+};
+
+// The sides by index (as CaseConfig::boundaries), as the case and the monitors name them.
+inline constexpr std::string_view kRichardsSideNames[6] = {"x_min", "x_max", "y_min",
+                                                           "y_max", "z_min", "z_max"};
+
+// A monitor of the water through one boundary (a side or a patch), named
+// "<boundary>_inflow" / "<boundary>_outflow" (rates, m³/s; m²/s per unit width in 2-D) or
+// "<boundary>_inflow_volume" / "<boundary>_outflow_volume" (cumulative, m³; m² in 2-D).
+struct BoundaryFlowMonitor {
+  std::string boundary;
+  bool outflow = false;     // else inflow
+  bool cumulative = false;  // volume since the start, else the current rate
+};
+// The monitor a name asks for; nullopt if it is not of that form (the boundary is not checked).
+std::optional<BoundaryFlowMonitor> boundaryFlowMonitor(std::string_view name);
+
+// A part of one side with its own condition (richards.boundaries.<side>.patches): the faces of
+// the side whose centres lie in [lo, hi) along each grid axis tangential to it (the normal axis
+// is not bounded). Patches of a side do not overlap; the faces outside every patch keep the
+// side's condition.
+struct BoundaryPatchConfig {
+  std::string name;
+  int side = 0;  // index as CaseConfig::boundaries
+  std::array<double, 3> lo{-std::numeric_limits<double>::infinity(),
+                           -std::numeric_limits<double>::infinity(),
+                           -std::numeric_limits<double>::infinity()};
+  std::array<double, 3> hi{std::numeric_limits<double>::infinity(),
+                           std::numeric_limits<double>::infinity(),
+                           std::numeric_limits<double>::infinity()};
+  RichardsBoundaryConfig condition;
+  // Whether a face centre (grid coordinates) lies on the patch; `normal` is the side's axis.
+  bool covers(const std::array<double, 3>& centre, int normal, int dimension) const {
+    for (int a = 0; a < dimension; ++a)
+      if (a != normal && !(centre[a] >= lo[a] && centre[a] < hi[a])) return false;
+    return true;
+  }
 };
 
 struct SoilRegionConfig {
@@ -77,6 +117,7 @@ struct RichardsConfig {
   bool initial_total_head = false;             // initial: head or total_head
   double initial_value = 0.0;
   std::array<RichardsBoundaryConfig, 6> boundaries;  // indexed like CaseConfig::boundaries
+  std::vector<BoundaryPatchConfig> patches;          // of every side, in file order
   std::vector<FixedPointConfig> fixed_points;
   std::vector<ProfileLineConfig> profiles;
   bool phreatic_surface = true;  // write the h = 0 polyline at output.profile_times

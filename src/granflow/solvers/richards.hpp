@@ -16,18 +16,23 @@
 // prefix "richards_". Convergence: max |δh| < head_tolerance and max |R| Δt / V <
 // residual_tolerance.
 //
-// Boundaries per side (case richards.boundaries): no flow, fixed h, fixed h + z, flux, h or h + z
-// from a time series, and the dynamic seepage face (§5.2.3, Scudeler et al. 2017): a face below
-// the outside water level is held at h = level − z; above it a face is an outflow face at h = 0
-// when its cell is saturated (h_c >= 0) and water leaves, no-flow otherwise. The choice is made
-// face by face at every residual evaluation, i.e. within every nonlinear iteration, so the
-// converged state is consistent with it. Cells containing richards.fixed_points hold their head.
+// Boundaries per side (case richards.boundaries), or per patch of a side (a box of its faces,
+// by their centres): no flow, fixed h, fixed h + z, flux, the dynamic seepage face (§5.2.3,
+// Scudeler et al. 2017) and the atmospheric surface; every value a constant or a time series
+// (heads and levels at the end of the substep, fluxes as the series' mean over it). Seepage: a
+// face below the outside water level is held at h = level − z; above it a face is an outflow
+// face at h = 0 when its cell is saturated (h_c >= 0) and water leaves, no-flow otherwise.
+// Atmospheric (physics/atmospheric_boundary.hpp): the potential flux, bounded by the face's flux
+// at the ponding head and at the limiting suction. Both choices are made face by face at every
+// residual evaluation, i.e. within every nonlinear iteration, so the converged state is
+// consistent with them. Cells containing richards.fixed_points hold their head.
 //
 // Time: the driver's step is covered by substeps of an adaptive Δt that grows after steps that
 // converge in few iterations and shrinks after many; a failed substep is rejected and retried at
 // half the Δt; below numerics.min_dt the solver throws DivergenceError (the driver keeps the last
 // good checkpoint). Mass balance uses the same face fluxes as the residual: the ratio of the
-// change in stored water (true θ) to the net inflow, per step and cumulative.
+// change in stored water (true θ) to the net inflow, per step and cumulative, and the same water
+// by term (each boundary's inflow and outflow, the fixed cells).
 
 #include <petscsnes.h>
 #include <filesystem>
@@ -61,6 +66,7 @@ class RichardsSolver : public Solver {
   static std::vector<std::string> outputFieldsFor(const CaseConfig&) {
     return {"h", "total_head", "theta", "saturation", "conductivity", "darcy_flux"};
   }
+  // The table's monitors and those of the flow through each boundary (boundaryFlowMonitor).
   std::optional<double> monitor(const std::string& name) const override;
   // The names monitor() answers (richards_output.cpp), in the order of its table.
   static std::vector<std::string> monitorNames();
@@ -76,6 +82,10 @@ class RichardsSolver : public Solver {
     double storage_change = 0.0;  // m³ (m² per unit width in 2-D)
     double net_inflow = 0.0;      // through boundary faces and fixed cells
     double gross_exchange = 0.0;  // Σ |face flux| Δt, the scale of mass-balance errors
+    // The same water by term: the volume that entered and left through each boundary (the
+    // sides, then the patches: boundaryNames()) and the net volume the fixed cells added.
+    std::vector<double> inflow_volume, outflow_volume;
+    double source_volume = 0.0;
   };
   const Balance& cumulativeBalance() const { return total_; }
   double massBalanceRatio() const;
@@ -89,6 +99,12 @@ class RichardsSolver : public Solver {
   // Inflow rate through the faces of one side (index as CaseConfig::boundaries) at the end of
   // the last substep, m³/s (m²/s per unit width in 2-D).
   double sideInflow(int side) const { return side_inflow_[static_cast<std::size_t>(side)]; }
+  // The boundaries of the water balance, by index: the six sides (x_min, x_max, y_min, y_max,
+  // z_min, z_max; a 2-D case's y sides carry nothing), then the named patches. A side's flows
+  // include those of its patches.
+  std::vector<std::string> boundaryNames() const;
+  // Cumulative storage change minus every term of the balance (m³): zero up to round-off.
+  double balanceResidual() const;
   // Every cell's h on every rank, x fastest (small grids: one value per cell per rank).
   std::vector<double> allHeads() const { return gatherCells(*h_); }
   // Top of the highest seepage face that currently discharges (collective); NaN if none.
@@ -109,6 +125,10 @@ class RichardsSolver : public Solver {
     double k_other = 0.0;
     bool boundary = false;
     bool seepage_active = false;
+    bool ponded = false;  // an atmospheric face held at its ponding head
+    double runoff = 0.0;  // its rain that does not enter, m³/s
+    int side = -1;        // of a boundary face
+    int patch = -1;       // its patch (index in RichardsConfig::patches), -1 if none
   };
 
   void buildSolver();
@@ -120,10 +140,14 @@ class RichardsSolver : public Solver {
   void residual(Vec x, Vec f);
   void jacobian(Vec x, Mat j);
   void accumulateBalance(double dt, Balance& step) const;
+  Balance emptyBalance() const;
+  static void addBalance(const Balance& step, Balance& total);
   std::vector<double> gatherCells(const Field& field) const;
   std::size_t ghostedIndex(const GridIndex& p) const;
   std::size_t ownedIndex(const GridIndex& p) const;
   bool inside(const GridIndex& p) const;
+  // The patch of side `side` that holds the face of cell c on it, -1 if none.
+  int patchAt(int side, int axis, const GridIndex& c) const;
   double zOf(const GridIndex& p) const { return grid_.cellCentre(vertical_, p[vertical_]); }
 
   static PetscErrorCode residualCallback(SNES, Vec x, Vec f, void* context);
@@ -144,8 +168,9 @@ class RichardsSolver : public Solver {
   std::vector<int> soil_of_;              // per ghosted cell (geometry, so ghosts too)
   std::vector<SoilPoint> point_;          // per ghosted cell, at the current iterate
   std::vector<double> fixed_value_;       // per owned cell: head to hold, NaN if free
-  std::vector<char> mixed_;               // per owned cell: mixed form this substep (switching)
-  std::vector<double> theta_old_;         // per owned cell: θ(h^n) of the substep
+  std::array<std::vector<int>, 6> side_patches_;  // per side, its patches' indices
+  std::vector<char> mixed_;        // per owned cell: mixed form this substep (switching)
+  std::vector<double> theta_old_;  // per owned cell: θ(h^n) of the substep
   Field* h_ = nullptr;
   Field* h_old_ = nullptr;
   Field* iterate_ = nullptr;
@@ -163,7 +188,12 @@ class RichardsSolver : public Solver {
   long long nonlinear_total_ = 0, substeps_total_ = 0, rejected_total_ = 0;
   long long step_nonlinear_ = 0, step_linear_ = 0, step_substeps_ = 0;
   double seepage_outflow_ = 0.0;
+  double runoff_ = 0.0;
+  long long ponded_faces_ = 0;
   std::array<double, 6> side_inflow_{};
+  // By boundary (boundaryNames()), at the end of the last substep, m³/s (m²/s per unit width in
+  // 2-D), both >= 0: the sum over the faces where water enters, and where it leaves.
+  std::vector<double> inflow_rate_, outflow_rate_;
   long long mixed_cells_ = 0;
   std::string last_failure_;  // failureDiagnosis of the last failed substep
 };

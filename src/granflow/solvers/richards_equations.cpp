@@ -9,6 +9,7 @@
 #include <stdexcept>
 #include <vector>
 
+#include "granflow/physics/atmospheric_boundary.hpp"
 #include "granflow/solvers/richards.hpp"
 #include "granflow/util/petsc_error.hpp"
 
@@ -67,33 +68,41 @@ RichardsSolver::FaceFlux RichardsSolver::faceFlux(const ConstFieldView& h, const
   const double area = grid_.cellVolume() / grid_.spacing(axis);
   const double hc = at(h, c), zc = zOf(c), head_c = hc + zc;
   const SoilPoint& pc = point_[ghostedIndex(c)];
+  // K along this axis (anisotropy), of the cell and, below, of its neighbour.
+  const SoilHydraulics& soil = soils_[static_cast<std::size_t>(soil_of_[ghostedIndex(c)])];
+  const double ac = soil.anisotropy[static_cast<std::size_t>(axis)];
+  const double kc = ac * pc.conductivity, dkc = ac * pc.dconductivity;
   FaceFlux f;
   const GridIndex nb = shifted(c, axis, high ? 1 : -1);
   if (inside(nb)) {
     const double t_over_d = area / grid_.spacing(axis);
     const double head_n = at(h, nb) + zOf(nb);
     const SoilPoint& pn = point_[ghostedIndex(nb)];
-    const FaceK k = faceConductivity(rule, pc.conductivity, pn.conductivity, head_c, head_n);
+    const double an = soils_[static_cast<std::size_t>(soil_of_[ghostedIndex(nb)])]
+                          .anisotropy[static_cast<std::size_t>(axis)];
+    const FaceK k = faceConductivity(rule, kc, an * pn.conductivity, head_c, head_n);
     f.q = k.k * t_over_d * (head_n - head_c);
     f.k_cell = -k.k * t_over_d;
     f.k_other = k.k * t_over_d;
-    f.dq_cell = f.k_cell + k.dk_a * pc.dconductivity * t_over_d * (head_n - head_c);
-    f.dq_other = f.k_other + k.dk_b * pn.dconductivity * t_over_d * (head_n - head_c);
+    f.dq_cell = f.k_cell + k.dk_a * dkc * t_over_d * (head_n - head_c);
+    f.dq_other = f.k_other + k.dk_b * (an * pn.dconductivity) * t_over_d * (head_n - head_c);
     return f;
   }
   f.boundary = true;
+  f.side = sideOf(axis, high, dim_);
+  f.patch = patchAt(f.side, axis, c);
   const RichardsBoundaryConfig& bc =
-      richards_.boundaries[static_cast<std::size_t>(sideOf(axis, high, dim_))];
+      f.patch >= 0 ? richards_.patches[static_cast<std::size_t>(f.patch)].condition
+                   : richards_.boundaries[static_cast<std::size_t>(f.side)];
   const double zf = axis == vertical_ ? grid_.faceCoordinate(axis, c[axis] + (high ? 1 : 0)) : zc;
   const double t_over_d = 2.0 * area / grid_.spacing(axis);  // half a cell to the face
   // A face held at head hb: the same flux law with the boundary value in place of a neighbour.
   const auto dirichlet = [&](double hb) {
-    const SoilHydraulics& soil = soils_[static_cast<std::size_t>(soil_of_[ghostedIndex(c)])];
-    const double kb = conductivity(soil, hb);
-    const FaceK k = faceConductivity(rule, pc.conductivity, kb, head_c, hb + zf);
+    const double kb = ac * conductivity(soil, hb);
+    const FaceK k = faceConductivity(rule, kc, kb, head_c, hb + zf);
     f.q = k.k * t_over_d * (hb + zf - head_c);
     f.k_cell = -k.k * t_over_d;
-    f.dq_cell = f.k_cell + k.dk_a * pc.dconductivity * t_over_d * (hb + zf - head_c);
+    f.dq_cell = f.k_cell + k.dk_a * dkc * t_over_d * (hb + zf - head_c);
   };
   switch (bc.kind) {
     case Kind::NoFlow:
@@ -105,8 +114,33 @@ RichardsSolver::FaceFlux RichardsSolver::faceFlux(const ConstFieldView& h, const
       dirichlet(bc.valueAt(t) - zf);
       break;
     case Kind::Flux:
-      f.q = bc.value * area;
+      // The mean over the substep: the volume a flux series lets in is exact however the
+      // substeps fall (heads are states: taken at the end, as backward Euler does).
+      f.q = bc.meanOver(t - dt_, t) * area;
       break;
+    case Kind::Atmospheric: {
+      // The potential flux unless the face's capacity at the ponding head or the limiting
+      // suction bounds it (physics/atmospheric_boundary.hpp).
+      const double potential = bc.meanOver(t - dt_, t) * area;
+      dirichlet(bc.ponding_head);
+      const FaceFlux ponded = f;
+      dirichlet(bc.min_head);
+      const FaceFlux dry = f;
+      switch (atmosphericMode(potential, dry.q, ponded.q)) {
+        case AtmosphericMode::Ponded:
+          f = ponded;
+          f.ponded = true;
+          f.runoff = potential - ponded.q;
+          break;
+        case AtmosphericMode::Dry:
+          break;  // f holds the flux at min_head
+        case AtmosphericMode::Flux:
+          f.q = potential;
+          f.k_cell = f.dq_cell = 0.0;
+          break;
+      }
+      break;
+    }
     case Kind::Seepage: {
       const double level = bc.series.empty() ? bc.level : bc.series.at(t);
       if (zf < level) {
@@ -118,8 +152,11 @@ RichardsSolver::FaceFlux RichardsSolver::faceFlux(const ConstFieldView& h, const
       if (hc >= 0.0 && f.q < 0.0) {
         f.seepage_active = true;
       } else {
+        const int side = f.side, patch = f.patch;
         f = FaceFlux{};
         f.boundary = true;
+        f.side = side;
+        f.patch = patch;
       }
       break;
     }

@@ -20,7 +20,8 @@
 //   dilatancy_signs  a dense (φ0 = 0.66) and a loose (φ0 = 0.50) packing of the same dam break
 //                 with the default law (issue 23): the dense one only dilates (φ ≤ φ0, some cell
 //                 below φ0 − 0.005), the loose one contracts and never past φ_c (φ ≤ 0.585, some
-//                 cell above φ0 + 0.005; it dilates too where p_eff → 0); the grain volume Σ γ φ V
+//                 cell above φ0 + 0.005; it dilates too where p_eff → 0); the water's drag has
+//                 n = 1 − φ and the Carman-Kozeny k(φ) in every cell; the grain volume Σ γ φ V
 //                 changes by what the law changed and by nothing else (the carrying of φ
 //                 conserves it) to 1e-10 relative;
 //   trends        (validation) the reduced saturated dam break with c = 0, 0.5 and 5 Pa
@@ -32,6 +33,7 @@
 
 #include <petscsys.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <memory>
@@ -40,6 +42,7 @@
 
 #include "granflow/case/case_parser.hpp"
 #include "granflow/core/diagnostics.hpp"
+#include "granflow/physics/dilatancy.hpp"
 #include "granflow/sim/simulation.hpp"
 #include "granflow/solvers/coupled_mixture.hpp"
 #include "granflow/util/petsc_error.hpp"
@@ -500,6 +503,26 @@ void dilatancySigns() {
              format("dilatancy_signs: the loose packing contracts, never past phi_c 0.585: "
                     "phi in [%.6f, %.6f], phi0 %.2f",
                     range.lowest, range.highest, solid));
+    // The water's drag follows the packing: n = 1 − φ and the Carman-Kozeny k(φ) in every cell.
+    sim.solver().prepareOutput();
+    double drag_mismatch = 0.0;
+    {
+      const FieldSet& fields = sim.fields();
+      auto phi = fields.get("solid_fraction").readOwned();
+      auto k = fields.get("mixture_permeability").readOwned();
+      auto n = fields.get("mixture_porosity").readOwned();
+      forEach(fields.get("gamma").owned(), [&](int i, int j, int kk) {
+        const double expected = carmanKozenyPermeability(2.867e-3, phi(i, j, kk));
+        drag_mismatch = std::max({drag_mismatch, std::abs(k(i, j, kk) - expected) / expected,
+                                  std::abs(n(i, j, kk) - (1.0 - phi(i, j, kk)))});
+      });
+      drag_mismatch = sim.grid().max(drag_mismatch);
+    }
+    expect(drag_mismatch == 0.0,
+           "dilatancy_signs: " + name +
+               format(": the drag's k and n are Carman-Kozeny k(phi) and 1 - phi (largest "
+                      "difference %.1e)",
+                      drag_mismatch));
     const double grains = solver.monitor("grain_volume").value();
     const double by_law = solver.monitor("dilatancy_grain_change").value();
     const double outflow = solver.monitor("boundary_inflow").value_or(0.0);

@@ -2,7 +2,8 @@
 // named by the first argument (run under mpirun on 1 or 2 ranks):
 //   rest          a saturated column at rest in a box: no motion (max |u| <= 1e-8 m/s, mixture
 //                 and water), p_w hydrostatic, p_eff = the buoyant weight of the grains
-//                 φs (ρs − ρw) g depth (Terzaghi), both within 1e-6 relative at the bed cell;
+//                 φs (ρs − ρw) g depth (Terzaghi), both within 1e-6 relative at the bed cell, and
+//                 the output excess_pore_pressure (p_w − p_hydrostatic) within 1e-6 ρw g H of 0;
 //   dry_limit     no water: the coupled solver's collapse equals the dry solver's (constant
 //                 friction, same column) — final front within 0.5 %;
 //   held_grains   grains held still (mixture.hold_grains): the water drains out of the block as
@@ -19,7 +20,8 @@
 //   dilatancy_signs  a dense (φ0 = 0.66) and a loose (φ0 = 0.50) packing of the same dam break
 //                 with the default law (issue 23): the dense one only dilates (φ ≤ φ0, some cell
 //                 below φ0 − 0.005), the loose one contracts and never past φ_c (φ ≤ 0.585, some
-//                 cell above φ0 + 0.005; it dilates too where p_eff → 0); the grain volume Σ γ φ V
+//                 cell above φ0 + 0.005; it dilates too where p_eff → 0); the water's drag has
+//                 n = 1 − φ and the Carman-Kozeny k(φ) in every cell; the grain volume Σ γ φ V
 //                 changes by what the law changed and by nothing else (the carrying of φ
 //                 conserves it) to 1e-10 relative;
 //   trends        (validation) the reduced saturated dam break with c = 0, 0.5 and 5 Pa
@@ -31,6 +33,7 @@
 
 #include <petscsys.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <memory>
@@ -39,6 +42,7 @@
 
 #include "granflow/case/case_parser.hpp"
 #include "granflow/core/diagnostics.hpp"
+#include "granflow/physics/dilatancy.hpp"
 #include "granflow/sim/simulation.hpp"
 #include "granflow/solvers/coupled_mixture.hpp"
 #include "granflow/util/petsc_error.hpp"
@@ -128,6 +132,13 @@ void rest() {
   expect(std::abs(p_w - p_w_expected) <= 1e-6 * p_w_expected,
          format("rest: bed-cell p_w %.8g Pa vs hydrostatic %.8g (relative %.1e <= 1e-6)", p_w,
                 p_w_expected, std::abs(p_w - p_w_expected) / p_w_expected));
+  // The excess pore pressure p_w − p_hydrostatic (output excess_pore_pressure) vanishes at rest.
+  const Field& excess = sim.fields().get("excess_pore_pressure");
+  const double largest_excess = std::max(fieldMax(excess), -fieldMin(excess));
+  const double scale = kWater * kG * height;
+  expect(largest_excess <= 1e-6 * scale,
+         format("rest: max |p_w - p_hydrostatic| %.2e Pa (<= 1e-6 rho_w g H = %.2e)",
+                largest_excess, 1e-6 * scale));
   const double p_eff = cellValue(sim.fields().get("effective_pressure"), 5, 0);
   const double buoyant = kSolid * (kGrain - kWater) * kG * depth;
   expect(std::abs(p_eff - buoyant) <= 1e-6 * buoyant,
@@ -492,6 +503,26 @@ void dilatancySigns() {
              format("dilatancy_signs: the loose packing contracts, never past phi_c 0.585: "
                     "phi in [%.6f, %.6f], phi0 %.2f",
                     range.lowest, range.highest, solid));
+    // The water's drag follows the packing: n = 1 − φ and the Carman-Kozeny k(φ) in every cell.
+    sim.solver().prepareOutput();
+    double drag_mismatch = 0.0;
+    {
+      const FieldSet& fields = sim.fields();
+      auto phi = fields.get("solid_fraction").readOwned();
+      auto k = fields.get("mixture_permeability").readOwned();
+      auto n = fields.get("mixture_porosity").readOwned();
+      forEach(fields.get("gamma").owned(), [&](int i, int j, int kk) {
+        const double expected = carmanKozenyPermeability(2.867e-3, phi(i, j, kk));
+        drag_mismatch = std::max({drag_mismatch, std::abs(k(i, j, kk) - expected) / expected,
+                                  std::abs(n(i, j, kk) - (1.0 - phi(i, j, kk)))});
+      });
+      drag_mismatch = sim.grid().max(drag_mismatch);
+    }
+    expect(drag_mismatch == 0.0,
+           "dilatancy_signs: " + name +
+               format(": the drag's k and n are Carman-Kozeny k(phi) and 1 - phi (largest "
+                      "difference %.1e)",
+                      drag_mismatch));
     const double grains = solver.monitor("grain_volume").value();
     const double by_law = solver.monitor("dilatancy_grain_change").value();
     const double outflow = solver.monitor("boundary_inflow").value_or(0.0);

@@ -59,6 +59,7 @@
 
 #include "granflow/case/case_parser.hpp"
 #include "granflow/physics/atmospheric_boundary.hpp"
+#include "granflow/physics/groundwater_sources.hpp"
 #include "granflow/sim/simulation.hpp"
 #include "granflow/solvers/richards.hpp"
 #include "granflow/util/divergence_error.hpp"
@@ -808,7 +809,8 @@ struct BalanceTerms {
   double ratio() const { return storage / (boundaries + sources); }
 };
 
-BalanceTerms balanceTerms(const Solver& solver, int dimension) {
+BalanceTerms balanceTerms(const Solver& solver, int dimension,
+                          const std::vector<std::string>& sources = {}) {
   const auto get = [&](const std::string& name) {
     const std::optional<double> value = solver.monitor(name);
     if (!value) throw std::runtime_error("no monitor '" + name + "'");
@@ -818,20 +820,24 @@ BalanceTerms balanceTerms(const Solver& solver, int dimension) {
   terms.storage = get("storage_change");
   terms.sources = get("source_volume");
   terms.gross = std::fabs(terms.sources);
-  for (const char* side : {"x_min", "x_max", "y_min", "y_max", "z_min", "z_max"}) {
-    if (dimension == 2 && side[0] == 'y') continue;
+  std::vector<std::string> terms_by_name{"x_min", "x_max", "y_min", "y_max", "z_min", "z_max"};
+  terms_by_name.insert(terms_by_name.end(), sources.begin(), sources.end());
+  for (const std::string& side : terms_by_name) {
+    if (dimension == 2 && (side == "y_min" || side == "y_max")) continue;
     const double in = get(std::string(side) + "_inflow_volume"),
                  out = get(std::string(side) + "_outflow_volume");
     const double rate_in = get(std::string(side) + "_inflow"),
                  rate_out = get(std::string(side) + "_outflow");
     if (worldRank() == 0)
       std::printf("  %s: inflow volume %.9e, outflow volume %.9e (rates now %.6e in, %.6e out)\n",
-                  side, in, out, rate_in, rate_out);
+                  side.c_str(), in, out, rate_in, rate_out);
     terms.boundaries += in - out;
     terms.gross += in + out;
   }
-  report("  storage change %.12e, boundaries %.12e, sources %.12e, balance_residual %.3e",
-         terms.storage, terms.boundaries, terms.sources, get("balance_residual"));
+  report(
+      "  storage change %.12e, boundaries and sources %.12e, fixed cells %.12e, "
+      "balance_residual %.3e",
+      terms.storage, terms.boundaries, terms.sources, get("balance_residual"));
   return terms;
 }
 
@@ -883,6 +889,262 @@ void balanceTermsCheck() {
   expect(terms.boundaries == 0.0, "fixed cell: nothing through the closed sides");
   expect(std::fabs(terms.ratio() - 1.0) < 1e-10, "fixed cell: balance by term closes to 1 ± 1e-10");
   sim.finish();
+}
+
+// A closed 2 m x 1 m box of sand with its water table at 0.5 m, a well (rate m²/s, or a series
+// file) in a box over x in [0.4, 0.6], z in [0.2, 0.4], a drain in the bottom-right corner
+// (x >= 1.8, z <= 0.2, conductance 1e-4 m/s, head 0) and a second drain above the water table
+// (x >= 1.8, z in [0.8, 1]).
+CaseConfig sourceBox(const std::string& well) {
+  const std::string text = R"(
+name: source_box
+grid: {extent: [2.0, 1.0], cells: [20, 10]}
+time: {end: 20000, max_dt: 500, initial_dt: 1.0}
+solver: {type: richards}
+richards:
+  soils:
+    sand: {model: van_genuchten, theta_r: 0.05, theta_s: 0.4, alpha: 4.0, n: 2.5,
+           saturated_conductivity: 1.0e-5}
+  initial: {total_head: 0.5}
+  sources:
+    - {name: well, type: well, region: {type: box, min: [0.4, 0.2], max: [0.6, 0.4]}, )" +
+                           well + R"(}
+    - {name: toe, type: drain, conductance: 1.0e-4,
+       region: {type: box, min: [1.8, 0.0], max: [2.0, 0.2]}}
+    - {name: high, type: drain, conductance: 1.0e-4,
+       region: {type: box, min: [1.8, 0.8], max: [2.0, 1.0]}}
+  phreatic_surface: false
+output: {monitors: [mass_balance, well_inflow, toe_outflow, high_outflow_volume]}
+)";
+  return parseCase(text, "source_box");
+}
+
+// A well and drains in a closed box: the balance by term closes with their volumes, the well
+// lets in exactly its rate's integral, the drain below the water table takes water, the one
+// above it none; a constant rate series equals the constant bit for bit.
+void sources() {
+  const double rate = 2.0e-6, end = 20000.0;
+  Simulation sim(PETSC_COMM_WORLD, sourceBox("rate: 2.0e-6"), scratchRun("source_box"));
+  sim.initialise();
+  while (!sim.finished()) sim.step();
+  const Solver& solver = sim.solver();
+  report("box with a well and two drains to %.0f s, balance by term:", end);
+  const BalanceTerms terms = balanceTerms(solver, 2, {"well", "toe", "high"});
+  const double well_in = *solver.monitor("well_inflow_volume");
+  const double toe_out = *solver.monitor("toe_outflow_volume");
+  const double high_out = *solver.monitor("high_outflow_volume");
+  const std::vector<long long>& counts = richardsOf(sim).sourceCellCounts();
+  const std::vector<double> h = richardsOf(sim).allHeads();
+  sim.finish();
+  report(
+      "sources: ratio storage / terms - 1 = %.3e; well in %.12e m2 (rate x t %.12e), toe drain "
+      "out %.6e, high drain out %.3g; cells: well %.0f, toe %.0f, high %.0f",
+      terms.ratio() - 1.0, well_in, rate * end, toe_out, high_out, counts[0], counts[1], counts[2]);
+  expect(counts[0] == 4 && counts[1] == 4 && counts[2] == 4,
+         "sources: each region holds the 4 cells whose centres lie in it");
+  expect(std::fabs(terms.ratio() - 1.0) < 1e-10,
+         "sources: balance by term (sides, well, drains) closes to 1 ± 1e-10");
+  expect(std::fabs(well_in - rate * end) <= 1e-12 * rate * end,
+         "sources: the well lets in its rate x time (1e-12)");
+  expect(toe_out > 0.01 * well_in, "sources: the drain below the water table takes water");
+  expect(high_out == 0.0, "sources: the drain in unsaturated soil takes nothing");
+  double wettest_drain_cell = -1e300;
+  for (int j : {0, 1})
+    for (int i : {18, 19}) wettest_drain_cell = std::max(wettest_drain_cell, h[20 * j + i]);
+  report("sources: highest h in the toe drain's cells %.4g m", wettest_drain_cell);
+
+  const std::string constant = seriesFile("well_rate", {{0, rate}, {end, rate}});
+  const std::vector<double> from_series =
+      runColumn(sourceBox("file: '" + constant + "'"), "source_box_series");
+  const double d_series = maxDifference(h, from_series);
+  report("sources: constant rate series vs constant: max |dh| = %.3g m", d_series);
+  expect(d_series == 0.0, "sources: a constant rate series equals the constant bit for bit");
+}
+
+// Thiem: a confined slab 2L x 2L x b (L = 30 m, b = 1 m; 61 x 61 x 2 cells, 0.984 m x 0.5 m),
+// saturated (h > 0 everywhere: confined, K = Ks, no storage with Ss = 0), its four vertical
+// sides held at total head H0 = 20 m, top and bottom closed, pumped at Q by a well over the
+// centre column of cells (the full thickness: fully penetrating). Steady in one step. Thiem's
+// drawdown for the square is that of the circle of its conformal radius R = 1.07871 L, up to
+// (r/L)⁴ terms; the lattice's own correction to ln r falls as (Δx/r)². Compared at 3 to 10 m from
+// the well along x and along the diagonal, away from the well's cells and from the sides.
+void thiem() {
+  const double L = 30.0, b = 1.0, k = 1e-4, q = 1e-3, h0 = 20.0;
+  const std::string text = R"(
+name: thiem
+grid: {dimension: 3, origin: [-30.0, -30.0, 0.0], extent: [60.0, 60.0, 1.0], cells: [61, 61, 2]}
+time: {end: 1.0, max_dt: 1.0, initial_dt: 1.0}
+solver: {type: richards}
+richards:
+  soils: {aquifer: {model: van_genuchten, theta_r: 0.05, theta_s: 0.35, alpha: 2.0, n: 2.0,
+                    saturated_conductivity: 1.0e-4}}
+  initial: {total_head: 20.0}
+  boundaries:
+    x_min: {type: total_head, value: 20.0}
+    x_max: {type: total_head, value: 20.0}
+    y_min: {type: total_head, value: 20.0}
+    y_max: {type: total_head, value: 20.0}
+  sources:
+    - {name: well, type: well, rate: -1.0e-3,
+       region: {type: cylinder, centre: [0.0, 0.0], radius: 0.4, z: [0.0, 1.0]}}
+  phreatic_surface: false
+output: {monitors: [mass_balance, well_outflow]}
+)";
+  Simulation sim(PETSC_COMM_WORLD, parseCase(text, "thiem"), scratchRun("thiem"));
+  sim.initialise();
+  while (!sim.finished()) sim.step();
+  const std::vector<double> h = richardsOf(sim).allHeads();
+  const Grid& grid = sim.grid();
+  const double pumped = *sim.solver().monitor("well_outflow");
+  const double sides_in =
+      *sim.solver().monitor("x_min_inflow") + *sim.solver().monitor("x_max_inflow") +
+      *sim.solver().monitor("y_min_inflow") + *sim.solver().monitor("y_max_inflow");
+  const long long well_cells = richardsOf(sim).sourceCellCounts()[0];
+  sim.finish();
+  const int n = 61, centre = 30;
+  const double radius = squareConformalRadius(L), transmissivity = k * b;
+  // The drawdown of the cell column (i, j): both layers hold the same total head (no vertical
+  // flow); the mean of the two.
+  const auto drawdown = [&](int i, int j) {
+    double sum = 0.0;
+    for (int layer = 0; layer < 2; ++layer)
+      sum += h[static_cast<std::size_t>((layer * n + j) * n + i)] + grid.cellCentre(2, layer);
+    return h0 - 0.5 * sum;
+  };
+  double worst = 0.0;
+  for (int d = 3; d <= 10; ++d)
+    for (bool diagonal : {false, true}) {
+      if (diagonal && d > 7) continue;  // r = d √2 <= 10 m
+      const int i = centre + d, j = diagonal ? centre + d : centre;
+      const double r = std::hypot(grid.cellCentre(0, i), grid.cellCentre(1, j));
+      const double s = drawdown(i, j), exact = thiemDrawdown(q, transmissivity, radius, r);
+      worst = std::max(worst, std::fabs(s - exact) / exact);
+      report(diagonal ? "thiem: r = %6.3f m (diagonal): drawdown %.6f m, Thiem %.6f m (%+.3f %%)"
+                      : "thiem: r = %6.3f m (along x):   drawdown %.6f m, Thiem %.6f m (%+.3f %%)",
+             r, s, exact, 100.0 * (s - exact) / exact);
+    }
+  report(
+      "thiem: R = %.4f m; pumped %.9e m3/s (rate %.1e), in through the sides %.9e; "
+      "%.0f well cells; worst %.3f %%",
+      radius, pumped, q, sides_in, static_cast<double>(well_cells), 100.0 * worst);
+  expect(well_cells == 2, "thiem: the well is the centre column (2 cells)");
+  expect(std::fabs(pumped - q) <= 1e-12 * q && std::fabs(sides_in - q) <= 1e-9 * q,
+         "thiem: the well pumps its rate, the sides let it in (steady)");
+  expect(worst < 0.01, "thiem: drawdown within 1 % of Thiem's at 3 to 10 m from the well");
+}
+
+// Recharge r = 2e-7 m/s over x in [10, 20] m of a 40 m x 5 m slab drained by ditches at both ends
+// (total head 2 m) to steady state, written as a flux patch of the top, or as a well over the
+// top row of cells there (rate r x 10 m): the water tables (h = 0 in each column, linear between
+// cell centres) agree within 5 mm. (They agree exactly: a flux through a cell's top face and a
+// source of the same rate in the cell enter the same finite-volume balance. The same source over
+// the top two rows lets the water in 0.2 m lower; that is the informative comparison.)
+std::vector<double> rechargeWaterTable(const std::string& top, const std::string& sources,
+                                       const std::string& name, double& imbalance) {
+  const std::string text = R"(
+name: recharge
+grid: {extent: [40.0, 5.0], cells: [40, 25]}
+time: {end: 1.0e8, max_dt: 1.0e7, initial_dt: 100.0}
+solver: {type: richards}
+richards:
+  soils:
+    loam: {model: van_genuchten, theta_r: 0.05, theta_s: 0.4, alpha: 2.0, n: 2.0,
+           saturated_conductivity: 1.0e-5}
+  initial: {total_head: 2.0}
+  boundaries:
+    x_min: {type: total_head, value: 2.0}
+    x_max: {type: total_head, value: 2.0}
+    z_max: )" + top + R"(
+)" + sources + R"(
+  phreatic_surface: false
+output: {monitors: [mass_balance]}
+)";
+  Simulation sim(PETSC_COMM_WORLD, parseCase(text, name), scratchRun(name));
+  sim.initialise();
+  while (!sim.finished()) sim.step();
+  const Solver& solver = sim.solver();
+  const double out = *solver.monitor("x_min_outflow") + *solver.monitor("x_max_outflow");
+  imbalance = std::fabs(out - 2e-6) / 2e-6;
+  const Grid& grid = sim.grid();
+  std::vector<double> table;
+  const std::vector<double> h = richardsOf(sim).allHeads();
+  for (int i = 0; i < grid.cells(0); ++i) {
+    std::vector<std::pair<double, double>> column;  // (height, h) from the bottom up
+    for (int j = 0; j < grid.cells(1); ++j)
+      column.push_back({grid.cellCentre(1, j), h[static_cast<std::size_t>(j * grid.cells(0) + i)]});
+    table.push_back(firstCrossing(column, 0.0));
+  }
+  sim.finish();
+  return table;
+}
+
+void recharge() {
+  double imbalance_patch = 0.0, imbalance_source = 0.0;
+  const std::vector<double> patch =
+      rechargeWaterTable("{patches: [{name: strip, x: [10, 20], type: flux, value: 2.0e-7}]}", "",
+                         "recharge_patch", imbalance_patch);
+  const std::vector<double> source = rechargeWaterTable(
+      "no_flow",
+      "  sources:\n    - {name: strip, type: well, rate: 2.0e-6, region: {type: box, min: [10, "
+      "4.8], max: [20, 5.0]}}",
+      "recharge_source", imbalance_source);
+  // The same recharge spread over the top two rows (0.4 m): it enters the unsaturated zone lower.
+  double imbalance_deep = 0.0;
+  const std::vector<double> deep = rechargeWaterTable(
+      "no_flow",
+      "  sources:\n    - {name: strip, type: well, rate: 2.0e-6, region: {type: box, min: [10, "
+      "4.6], max: [20, 5.0]}}",
+      "recharge_source_deep", imbalance_deep);
+  double worst = 0.0, worst_deep = 0.0, peak = 0.0;
+  for (std::size_t i = 0; i < patch.size(); ++i) {
+    worst = std::max(worst, std::fabs(patch[i] - source[i]));
+    worst_deep = std::max(worst_deep, std::fabs(patch[i] - deep[i]));
+    peak = std::max(peak, patch[i]);
+  }
+  report(
+      "recharge strip: water table peak %.4f m (ditches 2 m); patch vs source region in the top "
+      "row: max |dz| = %.3g m, vs the top two rows: %.3g m; outflow vs recharge %.2g (patch), "
+      "%.2g (top row), %.2g (two rows)",
+      peak, worst, worst_deep, imbalance_patch, imbalance_source, imbalance_deep);
+  expect(imbalance_patch < 1e-3 && imbalance_source < 1e-3 && imbalance_deep < 1e-3,
+         "recharge: all steady (outflow equals the recharge within 0.1 %)");
+  expect(peak > 2.1, "recharge: a mound above the ditches' level");
+  expect(worst < 0.005,
+         "recharge: the patch and the source region in the top row give the same water table "
+         "(5 mm)");
+  expect(worst_deep < 0.005,
+         "recharge: the source over the top two rows gives the same water table (5 mm)");
+}
+
+// The exit point inside the face: the seepage block on 25 x 15 cells (0.4 m), 50 x 30 (0.2 m)
+// and 100 x 60 (0.1 m, the reference). On both coarser grids the interpolated exit height is
+// closer to the reference than the face-top exit point, and its error falls with the cell size.
+void exitHeight() {
+  constexpr std::size_t kGrids = 3;
+  std::array<double, kGrids> interpolated{}, face_top{};
+  const std::array<std::array<int, 2>, kGrids> grids{{{25, 15}, {50, 30}, {100, 60}}};
+  for (std::size_t g = 0; g < kGrids; ++g) {
+    CaseConfig config = parseCase(kSeepageBlock, "seepage_block");
+    config.grid.cells = {grids[g][0], grids[g][1], 1};
+    Simulation sim(PETSC_COMM_WORLD, config, scratchRun("exit_height_" + std::to_string(g)));
+    sim.initialise();
+    while (!sim.finished()) sim.step();
+    interpolated[g] = *sim.solver().monitor("exit_height");
+    face_top[g] = *sim.solver().monitor("exit_point");
+    sim.finish();
+  }
+  const double reference = interpolated[kGrids - 1];
+  for (std::size_t g = 0; g < kGrids; ++g)
+    report(
+        "exit height on %.0f x %.0f cells (dz = %.2f m): interpolated %.4f m (%+.4f m from the "
+        "reference), face top %.4f m (%+.4f m)",
+        grids[g][0], grids[g][1], 6.0 / grids[g][1], interpolated[g], interpolated[g] - reference,
+        face_top[g], face_top[g] - reference);
+  for (std::size_t g = 0; g + 1 < kGrids; ++g)
+    expect(std::fabs(interpolated[g] - reference) < std::fabs(face_top[g] - reference),
+           "exit height: interpolated closer to the refined grid's than the face top");
+  expect(std::fabs(interpolated[1] - reference) < std::fabs(interpolated[0] - reference),
+         "exit height: the interpolated error falls as the grid is refined");
 }
 
 // A 0.5 m column of van Genuchten soil (α = 3.35 1/m, n as given, Ks = 1e-5 m/s) at h = -2 m,
@@ -1059,5 +1321,9 @@ int main(int argc, char** argv) {
                                   {"patches", patches},
                                   {"series", series},
                                   {"ponding", ponding},
-                                  {"anisotropy", anisotropy}});
+                                  {"anisotropy", anisotropy},
+                                  {"sources", sources},
+                                  {"thiem", thiem},
+                                  {"recharge", recharge},
+                                  {"exit_height", exitHeight}});
 }

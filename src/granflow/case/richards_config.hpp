@@ -12,6 +12,7 @@
 
 #include "granflow/case/settings.hpp"
 #include "granflow/case/time_series.hpp"
+#include "granflow/core/geometry.hpp"
 #include "granflow/physics/soil_water_retention.hpp"
 
 namespace granflow {
@@ -75,6 +76,36 @@ struct BoundaryPatchConfig {
   }
 };
 
+// Where a source lies (richards.sources[].region): a region shape of the case (box, disk; a
+// sphere in 3-D; polygon, height) or, in 3-D, a vertical cylinder (a well screen). A cell
+// belongs to it when its centre does.
+struct SourceRegionConfig {
+  bool cylinder = false;
+  RegionConfig shape;                // not a cylinder
+  std::array<double, 2> axis{0, 0};  // cylinder: (x, y) of its axis
+  double radius = 0.0;               // cylinder
+  double bottom = 0.0, top = 0.0;    // cylinder: z extent
+  // Whether point p (by grid axis) lies in the region (richards_parser.cpp).
+  bool contains(const Vec3& p, int dimension) const;
+};
+
+// A source or sink inside the domain (physics/groundwater_sources.hpp): a well with a prescribed
+// rate over its region (m³/s in 3-D, m²/s per metre of width in 2-D; > 0 injects, < 0 pumps; a
+// constant or a series, taken as its mean over each substep), or a drain taking
+// conductance (h − head)⁺ from its cells (conductance m²/s in 3-D, m/s in 2-D).
+struct RichardsSourceConfig {
+  enum class Kind { Well, Drain };
+  std::string name;
+  Kind kind = Kind::Well;
+  SourceRegionConfig region;
+  double rate = 0.0;
+  TimeSeriesConfig series;  // replaces `rate` when not empty
+  double conductance = 0.0, head = 0.0;
+  double meanRate(double t0, double t1) const {
+    return series.empty() ? rate : series.meanOver(t0, t1);
+  }
+};
+
 struct SoilRegionConfig {
   std::string soil;
   std::array<double, 3> min{0, 0, 0}, max{0, 0, 0};
@@ -118,6 +149,7 @@ struct RichardsConfig {
   double initial_value = 0.0;
   std::array<RichardsBoundaryConfig, 6> boundaries;  // indexed like CaseConfig::boundaries
   std::vector<BoundaryPatchConfig> patches;          // of every side, in file order
+  std::vector<RichardsSourceConfig> sources;         // wells and drains, in file order
   std::vector<FixedPointConfig> fixed_points;
   std::vector<ProfileLineConfig> profiles;
   bool phreatic_surface = true;  // write the h = 0 polyline at output.profile_times

@@ -10,8 +10,10 @@
 #include <optional>
 #include <sstream>
 
+#include "granflow/case/porous_parser.hpp"
 #include "granflow/case/section_parsers.hpp"
 #include "granflow/case/solver_registry.hpp"
+#include "granflow/core/regions.hpp"
 
 namespace granflow {
 
@@ -32,6 +34,12 @@ std::optional<BoundaryFlowMonitor> boundaryFlowMonitor(std::string_view name) {
   return std::nullopt;
 }
 
+bool SourceRegionConfig::contains(const Vec3& p, int dimension) const {
+  if (!cylinder) return regionContains(shape, dimension, p);
+  const double dx = p[0] - axis[0], dy = p[1] - axis[1];
+  return dx * dx + dy * dy <= radius * radius && p[2] >= bottom && p[2] <= top;
+}
+
 namespace case_detail {
 
 namespace {
@@ -41,23 +49,13 @@ using Kind = RichardsBoundaryConfig::Kind;
 // Output names only the Richards solver produces.
 constexpr std::string_view kRichardsFields[] = {"h",          "total_head",   "theta",
                                                 "saturation", "conductivity", "darcy_flux"};
-constexpr std::string_view kRichardsMonitors[] = {"mass_balance",
-                                                  "mass_balance_step",
-                                                  "mass_balance_error",
-                                                  "water_volume",
-                                                  "net_inflow",
-                                                  "seepage_outflow",
-                                                  "exit_point",
-                                                  "nonlinear_iterations",
-                                                  "linear_iterations",
-                                                  "substeps",
-                                                  "rejected_steps",
-                                                  "mixed_form_cells",
-                                                  "storage_change",
-                                                  "source_volume",
-                                                  "balance_residual",
-                                                  "ponded_faces",
-                                                  "runoff"};
+constexpr std::string_view kRichardsMonitors[] = {
+    "mass_balance",      "mass_balance_step", "mass_balance_error",
+    "water_volume",      "net_inflow",        "seepage_outflow",
+    "exit_point",        "exit_height",       "nonlinear_iterations",
+    "linear_iterations", "substeps",          "rejected_steps",
+    "mixed_form_cells",  "storage_change",    "source_volume",
+    "balance_residual",  "ponded_faces",      "runoff"};
 // Flow-solver sections that the richards section replaces, and where their content goes.
 constexpr std::pair<std::string_view, std::string_view> kReplacedSections[] = {
     {"materials", "richards.soils"},
@@ -331,15 +329,21 @@ bool coversAFaceCentre(const GridConfig& grid, int axis, double lo, double hi) {
   return false;
 }
 
-void checkPatchName(const Value& v, const std::string& name, const RichardsConfig& richards) {
+// A patch's or source's name (`what`): its monitors are "<name>_inflow", ... so it must be
+// unique among the sides, patches and sources.
+void checkFlowName(const Value& v, const std::string& name, const RichardsConfig& richards,
+                   const char* what) {
   checkFileName(v, name);
-  if (contains(kSides3d, name)) v.fail("patch name '" + name + "' is the name of a side");
+  const std::string label = std::string(what) + " name '" + name + "'";
+  if (contains(kSides3d, name)) v.fail(label + " is the name of a side");
   for (const BoundaryPatchConfig& other : richards.patches)
-    if (other.name == name) v.fail("patch name '" + name + "' is used twice");
+    if (other.name == name) v.fail(label + " is used twice (a patch has it)");
+  for (const RichardsSourceConfig& other : richards.sources)
+    if (other.name == name) v.fail(label + " is used twice (a source has it)");
   // Its monitors must not be the solver's own (a patch 'net' and monitor net_inflow).
   for (const char* suffix : {"_inflow", "_outflow", "_inflow_volume", "_outflow_volume"})
     if (contains(namedMonitors(), name + suffix))
-      v.fail("patch name '" + name + "' would make its monitor '" + name + suffix +
+      v.fail(label + " would make its monitor '" + name + suffix +
              "' the monitor of that name: choose another");
 }
 
@@ -367,7 +371,7 @@ BoundaryPatchConfig parsePatch(const Value& v, int side, int normal, const CaseC
   patch.condition = readCondition(map, extra, config, false);
   const Value name = map.require("name");
   patch.name = toString(name);
-  checkPatchName(name, patch.name, richards);
+  checkFlowName(name, patch.name, richards, "patch");
   for (int a = 0; a < dim; ++a) {
     if (a == normal) continue;
     const double lo = grid.origin[a], hi = lo + grid.extent[a];
@@ -454,6 +458,113 @@ void parseBoundaries(const Value& v, const CaseConfig& config, RichardsConfig& r
         richards.boundaries[static_cast<std::size_t>(side)] =
             parseSide(*value, side, axis, config, richards);
     }
+}
+
+// ---- sources and sinks ---------------------------------------------------------------------
+
+constexpr std::string_view kCylinderKeys[] = {"type", "centre", "radius", "z"};
+
+// A vertical cylinder (3-D only): centre [x, y], radius, z [bottom, top]; inside the domain.
+SourceRegionConfig parseCylinder(const Map& map, const GridConfig& grid) {
+  map.allowOnly(kCylinderKeys);
+  const Value type = map.require("type");
+  if (grid.dimension != 3)
+    type.fail(
+        "cylinder regions exist only in 3-D cases (in 2-D a disk is the section of a "
+        "horizontal pipe; a box of the well's width is a vertical well)");
+  SourceRegionConfig region;
+  region.cylinder = true;
+  const Value centre = map.require("centre");
+  const std::vector<double> xy = toNumbers(centre, 2);
+  region.axis = {xy[0], xy[1]};
+  region.radius = toNumber(map.require("radius"), kPositive);
+  const Value z = map.require("z");
+  const std::vector<double> extent = toNumbers(z, 2);
+  if (extent[1] <= extent[0]) z.fail("expected [bottom, top] with top > bottom");
+  region.bottom = extent[0];
+  region.top = extent[1];
+  for (int a = 0; a < 2; ++a) {
+    const double lo = grid.origin[a], hi = lo + grid.extent[a];
+    const double slack = 1e-12 * grid.extent[a];
+    const double c = region.axis[static_cast<std::size_t>(a)];
+    if (c - region.radius < lo - slack || c + region.radius > hi + slack)
+      map.value().fail("cylinder lies " +
+                       std::string(c + region.radius < lo || c - region.radius > hi
+                                       ? "outside the domain"
+                                       : "partly outside the domain") +
+                       ": " + std::string(a == 0 ? "x" : "y") + " in [" +
+                       formatNumber(c - region.radius) + ", " + formatNumber(c + region.radius) +
+                       "], domain [" + formatNumber(lo) + ", " + formatNumber(hi) + "]");
+  }
+  for (double value : extent) checkInDomain(z, grid, 2, value);
+  return region;
+}
+
+// The cells (of the uniform grid) whose centres lie in the region.
+long long cellsIn(const SourceRegionConfig& region, const GridConfig& grid) {
+  const int dim = grid.dimension;
+  std::array<double, 3> dx{1, 1, 1};
+  for (int a = 0; a < dim; ++a) dx[a] = grid.extent[a] / grid.cells[a];
+  long long count = 0;
+  const int nk = dim == 3 ? grid.cells[2] : 1;
+  for (int k = 0; k < nk; ++k)
+    for (int j = 0; j < grid.cells[1]; ++j)
+      for (int i = 0; i < grid.cells[0]; ++i) {
+        const std::array<int, 3> index{i, j, k};
+        Vec3 centre{0, 0, 0};
+        for (int a = 0; a < dim; ++a) centre[a] = grid.origin[a] + (index[a] + 0.5) * dx[a];
+        count += region.contains(centre, dim) ? 1 : 0;
+      }
+  return count;
+}
+
+SourceRegionConfig parseSourceRegion(const Value& v, const GridConfig& grid) {
+  const Map map(v);
+  SourceRegionConfig region;
+  if (toString(map.require("type")) == "cylinder")
+    region = parseCylinder(map, grid);
+  else
+    region.shape = parseRegionShape(v, grid, {});
+  if (cellsIn(region, grid) == 0)
+    v.fail(
+        "the region holds no cell centre (a cell belongs to a source when its centre lies in "
+        "the region; the cells are " +
+        formatNumber(grid.extent[0] / grid.cells[0]) + " m wide along x): enlarge it");
+  return region;
+}
+
+using SourceKind = RichardsSourceConfig::Kind;
+struct SourceType {
+  std::string_view name;
+  SourceKind kind;
+  Names keys;
+};
+constexpr std::string_view kWellKeys[] = {"name", "type", "region",
+                                          "rate", "file", "interpolation"};
+constexpr std::string_view kDrainKeys[] = {"name", "type", "region", "conductance", "head"};
+constexpr SourceType kSourceTypes[] = {{"well", SourceKind::Well, kWellKeys},
+                                       {"drain", SourceKind::Drain, kDrainKeys}};
+constexpr std::string_view kSourceKeys[] = {"name", "type",          "region",      "rate",
+                                            "file", "interpolation", "conductance", "head"};
+
+RichardsSourceConfig parseSource(const Value& v, const CaseConfig& config,
+                                 const RichardsConfig& richards) {
+  const Map map(v);
+  const SourceType& type = toEntry(map.require("type"), kSourceTypes);
+  map.allowOnly(type.keys);
+  RichardsSourceConfig source;
+  source.kind = type.kind;
+  const Value name = map.require("name");
+  source.name = toString(name);
+  checkFlowName(name, source.name, richards, "source");
+  source.region = parseSourceRegion(map.require("region"), config.grid);
+  if (type.kind == SourceKind::Well) {
+    readValueOrSeries(map, "rate", "file", false, config, source.rate, source.series);
+  } else {
+    source.conductance = toNumber(map.require("conductance"), kPositive);
+    source.head = numberOr(map, "head", 0.0, kNonNegative);
+  }
+  return source;
 }
 
 // ---- the rest ------------------------------------------------------------------------------
@@ -577,8 +688,8 @@ RichardsNumericsConfig parseNumerics(const Value& v) {
 }
 
 constexpr std::string_view kRichardsKeys[] = {
-    "soils",        "soil",     "soil_regions",     "initial", "boundaries",
-    "fixed_points", "profiles", "phreatic_surface", "numerics"};
+    "soils",   "soil",         "soil_regions", "initial",          "boundaries",
+    "sources", "fixed_points", "profiles",     "phreatic_surface", "numerics"};
 
 RichardsConfig parseRichards(const Value& v, const CaseConfig& config) {
   const Map map(v);
@@ -601,6 +712,9 @@ RichardsConfig parseRichards(const Value& v, const CaseConfig& config) {
       richards.soil_regions.push_back(parseSoilRegion(item, config, richards));
   parseInitial(map.require("initial"), richards);
   parseBoundaries(sectionOf(map, "boundaries"), config, richards);
+  if (auto sources = map.find("sources"))
+    for (const Value& item : toList(*sources))
+      richards.sources.push_back(parseSource(item, config, richards));
   if (auto points = map.find("fixed_points"))
     for (const Value& item : toList(*points))
       richards.fixed_points.push_back(parseFixedPoint(item, config.grid));
@@ -622,6 +736,7 @@ std::vector<std::string_view> boundaryNames(const CaseConfig& config) {
   const Names sides = config.grid.dimension == 2 ? Names(kSides2d) : Names(kSides3d);
   std::vector<std::string_view> names(sides.begin(), sides.end());
   for (const BoundaryPatchConfig& patch : config.richards.patches) names.push_back(patch.name);
+  for (const RichardsSourceConfig& source : config.richards.sources) names.push_back(source.name);
   return names;
 }
 
@@ -692,6 +807,7 @@ std::vector<std::string_view> richardsKeys() {
   keys.insert(keys.end(), std::begin(kNumericsKeys), std::end(kNumericsKeys));
   keys.insert(keys.end(), std::begin(kSideExtraKeys), std::end(kSideExtraKeys));
   keys.insert(keys.end(), std::begin(kPatchKeys), std::end(kPatchKeys));
+  keys.insert(keys.end(), std::begin(kSourceKeys), std::end(kSourceKeys));
   return keys;
 }
 

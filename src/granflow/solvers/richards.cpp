@@ -99,7 +99,32 @@ RichardsSolver::RichardsSolver(const CaseConfig& config, FieldSet& fields)
     if (!owned.contains(p[0], p[1], p[2])) continue;
     fixed_value_[ownedIndex(p)] = point.total_head ? point.value - zOf(p) : point.value;
   }
+  // Sources: the owned cells whose centres lie in each region, less the fixed cells (they hold
+  // their head), and their count over all ranks, which shares the rate.
+  for (const RichardsSourceConfig& source : richards_.sources) {
+    std::vector<GridIndex> cells;
+    forEach(owned, [&](int i, int j, int k) {
+      const GridIndex c{i, j, k};
+      Vec3 x{0, 0, 0};
+      for (int a = 0; a < dim_; ++a) x[a] = grid_.cellCentre(a, c[a]);
+      if (source.region.contains(x, dim_) && std::isnan(fixed_value_[ownedIndex(c)]))
+        cells.push_back(c);
+    });
+    const long long count = grid_.sum(static_cast<long long>(cells.size()));
+    if (count == 0)
+      throw InputError("richards.sources: every cell of source '" + source.name +
+                       "' holds a fixed_points head: it would act nowhere");
+    source_cells_.push_back(std::move(cells));
+    source_count_.push_back(count);
+  }
   buildSolver();
+}
+
+SourceFlow RichardsSolver::sourceFlow(std::size_t s, double h) const {
+  const RichardsSourceConfig& source = richards_.sources[s];
+  if (source.kind == RichardsSourceConfig::Kind::Well)
+    return wellFlow(source.meanRate(t_new_ - dt_, t_new_), source_count_[s]);
+  return drainFlow(source.conductance, source_count_[s], h, source.head);
 }
 
 RichardsSolver::~RichardsSolver() {
@@ -577,6 +602,13 @@ void RichardsSolver::accumulateBalance(double dt, Balance& step) const {
       sources += source * dt;
     }
   });
+  for (std::size_t s = 0; s < source_cells_.size(); ++s)
+    for (const GridIndex& c : source_cells_[s]) {
+      const double q = sourceFlow(s, at(h.view(), c)).q;
+      inflow += q * dt;
+      gross += std::fabs(q) * dt;
+      addRate(sourceBalanceIndex(s), q);
+    }
   step.storage_change += grid_.sum(storage);
   step.net_inflow += grid_.sum(inflow);
   step.gross_exchange += grid_.sum(gross);

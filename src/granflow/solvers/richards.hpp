@@ -27,15 +27,22 @@
 // residual evaluation, i.e. within every nonlinear iteration, so the converged state is
 // consistent with them. Cells containing richards.fixed_points hold their head.
 //
+// Sources inside the domain (richards.sources, physics/groundwater_sources.hpp): a well adds its
+// rate (the series' mean over the substep) shared equally among the cells of its region, a drain
+// takes C/N (h − h_d)⁺ from each of its N cells, both in the residual (the drain's slope in the
+// Jacobian, Newton and Picard alike: the law is linear above h_d). Fixed cells hold their head
+// and take no source.
+//
 // Time: the driver's step is covered by substeps of an adaptive Δt that grows after steps that
 // converge in few iterations and shrinks after many; a failed substep is rejected and retried at
 // half the Δt; below numerics.min_dt the solver throws DivergenceError (the driver keeps the last
 // good checkpoint). Mass balance uses the same face fluxes as the residual: the ratio of the
 // change in stored water (true θ) to the net inflow, per step and cumulative, and the same water
-// by term (each boundary's inflow and outflow, the fixed cells).
+// by term (each boundary's and each source's inflow and outflow, the fixed cells).
 
 #include <petscsnes.h>
 #include <filesystem>
+#include <optional>
 
 #include <array>
 #include <span>
@@ -43,6 +50,7 @@
 #include <utility>
 #include <vector>
 
+#include "granflow/physics/groundwater_sources.hpp"
 #include "granflow/physics/soil_water_retention.hpp"
 #include "granflow/solvers/solver.hpp"
 
@@ -83,7 +91,8 @@ class RichardsSolver : public Solver {
     double net_inflow = 0.0;      // through boundary faces and fixed cells
     double gross_exchange = 0.0;  // Σ |face flux| Δt, the scale of mass-balance errors
     // The same water by term: the volume that entered and left through each boundary (the
-    // sides, then the patches: boundaryNames()) and the net volume the fixed cells added.
+    // sides, then the patches, then the sources: boundaryNames()) and the net volume the fixed
+    // cells added.
     std::vector<double> inflow_volume, outflow_volume;
     double source_volume = 0.0;
   };
@@ -100,8 +109,8 @@ class RichardsSolver : public Solver {
   // the last substep, m³/s (m²/s per unit width in 2-D).
   double sideInflow(int side) const { return side_inflow_[static_cast<std::size_t>(side)]; }
   // The boundaries of the water balance, by index: the six sides (x_min, x_max, y_min, y_max,
-  // z_min, z_max; a 2-D case's y sides carry nothing), then the named patches. A side's flows
-  // include those of its patches.
+  // z_min, z_max; a 2-D case's y sides carry nothing), then the named patches, then the sources
+  // (richards.sources). A side's flows include those of its patches.
   std::vector<std::string> boundaryNames() const;
   // Cumulative storage change minus every term of the balance (m³): zero up to round-off.
   double balanceResidual() const;
@@ -109,6 +118,12 @@ class RichardsSolver : public Solver {
   std::vector<double> allHeads() const { return gatherCells(*h_); }
   // Top of the highest seepage face that currently discharges (collective); NaN if none.
   double exitPoint() const;
+  // Where the phreatic surface meets the seepage faces (collective): above the highest
+  // discharging face of each column of them, the h = 0 crossing between its cell and the cell
+  // above (seepageExitHeight); the highest over the columns; NaN if none discharges.
+  double exitHeight() const;
+  // The number of cells of each source (richards.sources), over all ranks.
+  const std::vector<long long>& sourceCellCounts() const { return source_count_; }
 
  private:
   struct MonitorEntry {
@@ -149,6 +164,10 @@ class RichardsSolver : public Solver {
   // The patch of side `side` that holds the face of cell c on it, -1 if none.
   int patchAt(int side, int axis, const GridIndex& c) const;
   double zOf(const GridIndex& p) const { return grid_.cellCentre(vertical_, p[vertical_]); }
+  // The inflow of source s into one of its cells at head h, over the substep being solved.
+  SourceFlow sourceFlow(std::size_t s, double h) const;
+  // The balance index of source s (boundaryNames()).
+  std::size_t sourceBalanceIndex(std::size_t s) const { return 6 + richards_.patches.size() + s; }
 
   static PetscErrorCode residualCallback(SNES, Vec x, Vec f, void* context);
   static PetscErrorCode jacobianCallback(SNES, Vec x, Mat a, Mat p, void* context);
@@ -169,6 +188,9 @@ class RichardsSolver : public Solver {
   std::vector<SoilPoint> point_;          // per ghosted cell, at the current iterate
   std::vector<double> fixed_value_;       // per owned cell: head to hold, NaN if free
   std::array<std::vector<int>, 6> side_patches_;  // per side, its patches' indices
+  // Per source (richards.sources): its owned cells that are not fixed, and its cells on all ranks.
+  std::vector<std::vector<GridIndex>> source_cells_;
+  std::vector<long long> source_count_;
   std::vector<char> mixed_;        // per owned cell: mixed form this substep (switching)
   std::vector<double> theta_old_;  // per owned cell: θ(h^n) of the substep
   Field* h_ = nullptr;
@@ -197,6 +219,13 @@ class RichardsSolver : public Solver {
   long long mixed_cells_ = 0;
   std::string last_failure_;  // failureDiagnosis of the last failed substep
 };
+
+// The exit point of one column of seepage faces: the cell of its highest discharging face has
+// its centre at z_s and head h_s >= 0, the cell above (dz higher) h_above. Linear in h between
+// the centres where h_above < 0; that cell's centre where h_above >= 0 (saturated, but its face
+// takes no outflow: the last point known saturated). Without a cell above (the top row), the
+// hydrostatic rise h_s capped at the top face, as the phreatic surface is drawn.
+double seepageExitHeight(double z_s, double dz, double h_s, std::optional<double> h_above);
 
 // Where a profile of (depth, value) pairs ascending in depth first drops below `level`, linear
 // between points; NaN if it never does. Front positions for the verification checks.

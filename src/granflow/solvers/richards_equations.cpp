@@ -195,6 +195,9 @@ void RichardsSolver::residual(Vec x, Vec f) {
       for (bool high : {false, true}) r -= faceFlux(h.view(), c, a, high, t_new_).q;
     out(i, j, k) = r;
   });
+  for (std::size_t s = 0; s < source_cells_.size(); ++s)
+    for (const GridIndex& c : source_cells_[s])
+      out(c[0], c[1], c[2]) -= sourceFlow(s, at(h.view(), c)).q;
 }
 
 void RichardsSolver::jacobian(Vec x, Mat j_mat) {
@@ -255,6 +258,17 @@ void RichardsSolver::jacobian(Vec x, Mat j_mat) {
     values[0] = diagonal;
     GF_PETSC(MatSetValuesStencil(j_mat, 1, &row, count, cols.data(), values.data(), ADD_VALUES));
   });
+  // The sources' slopes (a drain's above its head; a well's rate does not depend on h).
+  for (std::size_t s = 0; s < source_cells_.size(); ++s)
+    for (const GridIndex& c : source_cells_[s]) {
+      const double slope = -sourceFlow(s, at(h.view(), c)).dq;
+      if (slope == 0.0) continue;
+      MatStencil row{};
+      row.i = c[0];
+      row.j = c[1];
+      row.k = c[2];
+      GF_PETSC(MatSetValuesStencil(j_mat, 1, &row, 1, &row, &slope, ADD_VALUES));
+    }
   GF_PETSC(MatAssemblyBegin(j_mat, MAT_FINAL_ASSEMBLY));
   GF_PETSC(MatAssemblyEnd(j_mat, MAT_FINAL_ASSEMBLY));
 }

@@ -63,13 +63,18 @@ double RichardsSolver::massBalanceRatio() const {
 std::vector<std::string> RichardsSolver::boundaryNames() const {
   std::vector<std::string> names(std::begin(kRichardsSideNames), std::end(kRichardsSideNames));
   for (const BoundaryPatchConfig& patch : richards_.patches) names.push_back(patch.name);
+  for (const RichardsSourceConfig& source : richards_.sources) names.push_back(source.name);
   return names;
 }
 
+// The sides and the sources (patches are parts of sides: counted there).
 double RichardsSolver::balanceResidual() const {
   double terms = total_.source_volume;
   for (std::size_t side = 0; side < 6; ++side)
     terms += total_.inflow_volume[side] - total_.outflow_volume[side];
+  for (std::size_t s = 0; s < richards_.sources.size(); ++s)
+    terms +=
+        total_.inflow_volume[sourceBalanceIndex(s)] - total_.outflow_volume[sourceBalanceIndex(s)];
   return total_.storage_change - terms;
 }
 
@@ -95,6 +100,37 @@ double RichardsSolver::exitPoint() const {
   });
   top = grid_.max(top);
   return std::isfinite(top) ? top : kNaN;
+}
+
+double RichardsSolver::exitHeight() const {
+  const_cast<RichardsSolver*>(this)->loadIterate(h_->global());
+  const auto h = iterate_->readGhosted();
+  const double dz = grid_.spacing(vertical_);
+  double top = -std::numeric_limits<double>::infinity();
+  forEach(grid_.ownedCells(), [&](int i, int j, int k) {
+    const GridIndex c{i, j, k};
+    for (int a = 0; a < dim_; ++a) {
+      if (a == vertical_) continue;
+      for (bool high : {false, true}) {
+        if (!faceFlux(h.view(), c, a, high, t_new_).seepage_active) continue;
+        const GridIndex above = shifted(c, vertical_, 1);
+        std::optional<double> h_above;
+        if (inside(above)) {
+          if (faceFlux(h.view(), above, a, high, t_new_).seepage_active) continue;  // not the top
+          h_above = at(h.view(), above);
+        }
+        top = std::max(top, seepageExitHeight(zOf(c), dz, h(i, j, k), h_above));
+      }
+    }
+  });
+  top = grid_.max(top);
+  return std::isfinite(top) ? top : kNaN;
+}
+
+double seepageExitHeight(double z_s, double dz, double h_s, std::optional<double> h_above) {
+  if (!h_above) return z_s + std::min(h_s, 0.5 * dz);
+  if (*h_above >= 0.0) return z_s + dz;
+  return z_s + h_s / (h_s - *h_above) * dz;
 }
 
 // The monitors this solver offers (output.monitors), each a function of its state; some are
@@ -125,6 +161,7 @@ std::span<const RichardsSolver::MonitorEntry> RichardsSolver::monitorTable() {
       {"runoff", [](const RichardsSolver& s) { return s.runoff_; }},
       {"seepage_outflow", [](const RichardsSolver& s) { return s.seepage_outflow_; }},
       {"exit_point", [](const RichardsSolver& s) { return s.exitPoint(); }},
+      {"exit_height", [](const RichardsSolver& s) { return s.exitHeight(); }},
       {"nonlinear_iterations",
        [](const RichardsSolver& s) { return static_cast<double>(s.step_nonlinear_); }},
       {"linear_iterations",

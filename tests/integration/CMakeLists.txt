@@ -180,7 +180,7 @@ set_tests_properties(validation_bagnold_incline_64 PROPERTIES LABELS "validation
 # The helper scripts and tools (issue 19): dissertation_figures.sh interrupted and resumed, the
 # plot scripts' refusals and left-out panels, dambreak_compare's --n2 (seconds each, 15 s at most).
 granflow_script_tests(scripts figures_interrupt_resume figures_rerun_choice plot_run_no_front
-                      plot_saturated_dry dambreak_compare)
+                      plot_saturated_dry plot_groundwater dambreak_compare)
 
 # Run folders, checkpoints, signals and errors through the program (issue 19: items 1-16).
 # disk_full mounts a small tmpfs (root in a container that allows it; else skipped, code 77).

@@ -113,6 +113,20 @@ plot_saturated_dry)
   expect_text err.txt 'its solver is "advection"'
   [ -z "$(find dry -name '*.png')" ] || fail "PNGs written for a dry run: $(find dry -name '*.png')"
   ;;
+plot_groundwater)
+  # scripts/plot_groundwater.py on the shipped recharge strip cut to 30 days: both PNGs, their
+  # paths on stdout and nothing on stderr; a run of another solver is refused (exit 2, one line).
+  expect_code 0 "$granflow" run "$source_dir/cases/recharge_strip.yaml" --output strip \
+    --set time.end=2592000 --set "output.profile_times=[0, 1296000, 2592000]"
+  expect_code 0 "$python" "$source_dir/scripts/plot_groundwater.py" strip; cat out.txt
+  [ -s strip/phreatic_surfaces.png ] && [ -s strip/groundwater_fluxes.png ] || fail "PNGs missing"
+  expect_text out.txt "strip/groundwater_fluxes.png"
+  [ ! -s err.txt ] || { cat err.txt >&2; fail "plot_groundwater.py wrote to stderr"; }
+  expect_code 0 "$granflow" run "$cases/vortex_small.yaml" --output other
+  expect_code 2 "$python" "$source_dir/scripts/plot_groundwater.py" other
+  [ "$(wc -l < err.txt)" -eq 1 ] || fail "expected a one-line error"
+  expect_text err.txt "plot_groundwater.py: error: other: not a richards run"
+  ;;
 dambreak_compare)
   # tests/tools/dambreak_compare on a synthetic run (a = 0.1 m; the front held at 2a, the residual
   # height at a): its front error and residual-height error equal those computed here from the

@@ -41,9 +41,9 @@ constexpr std::string_view kMonitorNames[] = {
     "held_volume", "boundary_inflow", "clipped_volume", "face_density_mismatch",
     // solver richards (richards_parser.cpp checks which solver may list which)
     "mass_balance", "mass_balance_step", "mass_balance_error", "water_volume", "net_inflow",
-    "seepage_outflow", "exit_point", "nonlinear_iterations", "substeps", "rejected_steps",
-    "mixed_form_cells", "storage_change", "source_volume", "balance_residual", "ponded_faces",
-    "runoff"};
+    "seepage_outflow", "exit_point", "exit_height", "nonlinear_iterations", "substeps",
+    "rejected_steps", "mixed_form_cells", "storage_change", "source_volume", "balance_residual",
+    "ponded_faces", "runoff"};
 
 // Names from `allowed`, or any accepted by `pattern` (checked later by the section that knows
 // its parts).

@@ -13,7 +13,8 @@
 //   column3d       a 2 x 2 x N 3-D column equals the 1 x N 2-D column (Celia 2, fixed Δt)
 //   flux_fixed     flux-fed column stores q A t; a fixed-head cell fills a closed box
 //                  hydrostatically
-//   restart        Celia 2 restarted from a checkpoint equals the uninterrupted run (1e-12)
+//   restart        Celia 2 restarted from a checkpoint equals the uninterrupted run (1e-12), and
+//                  so does a box with a well and drains (the sources' volumes)
 //   steep_dry      a very steep retention curve on a dry start stops at min_dt with a message
 //                  that names the dry cells and the remedy
 //   urea           urea drainage on a 2 cm grid for 10 min: the exit point never rises, mass
@@ -43,6 +44,15 @@
 //   balance_terms  the water balance by term through the monitors (storage change, each
 //                  side's inflow and outflow volumes, the fixed cells' volume) closes to 1 ±
 //                  1e-10 on urea_steady_richards to 600 s and on a box fed by a fixed cell
+//   sources        a well and two drains in a closed box: the balance by term with their volumes
+//                  closes to 1 ± 1e-10; the well lets in rate x t (1e-12); a drain above the water
+//                  table takes nothing; a constant rate series equals the constant bit for bit
+//   thiem          a well pumping a confined 3-D slab with fixed-head sides: drawdown within 1 %
+//                  of Thiem's (R the square's conformal radius) at 3 to 10 m
+//   recharge       recharge as a flux patch of the top and as a well over the top row of cells:
+//                  the same steady water table within 5 mm (also over the top two rows)
+//   exit_height    the seepage exit point interpolated inside the face, on three grids: closer
+//                  to the refined grid's than the face top, its error falling with the cells
 
 #include <petscsys.h>
 
@@ -455,12 +465,10 @@ void fluxAndFixedPoint() {
 // Celia 2 to 50 ks with checkpoints every 10 ks, then again from the 20 ks checkpoint: the
 // restart carries the adaptive Δt, the predictor state and the mass-balance totals, so it takes
 // the same substeps and ends with the same h and totals.
-void restart() {
-  CaseConfig config = shippedCase("celia_problem2");
-  config.time.end = 50000;
-  config.output.checkpoint_interval = 10000;
-  config.output.profile_times = {};
-  config.output.field_interval = 0;
+CaseConfig sourceBox(const std::string& well);
+
+// Runs `config` to its end, and again from its second checkpoint: the two must agree.
+void restartAgrees(const CaseConfig& config, const std::string& label) {
   struct Run {
     std::vector<double> h;
     RichardsSolver::Balance total;
@@ -476,15 +484,15 @@ void restart() {
     sim.finish();
     return run;
   };
-  const RunOptions first = scratchRun("restart_a");
+  const RunOptions first = scratchRun("restart_a_" + label);
   const Run whole = runToEnd(first);
-  // Checkpoints are step_NNNNNNNN.h5 in step order: take the second (t = 20 ks).
+  // Checkpoints are step_NNNNNNNN.h5 in step order: take the second.
   std::vector<std::filesystem::path> files;
   for (const auto& entry : std::filesystem::directory_iterator(first.output_folder / "checkpoints"))
     if (entry.path().extension() == ".h5") files.push_back(entry.path());
   std::sort(files.begin(), files.end());
-  if (files.size() < 2) throw std::runtime_error("restart: expected checkpoints every 10 ks");
-  RunOptions second = scratchRun("restart_b");
+  if (files.size() < 2) throw std::runtime_error("restart: expected interval checkpoints");
+  RunOptions second = scratchRun("restart_b_" + label);
   second.restart_from = files[1];
   const Run resumed = runToEnd(second);
   const double dh = maxDifference(whole.h, resumed.h);
@@ -492,25 +500,38 @@ void restart() {
                            std::fabs(whole.total.storage_change);
   const double d_inflow = std::fabs(whole.total.net_inflow - resumed.total.net_inflow) /
                           std::fabs(whole.total.net_inflow);
-  // The balance by term: each boundary's volumes, which the checkpoint carries too.
+  // The balance by term: each boundary's and source's volumes, which the checkpoint carries too.
   double d_terms = 0.0;
   for (std::size_t b = 0; b < whole.total.inflow_volume.size(); ++b)
     d_terms =
         std::max({d_terms, std::fabs(whole.total.inflow_volume[b] - resumed.total.inflow_volume[b]),
                   std::fabs(whole.total.outflow_volume[b] - resumed.total.outflow_volume[b])});
   d_terms /= std::fabs(whole.total.net_inflow);
-  report(
-      "restart at 20 ks: max |dh| = %.3g m, storage %.3g, inflow %.3g, boundary volumes %.3g "
-      "(relative differences)",
-      dh, d_storage, d_inflow, d_terms);
-  report("restart: substeps %.0f vs %.0f, iterations %.0f vs %.0f",
-         static_cast<double>(whole.substeps), static_cast<double>(resumed.substeps),
-         static_cast<double>(whole.iterations), static_cast<double>(resumed.iterations));
-  expect(dh <= 1e-12, "restarted h equals the uninterrupted run within 1e-12 m");
+  if (worldRank() == 0)
+    std::printf(
+        "restart (%s) at the second checkpoint: max |dh| = %.3g m, storage %.3g, inflow %.3g, "
+        "boundary and source volumes %.3g (relative differences); substeps %lld vs %lld, "
+        "iterations %lld vs %lld\n",
+        label.c_str(), dh, d_storage, d_inflow, d_terms, whole.substeps, resumed.substeps,
+        whole.iterations, resumed.iterations);
+  expect(dh <= 1e-12, label + ": restarted h equals the uninterrupted run within 1e-12 m");
   expect(d_storage <= 1e-12 && d_inflow <= 1e-12 && d_terms <= 1e-12,
-         "restarted mass-balance totals equal the uninterrupted run within 1e-12");
+         label + ": restarted mass-balance totals equal the uninterrupted run within 1e-12");
   expect(whole.substeps == resumed.substeps && whole.iterations == resumed.iterations,
-         "restart takes the same substeps and iterations");
+         label + ": restart takes the same substeps and iterations");
+}
+
+void restart() {
+  CaseConfig config = shippedCase("celia_problem2");
+  config.time.end = 50000;
+  config.output.checkpoint_interval = 10000;
+  config.output.profile_times = {};
+  config.output.field_interval = 0;
+  restartAgrees(config, "celia2");
+  // With a well and drains, whose volumes the checkpoint carries (sourceBox, below).
+  CaseConfig sources = sourceBox("rate: 2.0e-6");
+  sources.output.checkpoint_interval = 5000;
+  restartAgrees(sources, "sources");
 }
 
 // The seepage block with a very steep retention curve (n = 10, as urea) and its dry start above

@@ -140,9 +140,10 @@ granflow_check_program(richards_checks)
 granflow_checks(richards_checks PREFIX richards LABELS richards
                 CHECKS celia2 celia1 picard_newton seepage urea restart switching column3d
                        flux_fixed steep_dry urea_picard balance_terms patches
-                       series ponding anisotropy sources thiem recharge exit_height)
+                       series ponding anisotropy sources thiem recharge exit_height
+                       anisotropy_rotated)
 granflow_checks(richards_checks PREFIX richards RANKS 2 LABELS mpi richards
-                CHECKS ranks patches balance_terms sources)
+                CHECKS ranks patches balance_terms sources anisotropy_rotated)
 # The steady urea case to 2 h (about 5-10 s serial); the urea transient as shipped (1 cm cells,
 # 40 min; about 10-20 s serial).
 granflow_checks(richards_checks PREFIX validation_richards LABELS validation richards TIMEOUT 900

@@ -51,6 +51,9 @@
 //                  of Thiem's (R the square's conformal radius) at 3 to 10 m
 //   recharge       recharge as a flux patch of the top and as a well over the top row of cells:
 //                  the same steady water table within 5 mm (also over the top two rows)
+//   anisotropy_rotated  a tensor rotated by 30° under a uniform gradient: the exact field and
+//                  fluxes Ks A_xx, Ks A_xz through the sides (the cross flux); 90° equals the
+//                  swapped aligned tensor
 //   exit_height    the seepage exit point interpolated inside the face, on three grids: closer
 //                  to the refined grid's than the face top, its error falling with the cells
 
@@ -1320,6 +1323,89 @@ void anisotropy() {
          "the soil turned by 90 deg swaps the discharges (1e-12)");
 }
 
+// A rotated tensor (anisotropy [1, 0.1] at 30°) in a saturated 1 m square with the head of a
+// uniform gradient, H = 3 − x, on every face (x sides whole, each face of the z sides a patch at
+// its centre's H): the discrete solution is that field exactly, and the flux q = −Ks A ∇H =
+// Ks (A_xx, A_xz) enters through x_min and z_min, leaves through x_max and z_max. The z sides
+// carry only the cross flux (∂H/∂z = 0): without it they would carry nothing.
+void rotatedAnisotropy() {
+  std::string z_patches[2];
+  for (int side = 0; side < 2; ++side) {
+    std::string list = "{patches: [";
+    for (int i = 0; i < 10; ++i) {
+      char patch[160];
+      std::snprintf(
+          patch, sizeof patch, "%s{name: %s%d, x: [%.1f, %.1f], type: total_head, value: %.17g}",
+          i ? ", " : "", side ? "top" : "bottom", i, 0.1 * i, 0.1 * (i + 1), 3.0 - 0.1 * (i + 0.5));
+      list += patch;
+    }
+    z_patches[side] = list + "]}";
+  }
+  const std::string text = R"(
+name: rotated_square
+grid: {extent: [1.0, 1.0], cells: [10, 10]}
+time: {end: 1.0, max_dt: 1.0, initial_dt: 1.0}
+solver: {type: richards}
+richards:
+  soils: {layered: {model: brooks_corey, theta_r: 0.05, theta_s: 0.4, air_entry: 0.3, lambda: 2.0,
+                    saturated_conductivity: 1.0e-5, anisotropy: [1.0, 0.1],
+                    anisotropy_angle: 30.0}}
+  initial: {total_head: 2.5}
+  boundaries:
+    x_min: {type: total_head, value: 3.0}
+    x_max: {type: total_head, value: 2.0}
+    z_min: )" + z_patches[0] +
+                           R"(
+    z_max: )" + z_patches[1] +
+                           R"(
+  phreatic_surface: false
+output: {monitors: [mass_balance]}
+)";
+  Simulation sim(PETSC_COMM_WORLD, parseCase(text, "rotated_square"), scratchRun("rotated"));
+  sim.initialise();
+  while (!sim.finished()) sim.step();
+  const Solver& solver = sim.solver();
+  const double ks = 1e-5, axx = 0.775, axz = 0.9 * std::sqrt(3.0) / 4.0;
+  const double x_in = *solver.monitor("x_min_inflow"), x_out = *solver.monitor("x_max_outflow");
+  const double z_in = *solver.monitor("z_min_inflow"), z_out = *solver.monitor("z_max_outflow");
+  const double z_wrong = *solver.monitor("z_min_outflow") + *solver.monitor("z_max_inflow");
+  const std::vector<double> h = richardsOf(sim).allHeads();
+  const long long iterations = richardsOf(sim).nonlinearIterationsTotal();
+  double miss = 0.0;
+  for (int j = 0; j < 10; ++j)
+    for (int i = 0; i < 10; ++i)
+      miss = std::max(
+          miss, std::fabs(h[static_cast<std::size_t>(10 * j + i)] + sim.grid().cellCentre(1, j) -
+                          3.0 + sim.grid().cellCentre(0, i)));
+  sim.finish();
+  report(
+      "rotated 30 deg, uniform gradient: through x %.15e in, %.15e out (Ks A_xx %.15e); through "
+      "z %.15e in, %.15e out (Ks A_xz %.15e); max |H - (3 - x)| = %.3g m",
+      x_in, x_out, ks * axx, z_in, z_out, ks * axz, miss);
+  report(
+      "rotated: %.0f Newton iterations (a linear problem: one, if the Jacobian holds the "
+      "cross terms)",
+      static_cast<double>(iterations));
+  expect(miss < 1e-9, "rotated: the uniform-gradient field is the solution (1e-9 m)");
+  expect(iterations <= 2, "rotated: Newton converges at once (its Jacobian has the cross terms)");
+  expect(std::fabs(x_in - ks * axx) <= 1e-9 * ks && std::fabs(x_out - ks * axx) <= 1e-9 * ks,
+         "rotated: the x sides carry Ks A_xx (1e-9 relative)");
+  expect(std::fabs(z_in - ks * axz) <= 1e-9 * ks && std::fabs(z_out - ks * axz) <= 1e-9 * ks &&
+             z_wrong == 0.0,
+         "rotated: the z sides carry the cross flux Ks A_xz, upward (1e-9 relative)");
+
+  // Turned by 90°, [1, 0.1] is [0.1, 1] aligned: the discharges of the anisotropy check.
+  const double x_turned = anisotropicDischarge("x", "[1.0, 0.1], anisotropy_angle: 90.0");
+  const double x_aligned = anisotropicDischarge("x", "[0.1, 1.0]");
+  const double z_turned = anisotropicDischarge("z", "[1.0, 0.1], anisotropy_angle: 90.0");
+  const double z_aligned = anisotropicDischarge("z", "[0.1, 1.0]");
+  report("angle 90 deg vs aligned [0.1, 1]: along x %.15e vs %.15e, along z %.15e vs %.15e",
+         x_turned, x_aligned, z_turned, z_aligned);
+  expect(std::fabs(x_turned - x_aligned) <= 1e-12 * x_aligned &&
+             std::fabs(z_turned - z_aligned) <= 1e-12 * z_aligned,
+         "rotated: 90 deg equals the swapped aligned tensor (1e-12)");
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -1346,5 +1432,6 @@ int main(int argc, char** argv) {
                                   {"sources", sources},
                                   {"thiem", thiem},
                                   {"recharge", recharge},
-                                  {"exit_height", exitHeight}});
+                                  {"exit_height", exitHeight},
+                                  {"anisotropy_rotated", rotatedAnisotropy}});
 }

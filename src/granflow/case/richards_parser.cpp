@@ -127,23 +127,13 @@ void readHaverkamp(const Map& map, SoilHydraulics& soil) {
   soil.head_scale = numberOr(map, "head_scale", 1.0);
 }
 
-constexpr std::string_view kVanGenuchtenKeys[] = {
-    "model",      "theta_r", "theta_s", "saturated_conductivity", "specific_storage",
-    "anisotropy", "alpha",   "n"};
-constexpr std::string_view kBrooksCoreyKeys[] = {
-    "model",      "theta_r",   "theta_s", "saturated_conductivity", "specific_storage",
-    "anisotropy", "air_entry", "lambda"};
-constexpr std::string_view kHaverkampKeys[] = {"model",
-                                               "theta_r",
-                                               "theta_s",
-                                               "saturated_conductivity",
-                                               "specific_storage",
-                                               "anisotropy",
-                                               "alpha",
-                                               "beta",
-                                               "A",
-                                               "gamma",
-                                               "head_scale"};
+// Every model's keys, then each model's own.
+constexpr std::string_view kSoilKeys[] = {
+    "model",      "theta_r",         "theta_s", "saturated_conductivity", "specific_storage",
+    "anisotropy", "anisotropy_angle"};
+constexpr std::string_view kVanGenuchtenKeys[] = {"alpha", "n"};
+constexpr std::string_view kBrooksCoreyKeys[] = {"air_entry", "lambda"};
+constexpr std::string_view kHaverkampKeys[] = {"alpha", "beta", "A", "gamma", "head_scale"};
 constexpr SoilModelType kSoilModels[] = {
     {"van_genuchten", RetentionModel::VanGenuchten, kVanGenuchtenKeys, readVanGenuchten},
     {"brooks_corey", RetentionModel::BrooksCorey, kBrooksCoreyKeys, readBrooksCorey},
@@ -153,7 +143,9 @@ constexpr SoilModelType kSoilModels[] = {
 SoilHydraulics parseSoil(const Value& v, int dimension) {
   const Map map(v);
   const SoilModelType& type = toEntry(map.require("model"), kSoilModels);
-  map.allowOnly(type.keys);
+  std::vector<std::string_view> keys(std::begin(kSoilKeys), std::end(kSoilKeys));
+  keys.insert(keys.end(), type.keys.begin(), type.keys.end());
+  map.allowOnly(keys);
   SoilHydraulics soil;
   soil.model = type.model;
   soil.theta_r = toNumber(map.require("theta_r"));
@@ -164,6 +156,13 @@ SoilHydraulics parseSoil(const Value& v, int dimension) {
     const std::vector<double> factors =
         toNumbers(*anisotropy, static_cast<std::size_t>(dimension), kPositive);
     for (std::size_t a = 0; a < factors.size(); ++a) soil.anisotropy[a] = factors[a];
+  }
+  if (const auto angle = map.find("anisotropy_angle")) {
+    if (dimension != 2)
+      angle->fail(
+          "anisotropy_angle exists only in 2-D cases (a tensor rotated in the x-z "
+          "plane); 3-D tensors are aligned with the axes");
+    soil.anisotropy_angle = toNumber(*angle, Range{-180.0, 180.0, false, false});
   }
   type.read(map, soil);
   const std::string error = validationError(soil);

@@ -44,6 +44,10 @@ struct SoilHydraulics {
   // K_h != K_v), K_a = anisotropy[a] K(h); all 1 for an isotropic soil. Used by the solver's
   // face fluxes, not by the functions here.
   std::array<double, 3> anisotropy{1.0, 1.0, 1.0};
+  // 2-D only: the angle (degrees, from +x towards +z) of the principal axis that anisotropy[0]
+  // applies along; anisotropy[1] applies across it (physics/anisotropic_conductivity.hpp). 0:
+  // the axis-aligned tensor.
+  double anisotropy_angle = 0.0;
 };
 
 // Everything the Richards residual and its Jacobian need at one head.

@@ -12,6 +12,7 @@
 #include <limits>
 #include <stdexcept>
 
+#include "granflow/physics/anisotropic_conductivity.hpp"
 #include "granflow/util/divergence_error.hpp"
 #include "granflow/util/input_error.hpp"
 #include "granflow/util/petsc_error.hpp"
@@ -64,7 +65,19 @@ RichardsSolver::RichardsSolver(const CaseConfig& config, FieldSet& fields)
   for (const auto& [name, soil] : richards_.soils) {
     index_of[name] = static_cast<int>(soils_.size());
     soils_.push_back(soil);
+    rotated_ = rotated_ || soil.anisotropy_angle != 0.0;
   }
+  // Rotated tensors: the normal factors become A_xx and A_zz, the cross factors A_xz.
+  cross_factor_.assign(soils_.size(), 0.0);
+  if (rotated_)
+    for (std::size_t s = 0; s < soils_.size(); ++s) {
+      SoilHydraulics& soil = soils_[s];
+      const AnisotropyTensor2d a =
+          rotatedAnisotropy(soil.anisotropy[0], soil.anisotropy[1], soil.anisotropy_angle);
+      soil.anisotropy[0] = a.xx;
+      soil.anisotropy[1] = a.zz;
+      cross_factor_[s] = a.xz;
+    }
   const IndexBox& ghosted = grid_.ghosted(Location::cell());
   soil_of_.assign(ghosted.count(), index_of.at(richards_.soil));
   point_.assign(ghosted.count(), SoilPoint{});
@@ -177,8 +190,10 @@ void RichardsSolver::buildSolver() {
   GF_PETSC(DMDAGetOwnershipRanges(cells, &lx, &ly, &lz));
   const MPI_Comm comm = grid_.comm();
   if (dim_ == 2) {
-    GF_PETSC(DMDACreate2d(comm, DM_BOUNDARY_NONE, DM_BOUNDARY_NONE, DMDA_STENCIL_STAR,
-                          grid_.cells(0), grid_.cells(1), m, n, 1, 1, lx, ly, &matrix_dm_));
+    // A rotated tensor's cross fluxes reach the diagonal neighbours: the 9-point box stencil.
+    GF_PETSC(DMDACreate2d(comm, DM_BOUNDARY_NONE, DM_BOUNDARY_NONE,
+                          rotated_ ? DMDA_STENCIL_BOX : DMDA_STENCIL_STAR, grid_.cells(0),
+                          grid_.cells(1), m, n, 1, 1, lx, ly, &matrix_dm_));
   } else {
     GF_PETSC(DMDACreate3d(comm, DM_BOUNDARY_NONE, DM_BOUNDARY_NONE, DM_BOUNDARY_NONE,
                           DMDA_STENCIL_STAR, grid_.cells(0), grid_.cells(1), grid_.cells(2), m, n,

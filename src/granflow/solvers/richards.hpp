@@ -27,6 +27,11 @@
 // residual evaluation, i.e. within every nonlinear iteration, so the converged state is
 // consistent with them. Cells containing richards.fixed_points hold their head.
 //
+// A soil with an anisotropy_angle (2-D, physics/anisotropic_conductivity.hpp) adds to each
+// face's flux the cross term K A_xz ∂H/∂t (t the face's tangential axis; the mean of the two
+// cells' centred gradients, and of their K A_xz) and makes the matrix a 9-point one; without
+// one the faces carry no such term and the scheme is the 5-point one of the axis-aligned tensor.
+//
 // Sources inside the domain (richards.sources, physics/groundwater_sources.hpp): a well adds its
 // rate (the series' mean over the substep) shared equally among the cells of its region, a drain
 // takes C/N (h − h_d)⁺ from each of its N cells, both in the residual (the drain's slope in the
@@ -144,9 +149,29 @@ class RichardsSolver : public Solver {
     double runoff = 0.0;  // its rain that does not enter, m³/s
     int side = -1;        // of a boundary face
     int patch = -1;       // its patch (index in RichardsConfig::patches), -1 if none
+    // A rotated tensor's cross flux depends on the tangential neighbours of the cell and of
+    // its neighbour: dq / dh of each (the same for Newton and Picard: linear in h, K lagged).
+    int cross_count = 0;
+    std::array<GridIndex, 4> cross_cell{};
+    std::array<double, 4> cross_dq{};
   };
 
   void buildSolver();
+  // A rotated tensor's cross flux K A_xz ∂H/∂t through the face of owned cell c on `axis`
+  // (t the other axis, 2-D), added to f: for an interior face with neighbour nb (the arithmetic
+  // mean of the two cells' K A_xz, the mean of their centred tangential gradients), or for a
+  // boundary face held at a head (nb null: the cell's own).
+  void addCrossFlux(const ConstFieldView& h, const GridIndex& c, const GridIndex* nb, int axis,
+                    bool high, FaceFlux& f) const;
+  // ∂H/∂t in cell c along `axis` (centred, one-sided at the domain's edge) and its weights.
+  struct TangentialGradient {
+    double value = 0.0;
+    int count = 0;  // 0 in a grid one cell wide along the axis, else 2
+    std::array<GridIndex, 2> cell{};
+    std::array<double, 2> weight{};
+  };
+  TangentialGradient tangentialGradient(const ConstFieldView& h, const GridIndex& c,
+                                        int axis) const;
   bool solveStep(double t_new, double dt);
   std::string failureDiagnosis(int snes_reason) const;
   void loadIterate(Vec x);
@@ -183,7 +208,9 @@ class RichardsSolver : public Solver {
   RichardsForm form_;
   int iterations_low_, iterations_high_;  // Δt control thresholds (numerics, 0 resolved)
   FaceConductivity face_rule_;            // decided once: faceFlux runs per face per residual
-  std::vector<SoilHydraulics> soils_;     // by index
+  std::vector<SoilHydraulics> soils_;     // by index (a rotated soil's anisotropy: A_xx, A_zz)
+  std::vector<double> cross_factor_;      // by soil: A_xz of a rotated tensor, else 0
+  bool rotated_ = false;                  // some soil has an anisotropy_angle (2-D)
   std::vector<int> soil_of_;              // per ghosted cell (geometry, so ghosts too)
   std::vector<SoilPoint> point_;          // per ghosted cell, at the current iterate
   std::vector<double> fixed_value_;       // per owned cell: head to hold, NaN if free

@@ -86,6 +86,7 @@ RichardsSolver::FaceFlux RichardsSolver::faceFlux(const ConstFieldView& h, const
     f.k_other = k.k * t_over_d;
     f.dq_cell = f.k_cell + k.dk_a * dkc * t_over_d * (head_n - head_c);
     f.dq_other = f.k_other + k.dk_b * (an * pn.dconductivity) * t_over_d * (head_n - head_c);
+    if (rotated_) addCrossFlux(h, c, &nb, axis, high, f);
     return f;
   }
   f.boundary = true;
@@ -103,6 +104,8 @@ RichardsSolver::FaceFlux RichardsSolver::faceFlux(const ConstFieldView& h, const
     f.q = k.k * t_over_d * (hb + zf - head_c);
     f.k_cell = -k.k * t_over_d;
     f.dq_cell = f.k_cell + k.dk_a * dkc * t_over_d * (hb + zf - head_c);
+    f.cross_count = 0;
+    if (rotated_) addCrossFlux(h, c, nullptr, axis, high, f);
   };
   switch (bc.kind) {
     case Kind::NoFlow:
@@ -137,6 +140,7 @@ RichardsSolver::FaceFlux RichardsSolver::faceFlux(const ConstFieldView& h, const
         case AtmosphericMode::Flux:
           f.q = potential;
           f.k_cell = f.dq_cell = 0.0;
+          f.cross_count = 0;
           break;
       }
       break;
@@ -162,6 +166,71 @@ RichardsSolver::FaceFlux RichardsSolver::faceFlux(const ConstFieldView& h, const
     }
   }
   return f;
+}
+
+RichardsSolver::TangentialGradient RichardsSolver::tangentialGradient(const ConstFieldView& h,
+                                                                      const GridIndex& c,
+                                                                      int axis) const {
+  TangentialGradient g;
+  const GridIndex up = shifted(c, axis, 1), down = shifted(c, axis, -1);
+  const bool has_up = inside(up), has_down = inside(down);
+  if (!has_up && !has_down) return g;
+  const GridIndex& hi = has_up ? up : c;
+  const GridIndex& lo = has_down ? down : c;
+  const double span = grid_.spacing(axis) * ((has_up && has_down) ? 2.0 : 1.0);
+  g.value = (at(h, hi) + zOf(hi) - at(h, lo) - zOf(lo)) / span;
+  g.count = 2;
+  g.cell = {hi, lo};
+  g.weight = {1.0 / span, -1.0 / span};
+  return g;
+}
+
+void RichardsSolver::addCrossFlux(const ConstFieldView& h, const GridIndex& c, const GridIndex* nb,
+                                  int axis, bool high, FaceFlux& f) const {
+  const int tangential = 1 - axis;  // 2-D
+  const double area = grid_.cellVolume() / grid_.spacing(axis);
+  const double sign = high ? 1.0 : -1.0;  // inflow through the high face is +K A ∇H · x̂_axis
+  const std::size_t gc = ghostedIndex(c);
+  const double xz_c = cross_factor_[static_cast<std::size_t>(soil_of_[gc])];
+  const TangentialGradient g_c = tangentialGradient(h, c, tangential);
+  double k_cross = xz_c * point_[gc].conductivity, dk_cell = xz_c * point_[gc].dconductivity;
+  double dk_other = 0.0, gradient = g_c.value, share = 1.0;
+  TangentialGradient g_n;
+  if (nb) {
+    const std::size_t gn = ghostedIndex(*nb);
+    const double xz_n = cross_factor_[static_cast<std::size_t>(soil_of_[gn])];
+    g_n = tangentialGradient(h, *nb, tangential);
+    k_cross = 0.5 * (k_cross + xz_n * point_[gn].conductivity);
+    dk_cell *= 0.5;
+    dk_other = 0.5 * xz_n * point_[gn].dconductivity;
+    gradient = 0.5 * (g_c.value + g_n.value);
+    share = 0.5;
+  }
+  if (k_cross == 0.0 && dk_cell == 0.0 && dk_other == 0.0) return;
+  f.q += sign * area * k_cross * gradient;
+  f.dq_cell += sign * area * dk_cell * gradient;
+  f.dq_other += sign * area * dk_other * gradient;
+  // The gradients' own dependence on h: the cell and its neighbour into dq_cell / dq_other (and
+  // the Picard k_ terms), the tangential neighbours as cross entries.
+  const auto addWeights = [&](const TangentialGradient& g) {
+    for (int w = 0; w < g.count; ++w) {
+      const double dq = sign * area * k_cross * share * g.weight[static_cast<std::size_t>(w)];
+      const GridIndex& cell = g.cell[static_cast<std::size_t>(w)];
+      if (cell == c) {
+        f.dq_cell += dq;
+        f.k_cell += dq;
+      } else if (nb && cell == *nb) {
+        f.dq_other += dq;
+        f.k_other += dq;
+      } else {
+        f.cross_cell[static_cast<std::size_t>(f.cross_count)] = cell;
+        f.cross_dq[static_cast<std::size_t>(f.cross_count)] = dq;
+        ++f.cross_count;
+      }
+    }
+  };
+  addWeights(g_c);
+  if (nb) addWeights(g_n);
 }
 
 void RichardsSolver::residual(Vec x, Vec f) {
@@ -245,6 +314,15 @@ void RichardsSolver::jacobian(Vec x, Mat j_mat) {
       for (bool high : {false, true}) {
         const FaceFlux f = faceFlux(h.view(), c, a, high, t_new_);
         diagonal -= newton_ ? f.dq_cell : f.k_cell;
+        for (int e = 0; e < f.cross_count; ++e) {  // a rotated tensor's cross entries
+          const GridIndex& cell = f.cross_cell[static_cast<std::size_t>(e)];
+          MatStencil col{};
+          col.i = cell[0];
+          col.j = cell[1];
+          col.k = cell[2];
+          const double value = -f.cross_dq[static_cast<std::size_t>(e)];
+          GF_PETSC(MatSetValuesStencil(j_mat, 1, &row, 1, &col, &value, ADD_VALUES));
+        }
         if (f.boundary) continue;
         const GridIndex nb = shifted(c, a, high ? 1 : -1);
         MatStencil col{};

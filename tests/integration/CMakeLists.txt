@@ -143,7 +143,7 @@ granflow_checks(richards_checks PREFIX richards LABELS richards
                        series ponding anisotropy sources thiem recharge exit_height
                        anisotropy_rotated)
 granflow_checks(richards_checks PREFIX richards RANKS 2 LABELS mpi richards
-                CHECKS ranks patches balance_terms sources anisotropy_rotated)
+                CHECKS ranks patches balance_terms sources anisotropy_rotated thiem)
 # The steady urea case to 2 h (about 5-10 s serial); the urea transient as shipped (1 cm cells,
 # 40 min; about 10-20 s serial).
 granflow_checks(richards_checks PREFIX validation_richards LABELS validation richards TIMEOUT 900

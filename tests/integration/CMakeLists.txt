@@ -140,9 +140,10 @@ granflow_check_program(richards_checks)
 granflow_checks(richards_checks PREFIX richards LABELS richards
                 CHECKS celia2 celia1 picard_newton seepage urea restart switching column3d
                        flux_fixed steep_dry urea_picard balance_terms patches
-                       series ponding anisotropy)
+                       series ponding anisotropy sources thiem recharge exit_height
+                       anisotropy_rotated)
 granflow_checks(richards_checks PREFIX richards RANKS 2 LABELS mpi richards
-                CHECKS ranks patches balance_terms)
+                CHECKS ranks patches balance_terms sources anisotropy_rotated thiem)
 # The steady urea case to 2 h (about 5-10 s serial); the urea transient as shipped (1 cm cells,
 # 40 min; about 10-20 s serial).
 granflow_checks(richards_checks PREFIX validation_richards LABELS validation richards TIMEOUT 900
@@ -180,7 +181,7 @@ set_tests_properties(validation_bagnold_incline_64 PROPERTIES LABELS "validation
 # The helper scripts and tools (issue 19): dissertation_figures.sh interrupted and resumed, the
 # plot scripts' refusals and left-out panels, dambreak_compare's --n2 (seconds each, 15 s at most).
 granflow_script_tests(scripts figures_interrupt_resume figures_rerun_choice plot_run_no_front
-                      plot_saturated_dry dambreak_compare)
+                      plot_saturated_dry plot_groundwater dambreak_compare)
 
 # Run folders, checkpoints, signals and errors through the program (issue 19: items 1-16).
 # disk_full mounts a small tmpfs (root in a container that allows it; else skipped, code 77).

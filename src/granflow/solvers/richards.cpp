@@ -12,6 +12,7 @@
 #include <limits>
 #include <stdexcept>
 
+#include "granflow/physics/anisotropic_conductivity.hpp"
 #include "granflow/util/divergence_error.hpp"
 #include "granflow/util/input_error.hpp"
 #include "granflow/util/petsc_error.hpp"
@@ -64,7 +65,19 @@ RichardsSolver::RichardsSolver(const CaseConfig& config, FieldSet& fields)
   for (const auto& [name, soil] : richards_.soils) {
     index_of[name] = static_cast<int>(soils_.size());
     soils_.push_back(soil);
+    rotated_ = rotated_ || soil.anisotropy_angle != 0.0;
   }
+  // Rotated tensors: the normal factors become A_xx and A_zz, the cross factors A_xz.
+  cross_factor_.assign(soils_.size(), 0.0);
+  if (rotated_)
+    for (std::size_t s = 0; s < soils_.size(); ++s) {
+      SoilHydraulics& soil = soils_[s];
+      const AnisotropyTensor2d a =
+          rotatedAnisotropy(soil.anisotropy[0], soil.anisotropy[1], soil.anisotropy_angle);
+      soil.anisotropy[0] = a.xx;
+      soil.anisotropy[1] = a.zz;
+      cross_factor_[s] = a.xz;
+    }
   const IndexBox& ghosted = grid_.ghosted(Location::cell());
   soil_of_.assign(ghosted.count(), index_of.at(richards_.soil));
   point_.assign(ghosted.count(), SoilPoint{});
@@ -99,7 +112,32 @@ RichardsSolver::RichardsSolver(const CaseConfig& config, FieldSet& fields)
     if (!owned.contains(p[0], p[1], p[2])) continue;
     fixed_value_[ownedIndex(p)] = point.total_head ? point.value - zOf(p) : point.value;
   }
+  // Sources: the owned cells whose centres lie in each region, less the fixed cells (they hold
+  // their head), and their count over all ranks, which shares the rate.
+  for (const RichardsSourceConfig& source : richards_.sources) {
+    std::vector<GridIndex> cells;
+    forEach(owned, [&](int i, int j, int k) {
+      const GridIndex c{i, j, k};
+      Vec3 x{0, 0, 0};
+      for (int a = 0; a < dim_; ++a) x[a] = grid_.cellCentre(a, c[a]);
+      if (source.region.contains(x, dim_) && std::isnan(fixed_value_[ownedIndex(c)]))
+        cells.push_back(c);
+    });
+    const long long count = grid_.sum(static_cast<long long>(cells.size()));
+    if (count == 0)
+      throw InputError("richards.sources: every cell of source '" + source.name +
+                       "' holds a fixed_points head: it would act nowhere");
+    source_cells_.push_back(std::move(cells));
+    source_count_.push_back(count);
+  }
   buildSolver();
+}
+
+SourceFlow RichardsSolver::sourceFlow(std::size_t s, double h) const {
+  const RichardsSourceConfig& source = richards_.sources[s];
+  if (source.kind == RichardsSourceConfig::Kind::Well)
+    return wellFlow(source.meanRate(t_new_ - dt_, t_new_), source_count_[s]);
+  return drainFlow(source.conductance, source_count_[s], h, source.head);
 }
 
 RichardsSolver::~RichardsSolver() {
@@ -152,8 +190,10 @@ void RichardsSolver::buildSolver() {
   GF_PETSC(DMDAGetOwnershipRanges(cells, &lx, &ly, &lz));
   const MPI_Comm comm = grid_.comm();
   if (dim_ == 2) {
-    GF_PETSC(DMDACreate2d(comm, DM_BOUNDARY_NONE, DM_BOUNDARY_NONE, DMDA_STENCIL_STAR,
-                          grid_.cells(0), grid_.cells(1), m, n, 1, 1, lx, ly, &matrix_dm_));
+    // A rotated tensor's cross fluxes reach the diagonal neighbours: the 9-point box stencil.
+    GF_PETSC(DMDACreate2d(comm, DM_BOUNDARY_NONE, DM_BOUNDARY_NONE,
+                          rotated_ ? DMDA_STENCIL_BOX : DMDA_STENCIL_STAR, grid_.cells(0),
+                          grid_.cells(1), m, n, 1, 1, lx, ly, &matrix_dm_));
   } else {
     GF_PETSC(DMDACreate3d(comm, DM_BOUNDARY_NONE, DM_BOUNDARY_NONE, DM_BOUNDARY_NONE,
                           DMDA_STENCIL_STAR, grid_.cells(0), grid_.cells(1), grid_.cells(2), m, n,
@@ -577,6 +617,13 @@ void RichardsSolver::accumulateBalance(double dt, Balance& step) const {
       sources += source * dt;
     }
   });
+  for (std::size_t s = 0; s < source_cells_.size(); ++s)
+    for (const GridIndex& c : source_cells_[s]) {
+      const double q = sourceFlow(s, at(h.view(), c)).q;
+      inflow += q * dt;
+      gross += std::fabs(q) * dt;
+      addRate(sourceBalanceIndex(s), q);
+    }
   step.storage_change += grid_.sum(storage);
   step.net_inflow += grid_.sum(inflow);
   step.gross_exchange += grid_.sum(gross);

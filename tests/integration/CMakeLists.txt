@@ -156,9 +156,9 @@ granflow_checks_registered(richards_checks)
 granflow_check_program(coupled_checks)
 granflow_checks(coupled_checks PREFIX coupled LABELS coupled TIMEOUT 600
                 CHECKS rest dry_limit held_grains conservation conservation3d dilatancy_off
-                       dilatancy_signs)
+                       dilatancy_signs dilatancy_friction)
 granflow_checks(coupled_checks PREFIX coupled RANKS 2 LABELS mpi coupled TIMEOUT 600
-                CHECKS conservation dilatancy_off dilatancy_signs)
+                CHECKS conservation dilatancy_off dilatancy_signs dilatancy_friction)
 granflow_checks(coupled_checks PREFIX validation_coupled LABELS validation coupled TIMEOUT 1800
                 CHECKS trends)
 granflow_checks_registered(coupled_checks)

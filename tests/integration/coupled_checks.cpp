@@ -24,6 +24,10 @@
 //                 n = 1 − φ and the Carman-Kozeny k(φ) in every cell; the grain volume Σ γ φ V
 //                 changes by what the law changed and by nothing else (the carrying of φ
 //                 conserves it) to 1e-10 relative;
+//   dilatancy_friction  the dense and the loose packing against K = 0 (permeability: fixed, so
+//                 only the friction max(μ + tan ψ, 0) differs): at t = 0.3 s the dense one has
+//                 let less mixture through the gate, the loose one more, each by more than a
+//                 cell's volume, and the loose one runs out further by more than a cell;
 //   trends        (validation) the reduced saturated dam break with c = 0, 0.5 and 5 Pa
 //                 (φ = 35°) and φ = 30° (c = 0.5): φ = 30° runs out further than 35° by more
 //                 than a cell (dissertation §6.4.4); cohesion gives a shorter run-out and a
@@ -539,6 +543,54 @@ void dilatancySigns() {
   }
 }
 
+// The same dam break of a dense (φ0 = 0.66) and a loose (φ0 = 0.50) packing with the default
+// law and with K = 0, all four with `permeability: fixed`, so that each pair differs only by the
+// friction μ → max(μ + tan ψ, 0). The measure is the mixture volume past the gate at t = 0.3 s
+// (monitor downstream_volume): the dense packing (tan ψ ≈ +0.3 at depth) lets less through than
+// with K = 0, the loose one (tan ψ ≈ −0.35) more, each by more than a cell's volume (1e-4 m²).
+// The loose one's front also runs out further by more than a cell. The dense one's front is
+// printed, not asserted: it runs out further, because the grains at the surface, where p_eff → 0
+// and φ_eq → 0, dilate to φ ≈ 0.04 and are then far looser than φ_eq where the front confines
+// them again (tan ψ down to −1.4, the friction capped at 0).
+void dilatancyFriction() {
+  const double end = 0.3, cell = 0.01, cell_volume = 1e-4;
+  const std::string law = "  dilatancy: {grain_diameter: 2.867e-3, permeability: fixed}\n";
+  const std::string off = "  dilatancy: {K: 0, permeability: fixed}\n";
+  for (const double solid : {0.66, 0.50}) {
+    const bool dense = solid > 0.585;
+    const std::string name = dense ? "friction_dense" : "friction_loose";
+    const auto with = runToEnd(packingCase(name, solid, law, end), name);
+    const auto without = runToEnd(packingCase(name + "_k0", solid, off, end), name + "_k0");
+    const auto downstream = [](Simulation& sim) {
+      return sim.solver().monitor("downstream_volume").value();
+    };
+    const double passed = downstream(*with), passed_k0 = downstream(*without);
+    const double runout = bedRowLength(with->fields().get("gamma"));
+    const double runout_k0 = bedRowLength(without->fields().get("gamma"));
+    if (worldRank() == 0)
+      std::printf(
+          "dilatancy_friction: %s phi0 %.2f at %.2f s: past the gate %.5f m^2 with the law, "
+          "%.5f m^2 with K = 0 (%+.1f %%); bed-row run-out %.4f m, %.4f m (%+.1f mm)\n",
+          name.c_str(), solid, with->time(), passed, passed_k0,
+          100.0 * (passed - passed_k0) / passed_k0, runout, runout_k0, 1e3 * (runout - runout_k0));
+    if (dense) {
+      expect(passed < passed_k0 - cell_volume,
+             format("dilatancy_friction: the dense packing lets less through the gate than with "
+                    "K = 0, by more than a cell (%.5f < %.5f - 1e-4 m^2)",
+                    passed, passed_k0));
+    } else {
+      expect(passed > passed_k0 + cell_volume,
+             format("dilatancy_friction: the loose packing lets more through the gate than with "
+                    "K = 0, by more than a cell (%.5f > %.5f + 1e-4 m^2)",
+                    passed, passed_k0));
+      expect(runout > runout_k0 + cell,
+             format("dilatancy_friction: the loose packing runs out further than with K = 0 by "
+                    "more than a cell (%.4f > %.4f + 0.01 m)",
+                    runout, runout_k0));
+    }
+  }
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -550,5 +602,6 @@ int main(int argc, char** argv) {
                                   {"conservation3d", conservation3d},
                                   {"dilatancy_off", dilatancyOff},
                                   {"dilatancy_signs", dilatancySigns},
+                                  {"dilatancy_friction", dilatancyFriction},
                                   {"trends", trends}});
 }

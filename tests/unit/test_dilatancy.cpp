@@ -2,12 +2,14 @@
 // relaxation, and a sheared layer at fixed confinement (issue 23).
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <functional>
 #include <limits>
 #include <vector>
 
 #include "granflow/physics/dilatancy.hpp"
+#include "granflow/physics/rheology.hpp"
 
 namespace granflow {
 namespace {
@@ -60,6 +62,62 @@ TEST(DilatancyLaw, DenseDilatesAndLooseContractsUnderShear) {
   // Without shear nothing changes, dense or loose.
   EXPECT_EQ(solidFractionRate(0.60, 0.0, dense), 0.0);
   EXPECT_EQ(solidFractionRate(0.55, 0.0, loose), 0.0);
+}
+
+TEST(DilatancyFriction, AddsTanPsiAndNeverGoesNegative) {
+  EXPECT_NEAR(frictionWithDilatancy(0.7, 0.2), 0.9, 1e-15);
+  EXPECT_NEAR(frictionWithDilatancy(0.7, -0.3), 0.4, 1e-15);
+  EXPECT_EQ(frictionWithDilatancy(0.7, -0.7), 0.0);
+  EXPECT_EQ(frictionWithDilatancy(0.7, -1.5), 0.0);  // liquefied: no friction, not a negative one
+  EXPECT_EQ(frictionWithDilatancy(0.0, -0.1), 0.0);
+}
+
+// The mixture's rheology (eq 6.7) with μ → max(μ + tan ψ, 0): η = (c + μ p_eff)/s + k s^(n−1).
+TEST(DilatancyFriction, SaturatedMixtureViscosityTakesTanPsi) {
+  const double mu = frictionCoefficientFromAngleDegrees(35.0), c = 0.5, k = 0.3, n = 0.33;
+  const Regularisation regularisation;                // δ 1e-6 1/s, η in [1e-3, 1e5] Pa s
+  const RheologyState state{2.0, 600.0, 450.0, 1.0};  // ‖D‖ 2/s, p_eff 150 Pa
+  const double s = 2.0 + regularisation.strain_rate_floor;
+  const auto expected = [&](double friction) {
+    return (c + friction * 150.0) / s + k * std::pow(s, n - 1.0);
+  };
+  const RheologyModel constant = SaturatedMixture{ConstantFriction{mu}, c, k, n};
+  // tan ψ = 0 is the model without dilatancy, bit for bit (η and its derivative).
+  const RheologyResult plain = effectiveViscosity(constant, state, regularisation);
+  const RheologyResult zero = effectiveViscosity(constant, state, regularisation, 0.0);
+  EXPECT_EQ(zero.eta, plain.eta);
+  EXPECT_EQ(zero.d_eta_d_strain_rate, plain.d_eta_d_strain_rate);
+  EXPECT_NEAR(plain.eta, expected(mu), 1e-12 * plain.eta);
+  for (double tan_psi : {0.3, -0.2, -mu - 0.4}) {
+    const double eta = effectiveViscosity(constant, state, regularisation, tan_psi).eta;
+    EXPECT_NEAR(eta, expected(std::max(mu + tan_psi, 0.0)), 1e-12 * eta) << "tan psi " << tan_psi;
+  }
+  // Dense stiffer, loose softer; past −μ only the cohesion and the power law are left.
+  EXPECT_GT(effectiveViscosity(constant, state, regularisation, 0.3).eta, plain.eta);
+  EXPECT_LT(effectiveViscosity(constant, state, regularisation, -0.2).eta, plain.eta);
+  EXPECT_EQ(effectiveViscosity(constant, state, regularisation, -mu - 0.4).eta,
+            effectiveViscosity(constant, state, regularisation, -mu - 1.0).eta);
+
+  // μ(I) (4.19) + tan ψ, its derivative ∂η/∂‖D‖ against a central difference (h = 1e-6 /s).
+  const MuOfI grains{0.38, 0.64, 0.28, 2.867e-3, 1422.0};
+  const RheologyModel mu_of_i = SaturatedMixture{grains, c, k, n};
+  const double inertial = inertialNumber(s, 150.0, grains.grain_diameter, grains.grain_density);
+  const double mu_i = muOfI(inertial, grains.mu_s, grains.mu_2, grains.i0);
+  EXPECT_EQ(effectiveViscosity(mu_of_i, state, regularisation, 0.0).eta,
+            effectiveViscosity(mu_of_i, state, regularisation).eta);
+  for (double tan_psi : {0.25, -0.1, -1.0}) {
+    const RheologyResult r = effectiveViscosity(mu_of_i, state, regularisation, tan_psi);
+    EXPECT_NEAR(r.eta, expected(std::max(mu_i + tan_psi, 0.0)), 1e-12 * r.eta);
+    const double h = 1e-6;
+    RheologyState up = state, down = state;
+    up.strain_rate_norm += h;
+    down.strain_rate_norm -= h;
+    const double derivative = (effectiveViscosity(mu_of_i, up, regularisation, tan_psi).eta -
+                               effectiveViscosity(mu_of_i, down, regularisation, tan_psi).eta) /
+                              (2.0 * h);
+    EXPECT_NEAR(r.d_eta_d_strain_rate, derivative, 1e-6 * std::abs(derivative))
+        << "tan psi " << tan_psi;
+  }
 }
 
 TEST(DilatancyLaw, EquilibriumPackingLimits) {

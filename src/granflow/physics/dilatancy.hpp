@@ -12,7 +12,7 @@
 //     inertial   X = I   = ‖D‖ d / sqrt(p_eff / ρ_s)      GDR MiDi (2004); eq 4.20
 //     combined   X = I_m = sqrt(I² + 2 I_v)               Baumgarten & Kamrin (2019)
 //   Dφ/Dt = −φ ‖D‖ tan ψ                                  (Pailha & Pouliquen 2009)
-//   μ = μ(I or I_v) + tan ψ                               (Pailha & Pouliquen 2009)
+//   μ = max(μ(I or I_v) + tan ψ, 0)                       (Pailha & Pouliquen 2009; the cap ours)
 //   k = d² (1 − φ)³ / (180 φ²)                            Carman-Kozeny (Carman 1937)
 //   ∇·u_s = −(1/φ) Dφ/Dt = ‖D‖ tan ψ                      grain mass with constant ρ_s
 //
@@ -97,9 +97,12 @@ inline double grainVolumeSource(double solid_fraction, double solid_fraction_rat
   return -solid_fraction_rate / solid_fraction;
 }
 
-// μ + tan ψ: the friction with the dilatancy's part.
+// max(μ + tan ψ, 0): the friction with the dilatancy's part. A very loose packing (tan ψ < −μ)
+// loses its friction but never turns it negative: a negative μ would make the yield stress μ p_eff
+// pull the shear along instead of resisting it (a liquefied packing has no friction, no more).
 inline double frictionWithDilatancy(double friction_coefficient, double dilatancy_tangent) {
-  return friction_coefficient + dilatancy_tangent;
+  const double total = friction_coefficient + dilatancy_tangent;
+  return total > 0.0 ? total : 0.0;
 }
 
 // Carman-Kozeny k = d² (1 − φ)³ / (180 φ²), m², for grains of diameter d (m).

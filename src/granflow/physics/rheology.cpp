@@ -7,6 +7,8 @@
 #include <stdexcept>
 #include <type_traits>
 
+#include "granflow/physics/dilatancy.hpp"
+
 namespace granflow {
 
 namespace {
@@ -48,11 +50,16 @@ ModelViscosity yieldStress(double yield_stress, double s) {
   return {yield_stress / s, -yield_stress / (s * s)};
 }
 
-ModelViscosity frictional(const ConstantFriction& model, double s, double p_plus) {
-  return yieldStress(model.friction_coefficient * p_plus, s);
+// The frictional part with μ → max(μ + tan ψ, 0) (physics/dilatancy.hpp). tan ψ = 0 skips the
+// addition, so that the model without dilatancy is evaluated exactly as before, bit for bit.
+ModelViscosity frictional(const ConstantFriction& model, double s, double p_plus,
+                          double dilatancy_tangent) {
+  double mu = model.friction_coefficient;
+  if (dilatancy_tangent != 0.0) mu = frictionWithDilatancy(mu, dilatancy_tangent);
+  return yieldStress(mu * p_plus, s);
 }
 
-ModelViscosity frictional(const MuOfI& model, double s, double p_plus) {
+ModelViscosity frictional(const MuOfI& model, double s, double p_plus, double dilatancy_tangent) {
   if (p_plus == 0.0) return {0.0, 0.0};
   // I = s · d / sqrt(p⁺/ρp); capped at kInertialNumberMax, where dI/ds = 0.
   const double inertial_per_strain_rate =
@@ -63,9 +70,13 @@ ModelViscosity frictional(const MuOfI& model, double s, double p_plus) {
     inertial = kInertialNumberMax;
     d_inertial_ds = 0.0;
   }
-  const double mu = muOfI(inertial, model.mu_s, model.mu_2, model.i0);
+  double mu = muOfI(inertial, model.mu_s, model.mu_2, model.i0);
   const double denominator = model.i0 + inertial;
-  const double d_mu_d_inertial = (model.mu_2 - model.mu_s) * model.i0 / (denominator * denominator);
+  double d_mu_d_inertial = (model.mu_2 - model.mu_s) * model.i0 / (denominator * denominator);
+  if (dilatancy_tangent != 0.0) {
+    if (mu + dilatancy_tangent <= 0.0) d_mu_d_inertial = 0.0;  // capped at 0 whatever I
+    mu = frictionWithDilatancy(mu, dilatancy_tangent);
+  }
   // η = μ(I(s)) p⁺ / s  →  dη/ds = p⁺ (μ' dI/ds · s − μ) / s²
   return {mu * p_plus / s, p_plus * (d_mu_d_inertial * d_inertial_ds * s - mu) / (s * s)};
 }
@@ -103,11 +114,12 @@ RheologyResult invalid(const Regularisation& regularisation, RheologyResult resu
 // A dry frictional model on the effective pressure (p − p_w)⁺, p_w the air in the pores.
 template <class Friction>
 RheologyResult dry(const Friction& model, const RheologyState& state, double s,
-                   const Regularisation& regularisation, RheologyResult result) {
+                   const Regularisation& regularisation, double dilatancy_tangent,
+                   RheologyResult result) {
   if (!std::isfinite(state.pressure) || !std::isfinite(state.pore_pressure))
     return invalid(regularisation, result);
   const double p_plus = clipPressure(state.pressure - state.pore_pressure, result);
-  return bound(frictional(model, s, p_plus), regularisation, result);
+  return bound(frictional(model, s, p_plus, dilatancy_tangent), regularisation, result);
 }
 
 std::string frictionValidationError(const ConstantFriction& model) {
@@ -215,38 +227,49 @@ std::string validationError(const RheologyModel& model) {
 
 RheologyResult effectiveViscosity(const RheologyModel& model, const RheologyState& state,
                                   const Regularisation& regularisation) {
+  return effectiveViscosity(model, state, regularisation, 0.0);
+}
+
+RheologyResult effectiveViscosity(const RheologyModel& model, const RheologyState& state,
+                                  const Regularisation& regularisation, double dilatancy_tangent) {
   RheologyResult result;
   if (!nonNegativeFinite(state.strain_rate_norm)) return invalid(regularisation, result);
   const double s = state.strain_rate_norm + regularisation.strain_rate_floor;
 
-  return std::visit(
-      Overloaded{
-          [&](const Newtonian& m) {
-            return bound({m.viscosity, 0.0}, regularisation, result);
-          },
-          [&](const HerschelBulkley& m) {
-            const ModelViscosity yield = yieldStress(m.yield_stress, s);
-            const ModelViscosity power = powerLaw(m.consistency, m.flow_index, s);
-            return bound({yield.eta + power.eta, yield.d_eta_ds + power.d_eta_ds}, regularisation,
-                         result);
-          },
-          [&](const ConstantFriction& m) { return dry(m, state, s, regularisation, result); },
-          [&](const MuOfI& m) { return dry(m, state, s, regularisation, result); },
-          [&](const SaturatedMixture& m) {
-            if (!std::isfinite(state.pressure) || !std::isfinite(state.pore_pressure))
-              return invalid(regularisation, result);
-            const double effective_pressure =
-                clipPressure(state.pressure - state.pore_pressure, result);
-            const ModelViscosity friction = std::visit(
-                [&](const auto& f) { return frictional(f, s, effective_pressure); }, m.friction);
-            const ModelViscosity cohesion = yieldStress(m.cohesion, s);
-            const ModelViscosity power = powerLaw(m.consistency, m.flow_index, s);
-            return bound({friction.eta + cohesion.eta + power.eta,
-                          friction.d_eta_ds + cohesion.d_eta_ds + power.d_eta_ds},
-                         regularisation, result);
-          },
-      },
-      model);
+  return std::visit(Overloaded{
+                        [&](const Newtonian& m) {
+                          return bound({m.viscosity, 0.0}, regularisation, result);
+                        },
+                        [&](const HerschelBulkley& m) {
+                          const ModelViscosity yield = yieldStress(m.yield_stress, s);
+                          const ModelViscosity power = powerLaw(m.consistency, m.flow_index, s);
+                          return bound({yield.eta + power.eta, yield.d_eta_ds + power.d_eta_ds},
+                                       regularisation, result);
+                        },
+                        [&](const ConstantFriction& m) {
+                          return dry(m, state, s, regularisation, dilatancy_tangent, result);
+                        },
+                        [&](const MuOfI& m) {
+                          return dry(m, state, s, regularisation, dilatancy_tangent, result);
+                        },
+                        [&](const SaturatedMixture& m) {
+                          if (!std::isfinite(state.pressure) || !std::isfinite(state.pore_pressure))
+                            return invalid(regularisation, result);
+                          const double effective_pressure =
+                              clipPressure(state.pressure - state.pore_pressure, result);
+                          const ModelViscosity friction = std::visit(
+                              [&](const auto& f) {
+                                return frictional(f, s, effective_pressure, dilatancy_tangent);
+                              },
+                              m.friction);
+                          const ModelViscosity cohesion = yieldStress(m.cohesion, s);
+                          const ModelViscosity power = powerLaw(m.consistency, m.flow_index, s);
+                          return bound({friction.eta + cohesion.eta + power.eta,
+                                        friction.d_eta_ds + cohesion.d_eta_ds + power.d_eta_ds},
+                                       regularisation, result);
+                        },
+                    },
+                    model);
 }
 
 RheologyDiagnostics rheologyDiagnostics(const RheologyModel& model, const RheologyState& state,

@@ -173,6 +173,11 @@ struct RheologyResult {
 // to pass validationError.
 RheologyResult effectiveViscosity(const RheologyModel& model, const RheologyState& state,
                                   const Regularisation& regularisation = {});
+// The same with the frictional models' μ (constant or μ(I)) raised by the dilatancy's tan ψ of the
+// cell (physics/dilatancy.hpp), the total friction max(μ + tan ψ, 0); the other models ignore it.
+// tan ψ = 0 is the call above exactly, bit for bit.
+RheologyResult effectiveViscosity(const RheologyModel& model, const RheologyState& state,
+                                  const Regularisation& regularisation, double dilatancy_tangent);
 
 // Output diagnostics of a heavy phase of viscosity η in the local state (ghost-free, pure):
 // the inertial number I (4.20; 0 for models without grains), the friction coefficient μ in use

@@ -13,6 +13,7 @@
 #include "granflow/numerics/porous_drag.hpp"
 #include "granflow/numerics/vof_advection.hpp"
 #include "granflow/physics/dilatancy.hpp"
+#include "granflow/physics/phase_properties.hpp"
 #include "granflow/physics/rheology.hpp"
 #include "granflow/solvers/porous_medium.hpp"
 #include "granflow/solvers/two_phase/modules/momentum_source.hpp"
@@ -258,6 +259,10 @@ void CoupledMixtureSolver::advanceSolidFraction(double dt) {
   auto p_grain = grain_pore_pressure_->readOwned();
   auto phi = fields_.get("solid_fraction").writeOwned();
   auto tangent = fields_.get("dilatancy_tangent").writeOwned();
+  // The friction of this step's η (phase_properties just wrote it from ‖Dⁿ‖, pⁿ, χ p_wⁿ) takes
+  // tan ψ of φⁿ: μ → max(μ + tan ψ, 0) in the cells where tan ψ ≠ 0, the same η otherwise.
+  const PhasePair& phases = mixture_->state().phases;
+  auto eta = fields_.get("viscosity").writeOwned();
   double change = 0.0;  // Σ γ Δφ: the grain volume the law adds (the mixture keeps its volume)
   forEach(grid_.ownedCells(), [&](int i, int j, int k) {
     if (g(i, j, k) <= 0.0) {  // no grains here: nothing to dilate
@@ -272,6 +277,12 @@ void CoupledMixtureSolver::advanceSolidFraction(double dt) {
                  : 0.0;
     const double phi_eq = equilibriumSolidFraction(law, shearNumber(law, inertia, viscous));
     tangent(i, j, k) = dilatancyAngleTangent(law, phi(i, j, k), phi_eq);
+    if (tangent(i, j, k) != 0.0 && phases.heavy_rheology) {  // K = 0: η untouched, bit for bit
+      const RheologyResult heavy = effectiveViscosity(
+          *phases.heavy_rheology, {rate, p(i, j, k), p_grain(i, j, k), g(i, j, k)},
+          phases.regularisation, tangent(i, j, k));
+      eta(i, j, k) = mixtureViscosity(g(i, j, k), heavy.eta, phases.eta_light);
+    }
     const double relaxed =
         relaxedSolidFraction(phi(i, j, k), phi_eq, law.dilatancy_coefficient * rate, dt);
     change += g(i, j, k) * (relaxed - phi(i, j, k));

@@ -38,8 +38,9 @@
 // With mixture.dilatancy (physics/dilatancy.hpp, issue 23) the packing φ is a state field,
 // `solid_fraction`, in two more actions of the mixture's step:
 //   properties/dilatancy_law            after phase_properties (‖Dⁿ‖, pⁿ, χ p_wⁿ): φ_eq and
-//                                       tan ψ per cell, φ advanced over Δt by the exact logistic
-//                                       solution at those frozen values
+//                                       tan ψ per cell, the friction of η μ → max(μ + tan ψ, 0),
+//                                       φ advanced over Δt by the exact logistic solution at
+//                                       those frozen values
 //   interface_advection/grain_packing   after vof_plic: φ carried by the mixture's own VOF fluxes,
 //                                       sweep by sweep (the grain content γ φ moves with them and
 //                                       is conserved as γ is)
@@ -49,8 +50,9 @@
 // Known limits of the model (dissertation §6.4, §7.2): the mixture density is constant (the
 // saturated ρ of 6.4 even where the pores have drained); the mixture does not dilate (its volume
 // is conserved) while the pore space of the water does (porosity at rest → moving). With
-// dilatancy, φ changes but neither the mixture's volume nor the pore volume follows it yet, and
-// the friction does not take tan ψ (issue 23, later parts).
+// dilatancy, φ changes but neither the mixture's volume nor the pore volume follows it yet
+// (issue 23, later parts); tan ψ enters the cell viscosity η, not the wall and gate models that
+// evaluate the rheology themselves (Coulomb slip, granular wall stress, the gate's wall).
 
 #include <array>
 #include <memory>

@@ -86,8 +86,8 @@ def _last_error_line(text):
 
 
 def _prepare_base(case):
-    """(absolute path of the base case file or None, its case name, its text, the overrides
-    every variant starts with). A Case loaded from a file runs that file with the Case's own
+    """(absolute path of the base case file or None, its case name, the overrides every
+    variant starts with). A Case loaded from a file runs that file with the Case's own
     overrides first (so relative paths in the case still resolve from its folder); a Case made
     from text has no file and is saved as <folder>/base.yaml by the caller."""
     if isinstance(case, (str, os.PathLike)):
@@ -97,15 +97,15 @@ def _prepare_base(case):
         with open(path, encoding="utf-8") as f:
             text = f.read()
         stem = os.path.splitext(os.path.basename(path))[0]
-        return path, _case_name(text, stem), text, []
+        return path, _case_name(text, stem), []
     if not (hasattr(case, "text") and hasattr(case, "save")):
         raise TypeError("sweep: case must be a path or a granflow.Case (with .text and .save)")
     source = getattr(case, "path", None)
     fallback = os.path.splitext(os.path.basename(source))[0] if source else "case"
     if source and os.path.isfile(source):
-        return (os.path.abspath(source), _case_name(case.text, fallback), case.text,
+        return (os.path.abspath(source), _case_name(case.text, fallback),
                 list(getattr(case, "overrides", [])))
-    return None, _case_name(case.text, fallback), case.text, []
+    return None, _case_name(case.text, fallback), []
 
 
 def _save_case(case, folder):
@@ -288,7 +288,7 @@ def sweep(case, parameters, ranks=1, jobs=2, folder=None, progress=True, extra_a
     ranks, jobs = int(ranks), int(jobs)
 
     executable = granflow_executable()
-    base_path, name, _, base_overrides = _prepare_base(case)
+    base_path, name, base_overrides = _prepare_base(case)
     folder = os.path.abspath(folder if folder is not None
                              else os.path.join("runs", _safe_name(name) + "_sweep"))
     new_folder = not os.path.exists(folder)

@@ -79,31 +79,6 @@ TEST(Regions, SphereIn3D) {
   EXPECT_FALSE(regionContains(sphere, 3, {0.6, 0.6, 0.6}));
 }
 
-namespace {
-// Every sample tested, as initialFraction did before it skipped the cells it can decide.
-double sampledFraction(const std::vector<RegionConfig>& regions, const std::string& heavy,
-                       int dimension, const Vec3& lo, const Vec3& hi, int samples) {
-  const int n2 = dimension == 3 ? samples : 1;
-  long count = 0;
-  Vec3 p{0, 0, 0};
-  for (int c = 0; c < n2; ++c) {
-    if (dimension == 3) p[2] = lo[2] + (c + 0.5) * (hi[2] - lo[2]) / samples;
-    for (int b = 0; b < samples; ++b) {
-      p[1] = lo[1] + (b + 0.5) * (hi[1] - lo[1]) / samples;
-      for (int a = 0; a < samples; ++a) {
-        p[0] = lo[0] + (a + 0.5) * (hi[0] - lo[0]) / samples;
-        for (auto r = regions.rbegin(); r != regions.rend(); ++r)
-          if (regionContains(*r, dimension, p)) {
-            count += r->material == heavy;
-            break;
-          }
-      }
-    }
-  }
-  return static_cast<double>(count) / (static_cast<double>(samples) * samples * n2);
-}
-}  // namespace
-
 // The cells regionCover lets initialFraction decide without sampling get exactly the sampled
 // value, for every kind of region, stacked, over cells that straddle, touch and miss them.
 TEST(Regions, DecidedCellsEqualTheirSampledFraction) {

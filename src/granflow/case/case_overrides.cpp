@@ -311,7 +311,6 @@ std::string applyOverride(const std::string& original, const CaseOverride& overr
     in_flow = in_flow || isFlow(at.node);
     at = *next;
   }
-  const Lines lines(text);
   const auto lineOfMark = [](const YAML::Mark& mark) {
     return static_cast<std::size_t>(mark.line);
   };
@@ -321,8 +320,10 @@ std::string applyOverride(const std::string& original, const CaseOverride& overr
   };
   std::string edited;
   if (found == steps.size()) {
-    // The key is there: replace its value where it stands.
+    // The key is there: replace its value, text[begin, end), where it stands.
+    const Lines lines(text);
     std::size_t begin = 0, end = 0;
+    std::string replacement = value;
     if (at.node.IsScalar() || isFlow(at.node) || (at.node.IsNull() && !writtenEmpty(text, at))) {
       begin = static_cast<std::size_t>(at.node.Mark().pos);
       if (text[begin] == '|' || text[begin] == '>') fail("a block scalar cannot be overridden");
@@ -333,14 +334,14 @@ std::string applyOverride(const std::string& original, const CaseOverride& overr
       const std::size_t last =
           lines.blockEnd(key_line, static_cast<std::size_t>(at.key_mark->column), true);
       end = last == key_line ? begin : lines.spans[last].second;
-      edited = text.substr(0, begin) + " " + value + text.substr(end);
+      replacement = " " + value;
     } else {  // a list element written as a block ("- type: box" and the lines under it)
       begin = static_cast<std::size_t>(at.node.Mark().pos);
       const std::size_t first = lineOfMark(at.node.Mark());
       const auto column = static_cast<std::size_t>(at.node.Mark().column);
       end = lines.spans[lines.blockEnd(first, column - 1, false)].second;
     }
-    if (edited.empty()) edited = text.substr(0, begin) + value + text.substr(end);
+    edited = text.substr(0, begin) + replacement + text.substr(end);
   } else {
     // Missing: add it to the deepest section that is there, creating the sections below it.
     for (std::size_t i = found; i < steps.size(); ++i)
@@ -365,8 +366,6 @@ std::string applyOverride(const std::string& original, const CaseOverride& overr
       // The parent's block: a map under a key (its entries start at their first key's column),
       // an empty section ("physics:", entries two deeper), or a list element's map.
       std::size_t first_line = 0, column = 0, block_column = 0;
-      std::size_t insert_at = 0;
-      std::string prefix;
       if (at.key_mark) {
         first_line = lineOfMark(*at.key_mark);
         block_column = static_cast<std::size_t>(at.key_mark->column);
@@ -387,13 +386,11 @@ std::string applyOverride(const std::string& original, const CaseOverride& overr
       const std::string& base = edited.empty() ? text : edited;
       const Lines base_lines(base);
       const std::size_t last = base_lines.blockEnd(first_line, block_column, false);
-      insert_at = base_lines.spans[last].second;
-      if (insert_at < base.size())
-        ++insert_at;  // past the '\n'
-      else
-        prefix = "\n";
-      edited = base.substr(0, insert_at) + prefix + blockEntries(steps, found, column, value) +
-               base.substr(insert_at);
+      const std::size_t line_end = base_lines.spans[last].second;  // its '\n', or the text's end
+      const std::string entries = blockEntries(steps, found, column, value);
+      edited = line_end < base.size()
+                   ? base.substr(0, line_end + 1) + entries + base.substr(line_end + 1)
+                   : base + "\n" + entries;
     }
   }
 

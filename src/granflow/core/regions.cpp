@@ -123,24 +123,8 @@ bool regionContains(const RegionConfig& region, int dimension, const Vec3& p) {
   throw std::logic_error("unknown region kind");
 }
 
-double initialFraction(const std::vector<RegionConfig>& regions, const std::string& heavy_material,
+double sampledFraction(const std::vector<RegionConfig>& regions, const std::string& heavy_material,
                        int dimension, const Vec3& lo, const Vec3& hi, int samples) {
-  // The box of the sample points, by the sampling loop's own arithmetic. The last region that
-  // holds a sample decides it: where, going back from the last region, every region holds
-  // none or all of the samples, the first that holds all decides them all.
-  Vec3 first{0, 0, 0}, last{0, 0, 0};
-  for (int a = 0; a < dimension; ++a) {
-    first[a] = lo[a] + 0.5 * (hi[a] - lo[a]) / samples;
-    last[a] = lo[a] + (samples - 1 + 0.5) * (hi[a] - lo[a]) / samples;
-  }
-  bool sample = false;
-  for (auto region = regions.rbegin(); region != regions.rend() && !sample; ++region) {
-    const RegionCover cover = regionCover(*region, dimension, first, last);
-    if (cover == RegionCover::Inside) return region->material == heavy_material ? 1.0 : 0.0;
-    sample = cover == RegionCover::Unknown;
-  }
-  if (!sample) return 0.0;
-
   const int n2 = dimension == 3 ? samples : 1;
   long heavy = 0;
   Vec3 p{0, 0, 0};
@@ -159,6 +143,26 @@ double initialFraction(const std::vector<RegionConfig>& regions, const std::stri
     }
   }
   return static_cast<double>(heavy) / (static_cast<double>(samples) * samples * n2);
+}
+
+double initialFraction(const std::vector<RegionConfig>& regions, const std::string& heavy_material,
+                       int dimension, const Vec3& lo, const Vec3& hi, int samples) {
+  // The box of the sample points, by the sampling loop's own arithmetic. The last region that
+  // holds a sample decides it: where, going back from the last region, every region holds
+  // none or all of the samples, the first that holds all decides them all.
+  Vec3 first{0, 0, 0}, last{0, 0, 0};
+  for (int a = 0; a < dimension; ++a) {
+    first[a] = lo[a] + 0.5 * (hi[a] - lo[a]) / samples;
+    last[a] = lo[a] + (samples - 1 + 0.5) * (hi[a] - lo[a]) / samples;
+  }
+  bool sample = false;
+  for (auto region = regions.rbegin(); region != regions.rend() && !sample; ++region) {
+    const RegionCover cover = regionCover(*region, dimension, first, last);
+    if (cover == RegionCover::Inside) return region->material == heavy_material ? 1.0 : 0.0;
+    sample = cover == RegionCover::Unknown;
+  }
+  if (!sample) return 0.0;
+  return sampledFraction(regions, heavy_material, dimension, lo, hi, samples);
 }
 
 void fillInitialFraction(Field& gamma, const std::vector<RegionConfig>& regions,

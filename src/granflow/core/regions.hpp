@@ -31,6 +31,11 @@ RegionCover regionCover(const RegionConfig& region, int dimension, const Vec3& l
 double initialFraction(const std::vector<RegionConfig>& regions, const std::string& heavy_material,
                        int dimension, const Vec3& lo, const Vec3& hi, int samples);
 
+// The same fraction with every sample tested (what initialFraction does in cells it cannot
+// decide from regionCover): the reference its shortcut must equal.
+double sampledFraction(const std::vector<RegionConfig>& regions, const std::string& heavy_material,
+                       int dimension, const Vec3& lo, const Vec3& hi, int samples);
+
 // gamma (a cell field, owned values) ← the fraction of each cell inside the regions of
 // `material` (initialFraction with samples² sub-cell points, samples³ in 3-D).
 void fillInitialFraction(Field& gamma, const std::vector<RegionConfig>& regions,

@@ -8,6 +8,7 @@
 
 #include <cstdio>
 #include <string>
+#include <string_view>
 #include <utility>
 #include <vector>
 
@@ -15,20 +16,21 @@ namespace granflow {
 
 class DriverTimers {
  public:
-  void add(const std::string& name, double seconds) {
+  // Names are looked up, not built: timing a call each step allocates nothing.
+  void add(std::string_view name, double seconds) {
     for (auto& [n, s] : seconds_)
       if (n == name) {
         s += seconds;
         return;
       }
-    seconds_.emplace_back(name, seconds);
+    seconds_.emplace_back(std::string(name), seconds);
   }
   // Runs f() and adds its wall time to `name`.
   template <typename F>
-  decltype(auto) time(const std::string& name, F&& f) {
+  decltype(auto) time(std::string_view name, F&& f) {
     struct Stop {
       DriverTimers& timers;
-      const std::string& name;
+      std::string_view name;
       double start;
       ~Stop() { timers.add(name, MPI_Wtime() - start); }
     } stop{*this, name, MPI_Wtime()};

@@ -604,11 +604,12 @@ void Simulation::finish() {
   for (const std::string& line : pipeline_.timings()) outputs_->log.info("  time in " + line);
   for (const std::string& line : driver_times_.lines(wall)) outputs_->log.info("  time in " + line);
   const double stages = pipeline_.totalSeconds(), driver = driver_times_.total();
-  std::snprintf(summary, sizeof summary,
+  char split[240];
+  std::snprintf(split, sizeof split,
                 "  time in the stages %.3f s, the driver %.3f s, neither %.3f s (of %.3f s wall; "
                 "the grid and solver set-up before it took %.3f s)",
                 stages, driver, wall - stages - driver, wall, construction_seconds_);
-  outputs_->log.info(summary);
+  outputs_->log.info(split);
 }
 
 }  // namespace granflow
